@@ -1,0 +1,54 @@
+"""The ``bench`` command line: a thin argparse layer over pure functions.
+
+Each subcommand lives in ``benchmarks/commands/<name>.py`` with two functions,
+``add_parser(subparsers)`` and ``main(args) -> int``; this module only builds
+the parser and turns the toolkit's own errors into one line and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from toolkit.errors import SpherebenchError
+
+# subcommand modules, in the order ``bench --help`` lists them
+COMMANDS = ("run",)
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse, but a usage error is one line (and exit status 2), not a usage block."""
+
+    def error(self, message: str):  # type: ignore[override]
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="bench", description="Spherebench: the paper's modified A* against OMPL's planners "
+                                               "in 3D sphere worlds.")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    subparsers.required = True
+    for name in COMMANDS:
+        module = importlib.import_module(f"benchmarks.commands.{name}")
+        module.add_parser(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.handler(args) or 0)
+    except SpherebenchError as error:
+        sys.stderr.write(f"{type(error).__name__}: {error}\n")
+        return 2
+    except BrokenPipeError:
+        return 0  # e.g. `bench run ... | head`
+    except KeyboardInterrupt:
+        sys.stderr.write("interrupted\n")
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,247 @@
+"""The paper's modified A* for 3D sphere worlds (Abdul Hassan & Fadhil).
+
+Names: the paper calls cost-so-far H and cost-to-go G, the reverse of the usual
+convention.  Here ``g`` is cost-so-far (paper's H) and ``h`` is the Euclidean
+distance to the goal (paper's G), so the paper's F* = H + 2G is
+``f = g + weight * h`` with ``weight = 2`` (``astar``); ``weight = 1`` is the
+original F = H + G (``astar-w1``).
+
+What the search does, in the paper's terms (section 4):
+
+* 3D lattice with 26 directions: nodes are ``start + step * (i, j, k)`` for
+  integer (i, j, k); keys are packed integers, never floats.
+* Open list: a binary heap of (f, h, counter, node).  Ties on f go to the node
+  nearer the goal, then to the one pushed first: the counter means the heap
+  never compares two nodes and the order is deterministic.
+* Close list: the set of expanded lattice nodes only; obstacles live apart, in
+  the world's arrays and the shared checker.
+* Expand-list checks for each successor: border (inside the boundary shrunk by
+  the rim), obstacles (outside every obstacle grown by the rim), close list;
+  and, beyond the paper, an exact segment check for the edge, so no returned
+  segment can cut through a grown obstacle between two valid lattice points.
+* Accurate convergence: when an expanded node is within ``threshold`` of the
+  goal, the search switches to the goal-distance cost only: from the current
+  point at distance d it takes the best of the 26 moves at step d / 2 (cost =
+  distance to goal, G only), sets d to the new distance and repeats until d is
+  within the goal tolerance.  If every such move is blocked the node is left
+  and the search goes on with the open list.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+
+import numpy as np
+
+from toolkit.errors import ParameterError
+from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status
+from toolkit.validity import ValidityChecker
+
+# Packed lattice keys: each of i, j, k is offset by _BIAS and given _BITS bits,
+# so neighbour keys are the node key plus a constant (see _OFFSET_KEYS).
+_BITS = 21
+_BIAS = 1 << (_BITS - 1)
+_MASK = (1 << _BITS) - 1
+
+# The 26 lattice directions, in a fixed order (x slowest): also the tie order of
+# the convergence phase.
+DIRECTIONS = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
+                       if (dx, dy, dz) != (0, 0, 0)], dtype=np.int64)
+_OFFSET_KEYS = [(int(dx) << (2 * _BITS)) + (int(dy) << _BITS) + int(dz) for dx, dy, dz in DIRECTIONS]
+_DIRECTION_LENGTHS = np.linalg.norm(DIRECTIONS, axis=1)
+
+# how many expansions between two looks at the clock
+_CLOCK_EVERY = 64
+
+
+def pack(i: int, j: int, k: int) -> int:
+    """The integer key of lattice index (i, j, k)."""
+    return ((i + _BIAS) << (2 * _BITS)) | ((j + _BIAS) << _BITS) | (k + _BIAS)
+
+
+def unpack(key: int) -> tuple[int, int, int]:
+    """The lattice index (i, j, k) of ``key``."""
+    return ((key >> (2 * _BITS)) & _MASK) - _BIAS, ((key >> _BITS) & _MASK) - _BIAS, (key & _MASK) - _BIAS
+
+
+class ModifiedAStar(Planner):
+    """Modified A* on a 26-connected lattice anchored at the start.
+
+    Parameters
+    ----------
+    step : float, default 0.5
+        Lattice spacing (world units); diagonal moves are step*sqrt(2) and
+        step*sqrt(3) long.  The paper's safety condition is radius + rim >= step.
+    weight : float, default 2.0
+        Weight of the cost-to-go: f = g + weight * h.  2 is the paper's F*.
+    threshold : float, default 1.0
+        Distance to the goal that starts the accurate-convergence phase.  The
+        phase starts within max(threshold, step) so that some lattice node is
+        always close enough (every point is within step*sqrt(3)/2 of a node).
+    tolerance : float or None, default None
+        Stop when the path ends this close to the goal; None means the world's
+        goal_tolerance (a larger value would produce paths the contract rejects).
+    accurate_convergence : bool, default True
+        False gives plain lattice A*: success only when an expanded node itself
+        lies within the tolerance (used to compare with hand-computed costs).
+
+    Examples
+    --------
+    >>> from toolkit.world import world_from_dict
+    >>> w = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
+    ...     "obstacles": [], "start": [0, 0, 0], "goal": [3.3, 0.2, 0]})
+    >>> r = ModifiedAStar().plan(Problem(w), Budget(1.0))
+    >>> r.status.value, bool(np.linalg.norm(r.path[-1] - w.goal) <= 0.02)
+    ('exact', True)
+    """
+
+    name = "astar"
+    PARAMS = (
+        ParamSpec("step", 0.5, float, 0.0, None, False, "lattice spacing (world units)"),
+        ParamSpec("weight", 2.0, float, 1.0, None, True, "f = g + weight*h; 2 is the paper's F*"),
+        ParamSpec("threshold", 1.0, float, 0.0, None, True, "goal distance that starts accurate convergence"),
+        ParamSpec("tolerance", None, float, 0.0, None, False, "final goal distance; default: the world's goal_tolerance"),
+        ParamSpec("accurate_convergence", True, bool, None, None, True, "the paper's convergence phase on/off"),
+    )
+    asymptotically_optimal = False
+    anytime = False
+
+    def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
+        """Search; ``seed`` is accepted for the interface and unused (A* is deterministic)."""
+        clock_start = time.perf_counter()
+        params = self.get_params()
+        tolerance = problem.goal_tolerance if params["tolerance"] is None else params["tolerance"]
+        if tolerance > problem.goal_tolerance:
+            raise ParameterError(f"{self.name}: tolerance {tolerance:g} exceeds the world's goal_tolerance "
+                                 f"{problem.goal_tolerance:g}; its paths would not count as reaching the goal")
+        world = problem.world
+        if 2 * world.boundary.radius / params["step"] >= _BIAS - 2:
+            raise ParameterError(f"{self.name}: step {params['step']:g} is too small for a boundary of radius "
+                                 f"{world.boundary.radius:g} (at most {_BIAS - 2} lattice steps per axis)")
+        checker = ValidityChecker(world)
+        search = _Search(problem, checker, params, tolerance, clock_start + budget.time_limit_s)
+        status, path, message = search.run()
+        elapsed = time.perf_counter() - clock_start
+        solved = status is Status.EXACT
+        return PlanResult(status=status, path=path, time_s=elapsed,
+                          first_solution_s=elapsed if solved else None,
+                          expanded=search.expanded, graph_states=None,
+                          collision_checks=checker.counts.total, params=params, message=message,
+                          extras={"generated": search.generated, "convergence_steps": search.convergence_steps})
+
+
+class _Search:
+    """One A* search; holds the lists so ``plan`` stays short."""
+
+    def __init__(self, problem: Problem, checker: ValidityChecker, params: dict, tolerance: float,
+                 deadline: float):
+        self.start = problem.start
+        self.goal = problem.goal
+        self.checker = checker
+        self.step = params["step"]
+        self.weight = params["weight"]
+        self.tolerance = tolerance
+        self.convergence = params["accurate_convergence"]
+        self.trigger = max(params["threshold"], self.step) if self.convergence else tolerance
+        self.deadline = deadline
+        self.expanded = 0
+        self.generated = 0
+        self.convergence_steps = 0
+        self.edge_costs = self.step * _DIRECTION_LENGTHS
+
+    def point_of(self, index) -> np.ndarray:
+        # Always start + step * index (never accumulated), so a node has one exact position.
+        return self.start + self.step * np.asarray(index, dtype=float)
+
+    def run(self) -> tuple[Status, np.ndarray | None, str]:
+        checker = self.checker
+        if not checker.point_valid(self.start):
+            return Status.INVALID_START, None, "start is outside the boundary or inside an obstacle grown by the rim"
+        if not checker.point_valid(self.goal):
+            return Status.INVALID_GOAL, None, "goal is outside the boundary or inside an obstacle grown by the rim"
+
+        start_key = pack(0, 0, 0)
+        h_start = float(np.linalg.norm(self.goal - self.start))
+        g_cost = {start_key: 0.0}
+        parent: dict[int, int] = {}
+        closed: set[int] = set()
+        counter = 0
+        open_heap = [(self.weight * h_start, h_start, counter, start_key)]
+        directions = DIRECTIONS
+        while open_heap:
+            if self.expanded % _CLOCK_EVERY == 0 and time.perf_counter() > self.deadline:
+                return Status.TIMEOUT, None, f"time limit reached after {self.expanded} expansions"
+            _, h, _, key = heapq.heappop(open_heap)
+            if key in closed:
+                continue  # a stale entry: this node was already expanded with a better g
+            closed.add(key)
+            index = np.array(unpack(key), dtype=np.int64)
+            point = self.point_of(index)
+            if h <= self.trigger:
+                tail = self.converge(point, h)
+                if tail is not None:
+                    return Status.EXACT, self.reconstruct(parent, key, tail), ""
+            self.expanded += 1
+            # close-list check first: it is free, the geometric checks are not
+            fresh = [n for n, off in enumerate(_OFFSET_KEYS) if key + off not in closed]
+            if not fresh:
+                continue
+            successor_index = index + directions[fresh]
+            successors = self.point_of(successor_index)
+            valid = checker.motions_valid_from(point, successors)
+            g_here = g_cost[key]
+            h_next = np.linalg.norm(successors - self.goal, axis=1)
+            for slot in np.flatnonzero(valid):
+                n = fresh[slot]
+                next_key = key + _OFFSET_KEYS[n]
+                g_next = g_here + self.edge_costs[n]
+                if g_next < g_cost.get(next_key, math.inf):
+                    g_cost[next_key] = g_next
+                    parent[next_key] = key
+                    counter += 1
+                    self.generated += 1
+                    hn = float(h_next[slot])
+                    heapq.heappush(open_heap, (g_next + self.weight * hn, hn, counter, next_key))
+        return Status.INFEASIBLE, None, (f"no path: all {self.expanded} reachable lattice nodes expanded "
+                                         f"(step {self.step:g})")
+
+    def converge(self, point: np.ndarray, distance: float) -> list[np.ndarray] | None:
+        """The accurate-convergence tail from ``point``, or None if it is blocked.
+
+        Each move is one of the 26 directions at step d / 2, chosen by the
+        distance to the goal alone; d then becomes the new distance.
+        """
+        tail: list[np.ndarray] = []
+        current = point
+        while distance > self.tolerance:
+            if time.perf_counter() > self.deadline:
+                return None
+            candidates = current + (distance / 2.0) * DIRECTIONS
+            valid = self.checker.motions_valid_from(current, candidates)
+            remaining = np.linalg.norm(candidates - self.goal, axis=1)
+            remaining[~valid] = math.inf
+            best = int(np.argmin(remaining))  # first of equals: DIRECTIONS order
+            if not remaining[best] < distance:
+                return None
+            current = candidates[best]
+            distance = float(remaining[best])
+            tail.append(current)
+            self.convergence_steps += 1
+        return tail
+
+    def reconstruct(self, parent: dict[int, int], key: int, tail: list[np.ndarray]) -> np.ndarray:
+        keys = [key]
+        while keys[-1] in parent:
+            keys.append(parent[keys[-1]])
+        lattice = [self.point_of(unpack(k)) for k in reversed(keys)]
+        return np.array(lattice + tail, dtype=float).reshape(-1, 3)
+
+
+class OriginalAStar(ModifiedAStar):
+    """The same planner with the original evaluation F = g + h (weight 1)."""
+
+    name = "astar-w1"
+    PARAMS = tuple(ParamSpec("weight", 1.0, float, 1.0, None, True, "f = g + weight*h; 1 is the original F")
+                   if spec.name == "weight" else spec for spec in ModifiedAStar.PARAMS)

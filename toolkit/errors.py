@@ -1,0 +1,23 @@
+"""The toolkit's one exception family.
+
+Outcomes of planning are values (see ``toolkit.planner.Status``); exceptions are
+reserved for misuse and bad input, and all of them derive from
+``SpherebenchError`` so the command line can turn any of them into one line
+and exit status 2.
+"""
+
+
+class SpherebenchError(Exception):
+    """Base class of every error the toolkit raises on purpose."""
+
+
+class WorldError(SpherebenchError):
+    """A world file (or world dictionary) is unreadable or breaks the contract."""
+
+
+class ParameterError(SpherebenchError):
+    """A planner parameter is unknown or out of range."""
+
+
+class UsageError(SpherebenchError):
+    """A command-line option or API argument is wrong."""

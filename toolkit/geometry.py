@@ -1,0 +1,96 @@
+"""The contract's validity rule and distances, in closed form with numpy.
+
+This module is the reference: it never uses FCL, so the FCL-based checker in
+``toolkit.validity`` and these functions check each other, and every path a
+planner returns is re-proven here before it is recorded.
+
+With boundary centre C, radius R, rim rho and obstacles (c_k, r_k):
+
+* a point p is valid iff |p - C| <= R - rho and |p - c_k| > r_k + rho for all k;
+* a motion p->q is valid iff p and q are valid and the exact distance from the
+  segment to every c_k is > r_k + rho (the ball is convex, so both endpoints
+  inside the shrunk boundary means the whole segment is);
+* a path is valid iff it starts exactly at the start, ends within the goal
+  tolerance of the goal, and every segment is a valid motion.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from toolkit.world import World
+
+
+def segment_point_distances(p, q, centers) -> np.ndarray:
+    """Exact distance from segment p->q to each of ``centers``.
+
+    p, q : (3,) float; centers : (k, 3) float.  Returns (k,) float.
+    A zero-length segment is the point p.
+    """
+    p = np.asarray(p, dtype=float)
+    q = np.asarray(q, dtype=float)
+    centers = np.asarray(centers, dtype=float).reshape(-1, 3)
+    d = q - p
+    dd = float(d @ d)
+    if dd == 0.0:
+        return np.linalg.norm(centers - p, axis=1)
+    t = np.clip((centers - p) @ d / dd, 0.0, 1.0)
+    closest = p + t[:, None] * d
+    return np.linalg.norm(centers - closest, axis=1)
+
+
+def point_valid(world: World, p) -> bool:
+    """The contract's point rule, evaluated directly over every obstacle."""
+    p = np.asarray(p, dtype=float)
+    if not np.linalg.norm(p - np.asarray(world.boundary.center)) <= world.boundary.radius - world.safety_rim:
+        return False
+    if not world.obstacles:
+        return True
+    gaps = np.linalg.norm(world.obstacle_centers - p, axis=1)
+    return bool(np.all(gaps > world.obstacle_radii + world.safety_rim))
+
+
+def motion_valid(world: World, p, q) -> bool:
+    """The contract's motion rule: endpoints valid and exact segment distances clear."""
+    if not (point_valid(world, p) and point_valid(world, q)):
+        return False
+    if not world.obstacles:
+        return True
+    distances = segment_point_distances(p, q, world.obstacle_centers)
+    return bool(np.all(distances > world.obstacle_radii + world.safety_rim))
+
+
+@dataclass(frozen=True)
+class PathCheck:
+    """Outcome of ``check_path``: ``valid`` and, when not, the first reason."""
+
+    valid: bool
+    reason: str = ""
+
+
+def check_path(world: World, path, *, goal_tolerance: float | None = None) -> PathCheck:
+    """Prove or refute a path against the contract's path rule.
+
+    path : (n, 3) float, n >= 1.  ``goal_tolerance`` defaults to the world's.
+    """
+    tolerance = world.goal_tolerance if goal_tolerance is None else goal_tolerance
+    points = np.asarray(path, dtype=float)
+    if points.ndim != 2 or points.shape[1] != 3 or len(points) == 0:
+        return PathCheck(False, f"path must be an (n, 3) array with n >= 1, got shape {points.shape}")
+    if not np.all(np.isfinite(points)):
+        return PathCheck(False, "path holds a non-finite coordinate")
+    if not np.array_equal(points[0], np.asarray(world.start, dtype=float)):
+        return PathCheck(False, f"path starts at {points[0].tolist()}, not exactly at the start {list(world.start)}")
+    miss = float(np.linalg.norm(points[-1] - np.asarray(world.goal, dtype=float)))
+    if not miss <= tolerance:
+        return PathCheck(False, f"path ends {miss:.6g} from the goal, more than the tolerance {tolerance:g}")
+    for i, p in enumerate(points):
+        if not point_valid(world, p):
+            return PathCheck(False, f"waypoint {i} {p.tolist()} is not a valid point")
+    for i in range(len(points) - 1):
+        if not motion_valid(world, points[i], points[i + 1]):
+            return PathCheck(False, f"segment {i} ({points[i].tolist()} -> {points[i + 1].tolist()}) "
+                                    f"passes through an obstacle grown by the rim")
+    return PathCheck(True)

@@ -1,0 +1,47 @@
+"""Path metrics exactly as the contract defines them (section 3).
+
+* length: the sum of segment lengths;
+* clearance: the exact minimum, over every point of the polyline, of the
+  distance to the nearest obstacle surface (|x - c_k| - r_k) or to the
+  boundary wall (R - |x - C|).  The rim is not subtracted, so a valid path has
+  clearance >= rim.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from toolkit.geometry import segment_point_distances
+from toolkit.world import World
+
+
+def path_length(path) -> float:
+    """Sum of segment lengths of ``path`` (n, 3); 0 for a single point."""
+    points = np.asarray(path, dtype=float).reshape(-1, 3)
+    if len(points) < 2:
+        return 0.0
+    return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+
+
+def path_clearance(world: World, path) -> float:
+    """Exact minimum clearance of the polyline ``path`` (n, 3) in ``world``.
+
+    The wall term is smallest at a segment's endpoint (|x - C| is convex along
+    a segment), the obstacle term at the segment's closest point to each centre.
+    """
+    points = np.asarray(path, dtype=float).reshape(-1, 3)
+    centre = np.asarray(world.boundary.center, dtype=float)
+    best = float(world.boundary.radius - np.linalg.norm(points - centre, axis=1).max())
+    if world.obstacles:
+        centers, radii = world.obstacle_centers, world.obstacle_radii
+        if len(points) == 1:
+            best = min(best, float((np.linalg.norm(centers - points[0], axis=1) - radii).min()))
+        for p, q in zip(points[:-1], points[1:]):
+            best = min(best, float((segment_point_distances(p, q, centers) - radii).min()))
+    return best
+
+
+def goal_distance(world: World, path) -> float:
+    """Distance from the last point of ``path`` to the world's goal."""
+    points = np.asarray(path, dtype=float).reshape(-1, 3)
+    return float(np.linalg.norm(points[-1] - np.asarray(world.goal, dtype=float)))

@@ -1,0 +1,221 @@
+"""One planner interface for the A* and every OMPL planner, and the registry.
+
+Modelled on OMPL's Planner / ProblemDefinition / PlannerStatus split and on
+scikit-learn's estimator convention:
+
+* ``Problem``: what to solve (a world: boundary, obstacles, rim, start, goal,
+  tolerance).
+* ``Budget``: how long it may take.  The budget is an argument of
+  ``plan()``, not state of the planner.
+* ``Planner.plan(problem, budget, *, seed=None) -> PlanResult``.  Outcomes are
+  values (``Status``), never exceptions; exceptions mean misuse (an unknown or
+  out-of-range parameter: ``ParameterError``).
+* Constructors only store their keyword parameters; ``get_params()`` reads
+  them back (with defaults filled in) for the benchmark record.
+
+>>> from toolkit.planner import make_planner, planner_names
+>>> 'astar' in planner_names() and 'rrtstar' in planner_names()
+True
+>>> make_planner('astar', step=0.25).get_params()['step']
+0.25
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from typing import Any, Callable, ClassVar
+
+import numpy as np
+
+from toolkit.errors import ParameterError
+from toolkit.world import World
+
+
+class Status(str, enum.Enum):
+    """How a planning run ended (the contract's ``status`` values)."""
+
+    EXACT = "exact"
+    APPROXIMATE = "approximate"
+    TIMEOUT = "timeout"
+    INFEASIBLE = "infeasible"
+    INVALID_START = "invalid_start"
+    INVALID_GOAL = "invalid_goal"
+    ERROR = "error"
+
+    def __str__(self) -> str:
+        return self.value
+
+
+@dataclass(frozen=True)
+class Budget:
+    """The resources a run may use: wall-clock seconds (> 0)."""
+
+    time_limit_s: float = 1.0
+
+    def __post_init__(self):
+        if not (isinstance(self.time_limit_s, (int, float)) and self.time_limit_s > 0
+                and np.isfinite(self.time_limit_s)):
+            raise ParameterError(f"time limit must be a finite number of seconds > 0, got {self.time_limit_s!r}")
+
+
+@dataclass(frozen=True)
+class Problem:
+    """A planning query: the world, whose start, goal and tolerance it uses."""
+
+    world: World
+
+    @property
+    def start(self) -> np.ndarray:
+        return np.asarray(self.world.start, dtype=float)
+
+    @property
+    def goal(self) -> np.ndarray:
+        return np.asarray(self.world.goal, dtype=float)
+
+    @property
+    def goal_tolerance(self) -> float:
+        return self.world.goal_tolerance
+
+
+@dataclass
+class PlanResult:
+    """What one ``plan()`` call produced.
+
+    path : (n, 3) float or None.  Present only for ``exact`` results; the first
+        point is exactly the start, the last is within the goal tolerance.
+    time_s : wall-clock seconds of the planner's own work (checker and set-up
+        included).
+    first_solution_s : seconds from the same origin until the first valid
+        solution existed, or None.
+    expanded : lattice nodes expanded (A*) or None.
+    graph_states : vertices in the planner's graph or tree (OMPL) or None.
+    collision_checks : point plus motion checks the shared checker answered.
+    cost_history : [(seconds, best cost)] for anytime planners, else None.
+    """
+
+    status: Status
+    path: np.ndarray | None = None
+    time_s: float = 0.0
+    first_solution_s: float | None = None
+    expanded: int | None = None
+    graph_states: int | None = None
+    collision_checks: int = 0
+    params: dict[str, Any] = field(default_factory=dict)
+    message: str = ""
+    cost_history: list[tuple[float, float]] | None = None
+    extras: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def solved(self) -> bool:
+        return self.status is Status.EXACT and self.path is not None
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """A declared planner parameter: name, default, accepted range, meaning."""
+
+    name: str
+    default: Any
+    kind: type = float
+    low: float | None = None
+    high: float | None = None
+    low_inclusive: bool = True
+    doc: str = ""
+
+    def check(self, value: Any, planner: str) -> Any:
+        """Coerce ``value`` to this parameter's type or raise ``ParameterError``."""
+        if value is None and self.default is None:
+            return None
+        if self.kind is bool:
+            if isinstance(value, str) and value.lower() in ("true", "false", "1", "0"):
+                return value.lower() in ("true", "1")
+            if isinstance(value, bool):
+                return value
+            raise ParameterError(f"{planner}: parameter {self.name} must be true or false, got {value!r}")
+        try:
+            if isinstance(value, bool):
+                raise ValueError
+            coerced = self.kind(value)
+            if self.kind is int and isinstance(value, float) and not value.is_integer():
+                raise ValueError
+        except (TypeError, ValueError):
+            raise ParameterError(f"{planner}: parameter {self.name} must be {self.kind.__name__}, got {value!r}") from None
+        if isinstance(coerced, float) and not np.isfinite(coerced):
+            raise ParameterError(f"{planner}: parameter {self.name} must be finite, got {value!r}")
+        if self.low is not None and (coerced < self.low or (coerced == self.low and not self.low_inclusive)):
+            op = ">=" if self.low_inclusive else ">"
+            raise ParameterError(f"{planner}: parameter {self.name} must be {op} {self.low}, got {value!r}")
+        if self.high is not None and coerced > self.high:
+            raise ParameterError(f"{planner}: parameter {self.name} must be <= {self.high}, got {value!r}")
+        return coerced
+
+    def describe_range(self) -> str:
+        lo = "" if self.low is None else f"{'[' if self.low_inclusive else '('}{self.low:g}"
+        hi = "" if self.high is None else f"{self.high:g}]"
+        if self.kind is bool:
+            return "true|false"
+        if not lo and not hi:
+            return "any"
+        return f"{lo or '(-inf'}, {hi or 'inf)'}"
+
+
+class Planner:
+    """Base class of every registered planner.
+
+    Subclasses set ``name``, ``PARAMS`` (a tuple of ``ParamSpec``) and the
+    capability flags, and implement ``_plan``.
+    """
+
+    name: ClassVar[str] = "planner"
+    PARAMS: ClassVar[tuple[ParamSpec, ...]] = ()
+    asymptotically_optimal: ClassVar[bool] = False
+    anytime: ClassVar[bool] = False
+
+    def __init__(self, **params: Any):
+        self.params = dict(params)
+
+    def get_params(self) -> dict[str, Any]:
+        """Every declared parameter, validated, with defaults filled in."""
+        known = {spec.name: spec for spec in self.PARAMS}
+        for key in self.params:
+            if key not in known:
+                allowed = ", ".join(known) or "none"
+                raise ParameterError(f"{self.name}: unknown parameter {key!r}; its parameters are {allowed}")
+        return {spec.name: spec.check(self.params.get(spec.name, spec.default), self.name) for spec in self.PARAMS}
+
+    def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        args = ", ".join(f"{k}={v!r}" for k, v in self.params.items())
+        return f"{type(self).__name__}({args})"
+
+
+# --------------------------------------------------------------------------- registry
+
+_REGISTRY: dict[str, Callable[..., Planner]] = {}
+
+
+def register(name: str, factory: Callable[..., Planner]) -> None:
+    """Make ``factory(**params)`` available as planner ``name``."""
+    _REGISTRY[name] = factory
+
+
+def _load_builtin_planners() -> None:
+    # planners/ registers itself on import; imported lazily so toolkit stays importable alone
+    import planners  # noqa: F401
+
+
+def planner_names() -> list[str]:
+    """Registered planner names, A* first then OMPL's in registration order."""
+    _load_builtin_planners()
+    return list(_REGISTRY)
+
+
+def make_planner(name: str, **params: Any) -> Planner:
+    """Build the registered planner ``name`` with ``params``; unknown names raise ParameterError."""
+    _load_builtin_planners()
+    if name not in _REGISTRY:
+        raise ParameterError(f"unknown planner {name!r}; known planners: {', '.join(_REGISTRY)}")
+    return _REGISTRY[name](**params)

@@ -1,0 +1,299 @@
+"""Sphere worlds: the data model, loading from JSON, and validation.
+
+A world is a ball-shaped configuration space (the *boundary*) holding ball
+obstacles, a start, a goal, a goal tolerance and a safety rim, exactly as
+``shared/CONTRACTS.md`` section 1 defines it.
+
+Two ways in:
+
+* ``load_world(path)`` reads and validates a file: every problem is a
+  ``WorldError`` whose message names the file and the field.
+* ``World(...)`` builds one in code.  Only the shape of the data is checked
+  there, so that a planner handed an impossible start or goal can answer with a
+  status (``invalid_start`` / ``invalid_goal``) instead of an exception.
+
+>>> w = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
+...                      "obstacles": [], "start": [0, 0, 0], "goal": [1, 0, 0]})
+>>> w.goal_tolerance, w.safety_rim
+(0.02, 0.0)
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from toolkit.errors import WorldError
+
+DEFAULT_GOAL_TOLERANCE = 0.02
+DEFAULT_SAFETY_RIM = 0.0
+# Far more than any planner here can use; refusing sooner keeps a stray file
+# (or a hostile one) from exhausting memory while it is validated.
+MAX_OBSTACLES = 1_000_000
+
+TOP_LEVEL_KEYS = ("name", "description", "boundary", "safety_rim", "start", "goal",
+                  "goal_tolerance", "obstacles", "planners")
+BOUNDARY_KEYS = ("center", "radius")
+OBSTACLE_KEYS = ("center", "radius", "name")
+
+
+@dataclass(frozen=True)
+class Sphere:
+    """A ball: ``center`` (3,) float and ``radius`` > 0, with an optional name."""
+
+    center: tuple[float, float, float]
+    radius: float
+    name: str | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class World:
+    """A sphere world, immutable.  Lengths are in the world's own units.
+
+    ``obstacles`` are the real spheres; the safety rim is added when validity
+    is decided (see ``toolkit.geometry``), never stored in the radii.
+    """
+
+    boundary: Sphere
+    obstacles: tuple[Sphere, ...]
+    start: tuple[float, float, float]
+    goal: tuple[float, float, float]
+    safety_rim: float = DEFAULT_SAFETY_RIM
+    goal_tolerance: float = DEFAULT_GOAL_TOLERANCE
+    name: str = "world"
+    description: str = ""
+    planners: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+
+    @cached_property
+    def obstacle_centers(self) -> np.ndarray:
+        """(k, 3) float array of obstacle centres."""
+        return np.array([o.center for o in self.obstacles], dtype=float).reshape(-1, 3)
+
+    @cached_property
+    def obstacle_radii(self) -> np.ndarray:
+        """(k,) float array of obstacle radii (rim not included)."""
+        return np.array([o.radius for o in self.obstacles], dtype=float).reshape(-1)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The world as a contract-shaped dictionary (what ``world_from_dict`` reads)."""
+        obstacles = []
+        for o in self.obstacles:
+            entry: dict[str, Any] = {"center": list(o.center), "radius": o.radius}
+            if o.name is not None:
+                entry["name"] = o.name
+            obstacles.append(entry)
+        data: dict[str, Any] = {
+            "name": self.name,
+            "description": self.description,
+            "boundary": {"center": list(self.boundary.center), "radius": self.boundary.radius},
+            "safety_rim": self.safety_rim,
+            "start": list(self.start),
+            "goal": list(self.goal),
+            "goal_tolerance": self.goal_tolerance,
+            "obstacles": obstacles,
+        }
+        if self.planners:
+            data["planners"] = {k: dict(v) for k, v in self.planners.items()}
+        return data
+
+    def __getstate__(self):
+        # cached numpy arrays are rebuilt on demand; keep pickles small
+        return {k: v for k, v in self.__dict__.items() if k not in ("obstacle_centers", "obstacle_radii")}
+
+    def __setstate__(self, state):
+        object.__setattr__(self, "__dict__", dict(state))
+
+
+# --------------------------------------------------------------------------- loading
+
+def _reject_constant(name: str):
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def load_world(path: str | Path) -> World:
+    """Read, validate and return the world in ``path``.
+
+    Raises ``WorldError`` naming the file and the field for anything that
+    breaks the contract, including a start or goal that is not a valid point.
+    """
+    path = Path(path)
+    source = str(path)
+    if path.is_dir():
+        raise WorldError(f"{source}: is a directory, not a world file")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise WorldError(f"{source}: no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise WorldError(f"{source}: cannot read ({exc.__class__.__name__}: {exc})") from None
+    try:
+        # Python's json accepts NaN and Infinity literals by default; the contract does not.
+        data = json.loads(text, parse_constant=_reject_constant)
+    except ValueError as exc:
+        raise WorldError(f"{source}: not valid JSON ({exc})") from None
+    except RecursionError:
+        raise WorldError(f"{source}: not valid JSON (nested too deeply)") from None
+    return world_from_dict(data, source=source, default_name=path.stem, check_points=True)
+
+
+def world_from_dict(data: Any, *, source: str = "<world>", default_name: str = "world",
+                    check_points: bool = True) -> World:
+    """Validate a contract-shaped dictionary and build a ``World``.
+
+    ``check_points`` also refuses a start or goal outside the boundary or inside
+    an inflated obstacle (what the command line wants); pass False to build such
+    a world on purpose, e.g. to see a planner answer ``invalid_start``.
+    """
+    where = _Where(source)
+    if not isinstance(data, dict):
+        raise where.error("", f"the top level must be a JSON object, got {_kind(data)}")
+    _refuse_unknown_keys(data, TOP_LEVEL_KEYS, where, "")
+
+    boundary_data = _required(data, "boundary", where)
+    if not isinstance(boundary_data, dict):
+        raise where.error("boundary", f"must be an object with {', '.join(BOUNDARY_KEYS)}, got {_kind(boundary_data)}")
+    _refuse_unknown_keys(boundary_data, BOUNDARY_KEYS, where, "boundary.")
+    boundary = Sphere(_point(_required(boundary_data, "center", where, "boundary."), where, "boundary.center"),
+                      _positive(_required(boundary_data, "radius", where, "boundary."), where, "boundary.radius"))
+
+    rim = _number(data.get("safety_rim", DEFAULT_SAFETY_RIM), where, "safety_rim")
+    if rim < 0:
+        raise where.error("safety_rim", f"must be >= 0, got {rim!r}")
+    if rim >= boundary.radius:
+        raise where.error("safety_rim", f"{rim!r} leaves no free space inside boundary.radius {boundary.radius!r}")
+    tolerance = _number(data.get("goal_tolerance", DEFAULT_GOAL_TOLERANCE), where, "goal_tolerance")
+    if tolerance <= 0:
+        raise where.error("goal_tolerance", f"must be > 0, got {tolerance!r}")
+
+    obstacles_data = _required(data, "obstacles", where)
+    if not isinstance(obstacles_data, list):
+        raise where.error("obstacles", f"must be a list (it may be empty), got {_kind(obstacles_data)}")
+    if len(obstacles_data) > MAX_OBSTACLES:
+        raise where.error("obstacles", f"has {len(obstacles_data)} entries; at most {MAX_OBSTACLES} are supported")
+    obstacles = tuple(_obstacle(entry, i, where) for i, entry in enumerate(obstacles_data))
+
+    name = data.get("name", default_name)
+    if not isinstance(name, str) or not name.strip():
+        raise where.error("name", f"must be a non-empty string, got {_kind(name)}")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise where.error("description", f"must be a string, got {_kind(description)}")
+    planners = data.get("planners", {})
+    if not isinstance(planners, dict) or not all(isinstance(v, dict) for v in planners.values()):
+        raise where.error("planners", "must be an object mapping planner names to parameter objects")
+
+    world = World(boundary=boundary, obstacles=obstacles,
+                  start=_point(_required(data, "start", where), where, "start"),
+                  goal=_point(_required(data, "goal", where), where, "goal"),
+                  safety_rim=rim, goal_tolerance=tolerance, name=name, description=description,
+                  planners={k: dict(v) for k, v in planners.items()})
+    if check_points:
+        for field_name in ("start", "goal"):
+            problem = point_problem(world, getattr(world, field_name))
+            if problem:
+                raise where.error(field_name, problem)
+    return world
+
+
+def point_problem(world: World, point) -> str:
+    """Why ``point`` is not a valid configuration of ``world``, or "" if it is.
+
+    Uses the contract's rule (boundary shrunk by the rim, obstacles grown by it).
+    """
+    p = np.asarray(point, dtype=float)
+    centre = np.asarray(world.boundary.center, dtype=float)
+    rim = world.safety_rim
+    reach = float(np.linalg.norm(p - centre))
+    if not reach <= world.boundary.radius - rim:
+        return (f"{list(point)} is outside the boundary: distance {reach:.6g} from its centre, "
+                f"more than radius {world.boundary.radius:g} - safety_rim {rim:g}")
+    if world.obstacles:
+        gaps = np.linalg.norm(world.obstacle_centers - p, axis=1) - (world.obstacle_radii + rim)
+        inside = np.flatnonzero(~(gaps > 0))
+        if inside.size:
+            k = int(inside[0])
+            return (f"{list(point)} is inside obstacles[{k}] grown by the safety rim "
+                    f"(radius {world.obstacles[k].radius:g} + rim {rim:g})")
+    return ""
+
+
+# --------------------------------------------------------------------------- field helpers
+
+class _Where:
+    """Formats errors as ``file: field: problem``."""
+
+    def __init__(self, source: str):
+        self.source = source
+
+    def error(self, field_name: str, problem: str) -> WorldError:
+        if field_name:
+            return WorldError(f"{self.source}: {field_name}: {problem}")
+        return WorldError(f"{self.source}: {problem}")
+
+
+def _kind(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return f"boolean {str(value).lower()}"
+    if isinstance(value, str):
+        return f"string {value[:40]!r}"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    if isinstance(value, dict):
+        return "an object"
+    return f"{type(value).__name__} {value!r}"
+
+
+def _refuse_unknown_keys(data: dict, allowed: tuple[str, ...], where: _Where, prefix: str) -> None:
+    for key in data:
+        if key not in allowed:
+            raise where.error(f"{prefix}{key}", f"unknown key; allowed keys are {', '.join(allowed)}")
+
+
+def _required(data: dict, key: str, where: _Where, prefix: str = "") -> Any:
+    if key not in data:
+        raise where.error(f"{prefix}{key}", "is required but missing")
+    return data[key]
+
+
+def _number(value: Any, where: _Where, field_name: str) -> float:
+    # bool is an int subclass in Python; true/false are never lengths
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise where.error(field_name, f"must be a number, got {_kind(value)}")
+    number = float(value) if abs(value) < 1e308 else math.inf
+    if not math.isfinite(number):
+        raise where.error(field_name, f"must be a finite number, got {value!r}")
+    return number
+
+
+def _positive(value: Any, where: _Where, field_name: str) -> float:
+    number = _number(value, where, field_name)
+    if number <= 0:
+        raise where.error(field_name, f"must be > 0, got {number!r}")
+    return number
+
+
+def _point(value: Any, where: _Where, field_name: str) -> tuple[float, float, float]:
+    if not isinstance(value, list) or len(value) != 3:
+        raise where.error(field_name, f"must be a list of 3 numbers [x, y, z], got {_kind(value)}")
+    return tuple(_number(v, where, f"{field_name}[{i}]") for i, v in enumerate(value))  # type: ignore[return-value]
+
+
+def _obstacle(entry: Any, index: int, where: _Where) -> Sphere:
+    prefix = f"obstacles[{index}]"
+    if not isinstance(entry, dict):
+        raise where.error(prefix, f"must be an object with center and radius, got {_kind(entry)}")
+    _refuse_unknown_keys(entry, OBSTACLE_KEYS, where, f"{prefix}.")
+    name = entry.get("name")
+    if name is not None and not isinstance(name, str):
+        raise where.error(f"{prefix}.name", f"must be a string, got {_kind(name)}")
+    return Sphere(_point(_required(entry, "center", where, f"{prefix}."), where, f"{prefix}.center"),
+                  _positive(_required(entry, "radius", where, f"{prefix}."), where, f"{prefix}.radius"),
+                  name)
