@@ -1,0 +1,45 @@
+"""Shared test helpers: small worlds whose geometry is known by hand."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from toolkit.world import world_from_dict
+
+REPO = Path(__file__).resolve().parent.parent
+WORLDS = REPO / "worlds"
+
+
+def make_world(obstacles=(), *, radius=10.0, center=(0.0, 0.0, 0.0), rim=0.0, start=(-5.0, 0.0, 0.0),
+               goal=(5.0, 0.0, 0.0), tolerance=0.02, check_points=True, name="test"):
+    """A world from plain values; obstacles are (center, radius) pairs."""
+    data = {
+        "name": name,
+        "boundary": {"center": list(center), "radius": radius},
+        "safety_rim": rim,
+        "start": list(start),
+        "goal": list(goal),
+        "goal_tolerance": tolerance,
+        "obstacles": [{"center": list(c), "radius": r} for c, r in obstacles],
+    }
+    return world_from_dict(data, check_points=check_points)
+
+
+def sealed_world():
+    """The goal sits inside a closed shell of overlapping spheres: no path exists."""
+    goal = np.array([5.0, 0.0, 0.0])
+    shell = []
+    # a shell of radius 1.6 around the goal, spheres of radius 0.7 every ~36 degrees
+    for theta in np.linspace(0, np.pi, 7):
+        for phi in np.linspace(0, 2 * np.pi, 12, endpoint=False):
+            direction = np.array([np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi), np.cos(theta)])
+            shell.append((tuple(goal + 1.6 * direction), 0.7))
+    return make_world(shell, goal=tuple(goal), name="sealed")
+
+
+@pytest.fixture
+def free_world():
+    return make_world(name="free")

@@ -1,0 +1,105 @@
+"""One conformance suite over every registered planner (STYLE.md: no copy per planner).
+
+Each planner must: solve a free world, report an invalid start and goal as
+statuses, respect its time limit, give the same path for the same seed, and
+return only paths that pass the exact, independent re-check.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+from toolkit.geometry import check_path
+from toolkit.isolation import hard_limit_s
+from toolkit.planner import Budget, Problem, Status, make_planner, planner_names
+from toolkit.world import load_world
+
+from conftest import WORLDS, make_world, sealed_world
+
+ALL = planner_names()
+# How far past its limit a planner may report finishing (its last iteration, the
+# path extraction, the planner's tear-down); documented in the README.
+OVERRUN_S = 0.25
+
+
+def budget_for(planner) -> Budget:
+    # anytime planners use their whole budget, so keep it short
+    return Budget(0.2 if planner.anytime else 2.0)
+
+
+def assert_valid(world, result):
+    assert result.status is Status.EXACT, result.message
+    verdict = check_path(world, result.path)
+    assert verdict.valid, verdict.reason
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_solves_a_free_world(name):
+    world = make_world(start=(-4.0, 1.0, 0.0), goal=(4.0, -1.0, 2.0))
+    planner = make_planner(name)
+    result = planner.plan(Problem(world), budget_for(planner), seed=1)
+    assert_valid(world, result)
+    assert result.first_solution_s is not None and 0 < result.first_solution_s <= result.time_s
+    assert result.collision_checks > 0
+    assert result.params == planner.get_params() or result.params  # recorded, with OMPL's resolved defaults
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_solves_single_with_a_valid_path(name):
+    world = load_world(WORLDS / "single.json")
+    planner = make_planner(name)
+    assert_valid(world, planner.plan(Problem(world), Budget(1.0), seed=2))
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_reports_invalid_start_and_goal(name):
+    planner = make_planner(name)
+    obstacle = [((0.0, 0.0, 0.0), 1.0)]
+    inside = make_world(obstacle, start=(0.2, 0.0, 0.0), check_points=False)
+    result = planner.plan(Problem(inside), Budget(0.5), seed=1)
+    assert result.status is Status.INVALID_START and result.path is None
+    outside = make_world(obstacle, goal=(12.0, 0.0, 0.0), check_points=False)
+    result = planner.plan(Problem(outside), Budget(0.5), seed=1)
+    assert result.status is Status.INVALID_GOAL and result.path is None
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_respects_the_time_limit(name):
+    planner = make_planner(name, **({"step": 0.2, "weight": 1.0} if name.startswith("astar") else {}))
+    budget = Budget(0.3)
+    began = time.monotonic()
+    result = planner.plan(Problem(sealed_world()), budget, seed=1)
+    waited = time.monotonic() - began
+    assert result.status in (Status.TIMEOUT, Status.INFEASIBLE, Status.APPROXIMATE), result.status
+    assert result.path is None
+    assert result.time_s <= budget.time_limit_s + OVERRUN_S
+    assert waited <= hard_limit_s(budget) + 1.0
+
+
+@pytest.mark.parametrize("name", [n for n in ALL if not make_planner(n).anytime])
+def test_same_seed_same_path(name):
+    world = load_world(WORLDS / "multi.json")
+    planner = make_planner(name)
+    first, second = (planner.plan(Problem(world), Budget(1.0), seed=11) for _ in range(2))
+    assert_valid(world, first)
+    assert np.array_equal(first.path, second.path)
+
+
+def test_different_seeds_explore_differently():
+    world = load_world(WORLDS / "multi.json")
+    paths = [make_planner("rrtconnect").plan(Problem(world), Budget(1.0), seed=s).path for s in (1, 2, 3)]
+    assert not all(np.array_equal(paths[0], p) for p in paths[1:])
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_every_returned_path_is_valid_on_crowded(name):
+    world = load_world(WORLDS / "crowded.json")
+    planner = make_planner(name)
+    for seed in (1, 2):
+        result = planner.plan(Problem(world), Budget(0.3), seed=seed)
+        if result.path is not None:
+            assert check_path(world, result.path).valid
+        assert result.status in (Status.EXACT, Status.TIMEOUT, Status.APPROXIMATE)
