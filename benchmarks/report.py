@@ -161,3 +161,16 @@ def comparison_table(records: list[dict[str, Any]]) -> str:
 def write_stdout(text: str) -> None:
     sys.stdout.write(text if text.endswith("\n") else text + "\n")
     sys.stdout.flush()
+
+
+def unsolved_notes(records: list[dict[str, Any]]) -> list[str]:
+    """Plain sentences for every planner that solved nothing on a world, and for errors."""
+    notes = []
+    for row in summarize(records):
+        statuses = ", ".join(f"{n} {k}" for k, n in sorted(row["statuses"].items()))
+        if row["solved"] == 0:
+            notes.append(f"note: {row['planner']} found no path on {row['world']} in {row['runs']} runs ({statuses})")
+        elif row["statuses"].get("error"):
+            notes.append(f"note: {row['planner']} on {row['world']}: {row['statuses']['error']} runs ended in error "
+                         "(see the message field of the results)")
+    return notes

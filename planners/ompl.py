@@ -180,13 +180,22 @@ def _solve_here(info: OmplPlannerInfo, params: dict[str, Any], problem: Problem,
                 history.append((time.perf_counter() - clock_start, _length(path)))
     elif status is Status.EXACT:
         status = Status.ERROR  # said "exact" but holds no exact solution: trust neither
+    message = ""
+    if status is Status.APPROXIMATE:
+        # the clock ran out before the goal was reached; OMPL's closest attempt is not a solution
+        status = Status.TIMEOUT
+        if pdef.hasSolution():
+            end = _path_array(pdef.getSolutionPath())[-1]
+            message = (f"time limit reached; OMPL's approximate solution ended "
+                       f"{float(np.linalg.norm(end - problem.goal)):.3g} from the goal (not counted)")
     planner_data = ob.PlannerData(si)
     planner.getPlannerData(planner_data)
     graph_states = int(planner_data.numVertices())
     elapsed = time.perf_counter() - clock_start
     result = PlanResult(status=status, path=path if status is Status.EXACT else None, time_s=elapsed,
                         first_solution_s=first_solution_s, expanded=None, graph_states=graph_states,
-                        collision_checks=checker.counts.total, params=used, cost_history=history)
+                        collision_checks=checker.counts.total, params=used, cost_history=history,
+                        message=message)
     # release OMPL objects here, in function scope, planner first
     del planner, planner_data, pdef, objective, si, state_checker, motion_checker, space
     return result

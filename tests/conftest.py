@@ -31,9 +31,9 @@ def make_world(obstacles=(), *, radius=10.0, center=(0.0, 0.0, 0.0), rim=0.0, st
 def sealed_world():
     """The goal sits inside a closed shell of overlapping spheres: no path exists."""
     goal = np.array([5.0, 0.0, 0.0])
-    shell = []
-    # a shell of radius 1.6 around the goal, spheres of radius 0.7 every ~36 degrees
-    for theta in np.linspace(0, np.pi, 7):
+    shell = [(tuple(goal + (0.0, 0.0, 1.6)), 0.7), (tuple(goal - (0.0, 0.0, 1.6)), 0.7)]   # the poles
+    # a shell of radius 1.6 around the goal, spheres of radius 0.7 every 30 degrees
+    for theta in np.linspace(0, np.pi, 7)[1:-1]:
         for phi in np.linspace(0, 2 * np.pi, 12, endpoint=False):
             direction = np.array([np.sin(theta) * np.cos(phi), np.sin(theta) * np.sin(phi), np.cos(theta)])
             shell.append((tuple(goal + 1.6 * direction), 0.7))

@@ -103,7 +103,13 @@ def start_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: i
     context = _get_context()
     receiver, sender = context.Pipe(duplex=False)
     process = context.Process(target=_worker_main, args=(sender, planner, problem, budget, seed), daemon=True)
-    process.start()
+    # A Ctrl-C in the middle of the hand-over to the fork server would leave it with half
+    # a message (and a traceback on the user's terminal): hold SIGINT until it is done.
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        process.start()
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
     sender.close()
     return RunningPlan(process, receiver, time.monotonic(), hard_limit_s(budget))
 

@@ -35,7 +35,7 @@ DEFAULT_GOAL_TOLERANCE = 0.02
 DEFAULT_SAFETY_RIM = 0.0
 # Far more than any planner here can use; refusing sooner keeps a stray file
 # (or a hostile one) from exhausting memory while it is validated.
-MAX_OBSTACLES = 1_000_000
+MAX_OBSTACLES = 100_000
 
 TOP_LEVEL_KEYS = ("name", "description", "boundary", "safety_rim", "start", "goal",
                   "goal_tolerance", "obstacles", "planners")
@@ -177,6 +177,7 @@ def world_from_dict(data: Any, *, source: str = "<world>", default_name: str = "
     if len(obstacles_data) > MAX_OBSTACLES:
         raise where.error("obstacles", f"has {len(obstacles_data)} entries; at most {MAX_OBSTACLES} are supported")
     obstacles = tuple(_obstacle(entry, i, where) for i, entry in enumerate(obstacles_data))
+    _refuse_duplicates(obstacles, where)
 
     name = data.get("name", default_name)
     if not isinstance(name, str) or not name.strip():
@@ -284,6 +285,18 @@ def _point(value: Any, where: _Where, field_name: str) -> tuple[float, float, fl
     if not isinstance(value, list) or len(value) != 3:
         raise where.error(field_name, f"must be a list of 3 numbers [x, y, z], got {_kind(value)}")
     return tuple(_number(v, where, f"{field_name}[{i}]") for i, v in enumerate(value))  # type: ignore[return-value]
+
+
+def _refuse_duplicates(obstacles: tuple[Sphere, ...], where: _Where) -> None:
+    # Overlapping spheres are fine (walls and shells are built from them); the very
+    # same sphere twice is almost always a copy-paste slip, so it is refused.
+    first_seen: dict[tuple, int] = {}
+    for index, sphere in enumerate(obstacles):
+        key = (sphere.center, sphere.radius)
+        if key in first_seen:
+            raise where.error(f"obstacles[{index}]", f"duplicates obstacles[{first_seen[key]}] "
+                                                     "(same center and radius); remove one of them")
+        first_seen[key] = index
 
 
 def _obstacle(entry: Any, index: int, where: _Where) -> Sphere:

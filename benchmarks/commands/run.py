@@ -5,8 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 
-from benchmarks import options, report
+from benchmarks import journal, options, report
 from benchmarks.runner import DEFAULT_PLANNERS, run_benchmark
+from toolkit.errors import UsageError
 from toolkit.files import check_writable, write_atomic
 
 
@@ -27,6 +28,8 @@ def add_parser(subparsers) -> None:
                         help="set a planner parameter, e.g. astar.step=0.25 (repeatable; overrides the world file)")
     parser.add_argument("--json", metavar="FILE", help="write the results file (spherebench-results/1)")
     parser.add_argument("--csv", metavar="FILE", help="write one CSV row per run")
+    parser.add_argument("--resume", action="store_true",
+                        help="continue an interrupted benchmark: skip the runs already in --json FILE (or its journal)")
     parser.set_defaults(handler=main)
 
 
@@ -41,18 +44,47 @@ def main(args: argparse.Namespace) -> int:
         if path:
             check_writable(path, flag)
 
-    result = run_benchmark(worlds, planners, runs=args.runs, time_limit_s=args.time_limit, seed=args.seed,
-                           jobs=args.jobs, overrides=overrides)
+    if args.resume and not args.json:
+        raise UsageError("--resume needs --json FILE: the results file (or its journal) to continue")
     settings = {"runs": args.runs, "time_limit_s": args.time_limit, "seed": args.seed, "planners": planners,
                 "jobs": args.jobs, "overrides": overrides}
-    document = report.results_document(result.records, worlds, settings,
-                                       interrupted=result.interrupted, not_run=result.not_run)
+    previous = journal.finished_runs(args.json, settings) if args.resume else []
+    log = None
     if args.json:
-        write_atomic(args.json, report.results_json(document))
-    if args.csv:
-        write_atomic(args.csv, report.results_csv(result.records))
-    report.write_stdout(report.comparison_table(result.records))
+        log = journal.Journal(journal.journal_path(args.json), settings,
+                              [{"name": e.world.name, "file": e.file} for e in worlds], previous)
+    saved = False
+    try:
+        result = run_benchmark(worlds, planners, runs=args.runs, time_limit_s=args.time_limit, seed=args.seed,
+                               jobs=args.jobs, overrides=overrides, skip={journal.run_key(r) for r in previous},
+                               on_record=(lambda record, done, total: log.append(record)) if log else None)
+        records = _in_plan_order(previous + result.records, worlds, planners)
+        document = report.results_document(records, worlds, settings,
+                                           interrupted=result.interrupted, not_run=result.not_run)
+        if args.json:
+            write_atomic(args.json, report.results_json(document))
+            saved = True
+        if args.csv:
+            write_atomic(args.csv, report.results_csv(records))
+    finally:
+        if log is not None:
+            # the results file now holds every finished run; the journal is only needed after a crash
+            log.close(remove=saved)
+    report.write_stdout(report.comparison_table(records))
+    for note in report.unsolved_notes(records):
+        sys.stderr.write(note + "\n")
+    if previous:
+        sys.stderr.write(f"resumed: {len(previous)} runs reused from {args.json}, {len(result.records)} run now\n")
     if result.interrupted:
-        sys.stderr.write(f"interrupted: {len(result.records)} runs finished and kept, {result.not_run} not run\n")
+        kept = f" and kept in {args.json}" if args.json else ""
+        sys.stderr.write(f"interrupted: {len(records)} runs finished{kept}; {result.not_run} not run"
+                         f"{' (rerun with --resume to finish)' if args.json else ''}\n")
         return 130
     return 0
+
+
+def _in_plan_order(records: list[dict], worlds, planners: list[str]) -> list[dict]:
+    world_rank = {e.world.name: i for i, e in enumerate(worlds)}
+    planner_rank = {name: i for i, name in enumerate(planners)}
+    return sorted(records, key=lambda r: (world_rank.get(r["world"], len(world_rank)),
+                                          planner_rank.get(r["planner"], len(planner_rank)), r["run"]))
