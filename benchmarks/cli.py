@@ -41,7 +41,9 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.handler(args) or 0)
     except SpherebenchError as error:
-        sys.stderr.write(f"{type(error).__name__}: {error}\n")
+        # one line, whatever the message holds
+        text = str(error).replace("\r", "\\r").replace("\n", "\\n")
+        sys.stderr.write(f"{type(error).__name__}: {text}\n")
         return 2
     except BrokenPipeError:
         return 0  # e.g. `bench run ... | head`

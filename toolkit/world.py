@@ -255,7 +255,9 @@ def _kind(value: Any) -> str:
 def _refuse_unknown_keys(data: dict, allowed: tuple[str, ...], where: _Where, prefix: str) -> None:
     for key in data:
         if key not in allowed:
-            raise where.error(f"{prefix}{key}", f"unknown key; allowed keys are {', '.join(allowed)}")
+            # an odd key (spaces, newlines, quotes) is shown quoted so the message stays one line
+            shown = key if isinstance(key, str) and key.isidentifier() else json.dumps(str(key))
+            raise where.error(f"{prefix}{shown}", f"unknown key; allowed keys are {', '.join(allowed)}")
 
 
 def _required(data: dict, key: str, where: _Where, prefix: str = "") -> Any:
