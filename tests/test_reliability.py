@@ -219,3 +219,19 @@ def test_unwritable_outputs_fail_before_planning(tmp_path):
     done = bench("run", str(WORLDS / "crowded.json"), "--csv", str(folder))
     assert done.returncode == 2 and "is a directory" in done.stderr
     assert time.monotonic() - began < 20 and done.stdout == ""
+
+
+def test_all_worlds_all_planners_several_seeds_zero_invalid_paths():
+    from toolkit.geometry import check_path
+    from toolkit.planner import planner_names
+    worlds = [WorldEntry(load_world(path), str(path)) for path in sorted(WORLDS.glob("*.json"))]
+    planners = [name for name in planner_names() if name not in {"cheater", "raiser", "hanger", "dier"}]
+    result = run_benchmark(worlds, planners, runs=2, time_limit_s=0.2, seed=7, jobs=2)
+    assert len(result.records) == len(worlds) * len(planners) * 2
+    errors = [(r["world"], r["planner"], r["message"]) for r in result.records if r["status"] == "error"]
+    assert errors == []
+    by_name = {e.world.name: e.world for e in worlds}
+    solved = [r for r in result.records if r["solved"]]
+    assert len(solved) >= 0.8 * len(result.records)
+    for record in solved:
+        assert check_path(by_name[record["world"]], record["path"]).valid
