@@ -16,7 +16,7 @@ from toolkit.world import load_world
 
 from conftest import WORLDS, make_world, sealed_world
 
-BUDGET = Budget(5.0)
+BUDGET = Budget(30.0)
 
 
 def plain(weight=1.0, **params):

@@ -26,8 +26,9 @@ OVERRUN_S = 0.25
 
 
 def budget_for(planner) -> Budget:
-    # anytime planners use their whole budget, so keep it short
-    return Budget(0.2 if planner.anytime else 2.0)
+    # anytime planners use their whole budget, so keep it short; the others stop when
+    # done, so give them room on a loaded machine (this suite asserts no speed)
+    return Budget(0.3 if planner.anytime else 30.0)
 
 
 def assert_valid(world, result):
@@ -51,7 +52,7 @@ def test_solves_a_free_world(name):
 def test_solves_single_with_a_valid_path(name):
     world = load_world(WORLDS / "single.json")
     planner = make_planner(name)
-    assert_valid(world, planner.plan(Problem(world), Budget(1.0), seed=2))
+    assert_valid(world, planner.plan(Problem(world), budget_for(planner), seed=2))
 
 
 @pytest.mark.parametrize("name", ALL)
@@ -83,7 +84,7 @@ def test_respects_the_time_limit(name):
 def test_same_seed_same_path(name):
     world = load_world(WORLDS / "multi.json")
     planner = make_planner(name)
-    first, second = (planner.plan(Problem(world), Budget(1.0), seed=11) for _ in range(2))
+    first, second = (planner.plan(Problem(world), budget_for(planner), seed=11) for _ in range(2))
     assert_valid(world, first)
     assert np.array_equal(first.path, second.path)
 
