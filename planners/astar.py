@@ -66,6 +66,28 @@ def unpack(key: int) -> tuple[int, int, int]:
     return ((key >> (2 * _BITS)) & _MASK) - _BIAS, ((key >> _BITS) & _MASK) - _BIAS, (key & _MASK) - _BIAS
 
 
+def safety_condition_violations(world, step: float) -> list[str]:
+    """One message per obstacle that breaks the paper's safety condition radius + rim >= step.
+
+    The paper (section 4, "Safety rim") asks for it so that a lattice move of
+    length ``step`` can never jump over a grown obstacle.  Spherebench checks
+    every edge exactly, so a violation cannot produce a colliding path here; it
+    can only make the search miss a passage or take a detour.  Callers print
+    these as warnings, not errors.
+
+    >>> from toolkit.world import world_from_dict
+    >>> w = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10}, "safety_rim": 0.1,
+    ...     "obstacles": [{"center": [0, 0, 0], "radius": 0.2}, {"center": [3, 0, 0], "radius": 1}],
+    ...     "start": [-5, 0, 0], "goal": [5, 0, 0]})
+    >>> safety_condition_violations(w, 0.5)
+    ['obstacles[0]: radius 0.2 + safety_rim 0.1 = 0.3 < step 0.5 (the paper asks radius + rim >= step)']
+    """
+    rim = world.safety_rim
+    return [f"obstacles[{k}]: radius {o.radius:g} + safety_rim {rim:g} = {o.radius + rim:g} < step {step:g} "
+            f"(the paper asks radius + rim >= step)"
+            for k, o in enumerate(world.obstacles) if o.radius + rim < step]
+
+
 class ModifiedAStar(Planner):
     """Modified A* on a 26-connected lattice anchored at the start.
 

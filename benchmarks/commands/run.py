@@ -6,8 +6,10 @@ import argparse
 import sys
 
 from benchmarks import options, report
-from benchmarks.runner import DEFAULT_PLANNERS, run_benchmark
+from benchmarks.runner import DEFAULT_PLANNERS, WorldEntry, planner_params, run_benchmark
+from planners.astar import ModifiedAStar, safety_condition_violations
 from toolkit.files import check_writable, write_atomic
+from toolkit.planner import make_planner
 
 
 def add_parser(subparsers) -> None:
@@ -41,6 +43,8 @@ def main(args: argparse.Namespace) -> int:
         if path:
             check_writable(path, flag)
 
+    for line in safety_warnings(worlds, planners, overrides):
+        sys.stderr.write(line + "\n")
     result = run_benchmark(worlds, planners, runs=args.runs, time_limit_s=args.time_limit, seed=args.seed,
                            jobs=args.jobs, overrides=overrides)
     settings = {"runs": args.runs, "time_limit_s": args.time_limit, "seed": args.seed, "planners": planners,
@@ -56,3 +60,22 @@ def main(args: argparse.Namespace) -> int:
         sys.stderr.write(f"interrupted: {len(result.records)} runs finished and kept, {result.not_run} not run\n")
         return 130
     return 0
+
+
+def safety_warnings(worlds: list[WorldEntry], planners: list[str], overrides=None) -> list[str]:
+    """One ``warning:`` line per world, A* step and obstacle with radius + rim < step (the paper's condition).
+
+    Only the A* planners are concerned; planners sharing a step share the line.
+    """
+    lines = []
+    for entry in worlds:
+        by_step: dict[float, list[str]] = {}
+        for name in planners:
+            planner = make_planner(name, **planner_params(entry.world, name, overrides))
+            if isinstance(planner, ModifiedAStar):
+                by_step.setdefault(planner.get_params()["step"], []).append(name)
+        for step, names in by_step.items():
+            where = entry.file or entry.world.name
+            lines += [f"warning: {where}: {', '.join(names)}: {message}"
+                      for message in safety_condition_violations(entry.world, step)]
+    return lines
