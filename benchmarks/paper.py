@@ -307,9 +307,10 @@ def check_claims(rows: Sequence[dict[str, Any]]) -> list[Claim]:
     safe = Claim(
         "every path is collision free with the safety rim",
         bool(rows) and not unsafe,
-        f"all {len(checked)} paths pass the exact re-check (check_path)"
+        (f"all {len(checked)} paths pass the exact re-check (check_path)" if not unsafe
+         else f"{len(checked) - len(unsafe)} of {len(checked)} paths pass the exact re-check (check_path)")
         + (f"; smallest clearance {min(clearances):.3f} (rim 0.3)" if clearances and not unsafe else "")
-        + "".join(f"; {r['figure']} {label}: {r[label]['status']} {r[label]['message'] or ''}".rstrip()
+        + "".join(f"; {r['figure']} {r['world']} {label}: {r[label]['status']} {r[label]['message'] or ''}".rstrip()
                   for r, label in unsafe))
     return [expansions, faster, longer, converged, safe]
 
