@@ -58,7 +58,11 @@ def main(args: argparse.Namespace) -> int:
     for flag, path in {"--markdown": args.markdown, "--json": args.json}.items():
         if path:
             check_writable(path, flag)
-    cases = paper.load_cases(args.worlds or paper.default_worlds_dir(), figures)
+    worlds_dir = args.worlds or paper.default_worlds_dir()
+    if args.worlds is None and not worlds_dir.is_dir():
+        raise UsageError("no worlds/ folder in the current directory; run bench paper from the repository root "
+                         "or pass --worlds DIR")
+    cases = paper.load_cases(worlds_dir, figures)
     planners = [planner for _, planner in paper.EVALUATIONS]
     for line in safety_warnings([case.entry for case in cases], planners):
         sys.stderr.write(line + "\n")
