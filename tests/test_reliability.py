@@ -232,6 +232,6 @@ def test_all_worlds_all_planners_several_seeds_zero_invalid_paths():
     assert errors == []
     by_name = {e.world.name: e.world for e in worlds}
     solved = [r for r in result.records if r["solved"]]
-    assert len(solved) >= 0.8 * len(result.records)
+    assert {r["world"] for r in solved} == set(by_name)   # every world solved by someone: paths were checked
     for record in solved:
         assert check_path(by_name[record["world"]], record["path"]).valid

@@ -6,9 +6,11 @@ import argparse
 import sys
 
 from benchmarks import journal, options, report
-from benchmarks.runner import DEFAULT_PLANNERS, run_benchmark
+from benchmarks.runner import DEFAULT_PLANNERS, WorldEntry, planner_params, run_benchmark
+from planners.astar import ModifiedAStar, safety_condition_violations
 from toolkit.errors import UsageError
 from toolkit.files import check_writable, write_atomic
+from toolkit.planner import make_planner
 
 
 def add_parser(subparsers) -> None:
@@ -46,6 +48,8 @@ def main(args: argparse.Namespace) -> int:
 
     if args.resume and not args.json:
         raise UsageError("--resume needs --json FILE: the results file (or its journal) to continue")
+    for line in safety_warnings(worlds, planners, overrides):
+        sys.stderr.write(line + "\n")
     settings = {"runs": args.runs, "time_limit_s": args.time_limit, "seed": args.seed, "planners": planners,
                 "jobs": args.jobs, "overrides": overrides}
     previous = journal.finished_runs(args.json, settings) if args.resume else []
@@ -88,3 +92,22 @@ def _in_plan_order(records: list[dict], worlds, planners: list[str]) -> list[dic
     planner_rank = {name: i for i, name in enumerate(planners)}
     return sorted(records, key=lambda r: (world_rank.get(r["world"], len(world_rank)),
                                           planner_rank.get(r["planner"], len(planner_rank)), r["run"]))
+
+
+def safety_warnings(worlds: list[WorldEntry], planners: list[str], overrides=None) -> list[str]:
+    """One ``warning:`` line per world, A* step and obstacle with radius + rim < step (the paper's condition).
+
+    Only the A* planners are concerned; planners sharing a step share the line.
+    """
+    lines = []
+    for entry in worlds:
+        by_step: dict[float, list[str]] = {}
+        for name in planners:
+            planner = make_planner(name, **planner_params(entry.world, name, overrides))
+            if isinstance(planner, ModifiedAStar):
+                by_step.setdefault(planner.get_params()["step"], []).append(name)
+        for step, names in by_step.items():
+            where = entry.file or entry.world.name
+            lines += [f"warning: {where}: {', '.join(names)}: {message}"
+                      for message in safety_condition_violations(entry.world, step)]
+    return lines
