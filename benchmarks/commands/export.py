@@ -1,0 +1,74 @@
+"""``bench export WORLD [--results FILE] --out FILE``: a world (and its paths) for other tools.
+
+The format comes from the extension of --out:
+
+* ``.glb``, ``.gltf``, ``.obj``, ``.stl``, ``.ply``: the 3D scene (``toolkit.mesh``);
+* ``.png``, ``.svg``, ``.pdf``: the world drawn in 3D (``toolkit.plot``);
+* ``.log``: the OMPL benchmark log of this world's runs (needs --results).
+
+With --results, the solved paths of this world's runs (matched by the world's
+name) are drawn in; without, the world alone.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from benchmarks import ompl_log
+from benchmarks.results import load_results
+from toolkit.errors import UsageError
+from toolkit.files import check_writable
+from toolkit.world import load_world
+
+MESH_FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")
+PICTURE_FORMATS = (".png", ".svg", ".pdf")
+LOG_FORMATS = (".log",)
+
+
+def add_parser(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "export", help="write a world and its paths as a mesh, a picture or an OMPL log",
+        description="Write WORLD (and, with --results, the paths its runs found) in the format --out's "
+                    "extension names: " + ", ".join(MESH_FORMATS) + " (3D scene), "
+                    + ", ".join(PICTURE_FORMATS) + " (picture), .log (OMPL benchmark log, needs --results).")
+    parser.add_argument("world", metavar="WORLD", help="world file (JSON, see CONTRACTS.md)")
+    parser.add_argument("--results", metavar="FILE", help="results file from bench run --json: draw its paths")
+    parser.add_argument("--out", metavar="FILE", required=True, help="file to write; its extension picks the format")
+    parser.add_argument("--rim-shells", action="store_true",
+                        help="meshes: also show each obstacle grown by the safety rim (translucent)")
+    parser.add_argument("--tube-radius", type=float, default=None, metavar="LENGTH",
+                        help="meshes: radius of the path tubes (default 1%% of the boundary radius)")
+    parser.set_defaults(handler=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    suffix = Path(args.out).suffix.lower()
+    known = MESH_FORMATS + PICTURE_FORMATS + LOG_FORMATS
+    if suffix not in known:
+        raise UsageError(f"--out {args.out}: unknown format {suffix or '(no extension)'!r}; use one of {', '.join(known)}")
+    if args.tube_radius is not None and not args.tube_radius > 0:
+        raise UsageError(f"--tube-radius: must be > 0, got {args.tube_radius!r}")
+    if suffix in LOG_FORMATS and not args.results:
+        raise UsageError(f"--out {args.out}: an OMPL log is made of runs; give them with --results FILE")
+    world = load_world(args.world)
+    check_writable(args.out, "--out")
+    records: list[dict] = []
+    results = None
+    if args.results:
+        results = load_results(args.results)
+        records = results.runs_of(world.name)
+        if not records:
+            names = sorted({r["world"] for r in results.runs})
+            raise UsageError(f"{args.results}: no runs of world {world.name!r} (it has runs of: "
+                             f"{', '.join(names) or 'none'})")
+
+    if suffix in MESH_FORMATS:
+        from toolkit.mesh import write_mesh
+        write_mesh(args.out, world, records, rim_shells=args.rim_shells, tube_radius=args.tube_radius)
+    elif suffix in PICTURE_FORMATS:
+        from toolkit.plot import write_world_picture
+        write_world_picture(args.out, world, records)
+    else:
+        ompl_log.write_benchmark_log(args.out, results.document, world.name)
+    return 0

@@ -1,0 +1,271 @@
+"""Pictures of worlds, paths and benchmark results, as PNG, SVG or PDF.
+
+This is the only module that imports ``matplotlib``.  It never touches
+``pyplot`` or the global backend: every figure is a ``matplotlib.figure.Figure``
+on its own Agg canvas, so rendering works headless (no display, no GUI
+toolkit) and does not disturb a notebook that uses pyplot itself.
+
+* ``world_figure``: the world in 3D (obstacles as spheres, the boundary as a
+  faint wire ball, start and goal marked, equal axis scaling) with each
+  solved run's path, one colour per planner (``toolkit.palette``).
+* ``benchmark_figure``: per world, that 3D view, then box plots of time,
+  path length and clearance per planner (as Planner Arena draws them), and,
+  when any run carries a ``cost_history``, the best cost over time.
+* ``write_figure`` / ``write_world_picture`` / ``write_benchmark_plot``: the
+  format comes from the extension (``FORMATS``); files are written atomically.
+
+>>> from toolkit.world import world_from_dict
+>>> world = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
+...     "obstacles": [{"center": [0, 0, 0], "radius": 2}], "start": [-5, 0, 0], "goal": [5, 0, 0]})
+>>> figure_bytes(world_figure(world, size_in=2, dpi=30), ".png")[:8]
+b'\\x89PNG\\r\\n\\x1a\\n'
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+from typing import Any, Iterable
+
+import numpy as np
+from matplotlib import rc_context
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" projection)
+
+from toolkit.errors import UsageError
+from toolkit.files import write_atomic
+from toolkit.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR, planner_colors
+from toolkit.world import World
+
+# extension -> matplotlib format name
+FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
+# Leave out the creation date (and fix SVG ids), so the same input gives the same file.
+_METADATA = {"png": {"Software": None}, "svg": {"Date": None}, "pdf": {"CreationDate": None}}
+# A time axis spanning more than this ratio is drawn on a log scale (A* in
+# milliseconds next to anytime planners using their whole second).
+LOG_TIME_RATIO = 50.0
+SPHERE_GRID = (18, 10)  # longitude x latitude lines of each drawn sphere
+
+
+# --------------------------------------------------------------------------- formats and files
+
+def plot_format(path: str | Path, what: str = "picture") -> str:
+    """The extension of ``path`` if it is a picture format, else UsageError naming the ones there are."""
+    suffix = Path(path).suffix.lower()
+    if suffix not in FORMATS:
+        raise UsageError(f"{what} {path}: unknown picture format {suffix or '(no extension)'!r}; "
+                         f"use one of {', '.join(FORMATS)}")
+    return suffix
+
+
+def figure_bytes(figure: Figure, file_format: str = ".png", *, dpi: float | None = None) -> bytes:
+    """``figure`` encoded as ``file_format`` (a key of ``FORMATS``)."""
+    if file_format not in FORMATS:
+        raise UsageError(f"unknown picture format {file_format!r}; use one of {', '.join(FORMATS)}")
+    name = FORMATS[file_format]
+    buffer = io.BytesIO()
+    with rc_context({"svg.hashsalt": "spherebench"}):
+        figure.savefig(buffer, format=name, dpi=dpi if dpi is not None else figure.dpi, metadata=_METADATA[name])
+    return buffer.getvalue()
+
+
+def write_figure(path: str | Path, figure: Figure, *, dpi: float | None = None) -> None:
+    """Write ``figure`` to ``path`` (format from the extension), atomically."""
+    write_atomic(path, figure_bytes(figure, plot_format(path), dpi=dpi))
+
+
+def _new_figure(width_in: float, height_in: float, dpi: float) -> Figure:
+    figure = Figure(figsize=(width_in, height_in), dpi=dpi)
+    FigureCanvasAgg(figure)  # headless: the figure renders through Agg, never a GUI
+    return figure
+
+
+# --------------------------------------------------------------------------- the 3D view
+
+def _sphere_grid(center, radius: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    longitude = np.linspace(0.0, 2.0 * np.pi, SPHERE_GRID[0])
+    latitude = np.linspace(0.0, np.pi, SPHERE_GRID[1])
+    x = center[0] + radius * np.outer(np.cos(longitude), np.sin(latitude))
+    y = center[1] + radius * np.outer(np.sin(longitude), np.sin(latitude))
+    z = center[2] + radius * np.outer(np.ones_like(longitude), np.cos(latitude))
+    return x, y, z
+
+
+def _solved_paths(world: World, records: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
+    return [r for r in records if r.get("world", world.name) == world.name and r.get("path")]
+
+
+def draw_world(axes, world: World, records: Iterable[dict[str, Any]] = (), *,
+               colors: dict[str, tuple] | None = None, legend: bool = True) -> None:
+    """Draw ``world`` and the paths of its solved ``records`` into 3D ``axes``."""
+    for obstacle in world.obstacles:
+        axes.plot_surface(*_sphere_grid(obstacle.center, obstacle.radius), color=OBSTACLE_COLOR[:3],
+                          alpha=0.3, linewidth=0, edgecolor="none", shade=True)
+    boundary = world.boundary
+    axes.plot_wireframe(*_sphere_grid(boundary.center, boundary.radius), color=BOUNDARY_COLOR[:3],
+                        alpha=0.5, linewidth=0.4, rstride=3, cstride=3)
+    solved = _solved_paths(world, records)
+    colors = colors or planner_colors(r["planner"] for r in solved)
+    labelled: set[str] = set()
+    for record in solved:
+        path = np.asarray(record["path"], dtype=float).reshape(-1, 3)
+        planner = record["planner"]
+        axes.plot(path[:, 0], path[:, 1], path[:, 2], color=colors[planner], linewidth=1.4,
+                  label=None if planner in labelled else planner)
+        labelled.add(planner)
+    for point, color, marker, label in ((world.start, START_COLOR, "o", "start"),
+                                        (world.goal, GOAL_COLOR, "*", "goal")):
+        axes.scatter([point[0]], [point[1]], [point[2]], color=color, marker=marker, s=60,
+                     depthshade=False, label=label, edgecolors="black", linewidths=0.5)
+    centre, radius = np.asarray(boundary.center, dtype=float), boundary.radius
+    axes.set_xlim(centre[0] - radius, centre[0] + radius)
+    axes.set_ylim(centre[1] - radius, centre[1] + radius)
+    axes.set_zlim(centre[2] - radius, centre[2] + radius)
+    axes.set_box_aspect((1, 1, 1))  # equal scaling: a sphere looks like a sphere
+    axes.set_xlabel("x")
+    axes.set_ylabel("y")
+    axes.set_zlabel("z")
+    axes.tick_params(labelsize=7)
+    if legend:
+        axes.legend(loc="upper left", fontsize=7, frameon=False)
+
+
+def world_figure(world: World, records: Iterable[dict[str, Any]] = (), *, size_in: float = 6.0,
+                 dpi: float = 100, title: str | None = None) -> Figure:
+    """One world in 3D with the paths of its solved ``records`` (if any)."""
+    figure = _new_figure(size_in, size_in, dpi)
+    axes = figure.add_subplot(projection="3d")
+    draw_world(axes, world, records)
+    axes.set_title(world.name if title is None else title, fontsize=10)
+    return figure
+
+
+def write_world_picture(path: str | Path, world: World, records: Iterable[dict[str, Any]] = (), *,
+                        size_in: float = 5.0, dpi: float = 100) -> None:
+    """The picture of one world (e.g. for worlds/README.md), format from the extension."""
+    plot_format(path)
+    write_figure(path, world_figure(world, records, size_in=size_in, dpi=dpi))
+
+
+# --------------------------------------------------------------------------- benchmark panels
+
+def _planner_order(records: list[dict[str, Any]]) -> list[str]:
+    return list(dict.fromkeys(r["planner"] for r in records))
+
+
+def _box_panel(axes, planners: list[str], values: dict[str, list[float]], colors: dict[str, tuple],
+               *, ylabel: str, tick_labels: list[str]) -> None:
+    positions = np.arange(1, len(planners) + 1)
+    present = [i for i, p in enumerate(planners) if values[p]]
+    if present:
+        boxes = axes.boxplot([values[planners[i]] for i in present], positions=positions[present],
+                             widths=0.6, patch_artist=True, showfliers=False,
+                             medianprops={"color": "black"})
+        for box, i in zip(boxes["boxes"], present):
+            box.set_facecolor((*colors[planners[i]][:3], 0.55))
+        for i in present:
+            # every run as a dot, spread evenly so none hides another (Planner Arena-like boxes say little for few runs)
+            points = values[planners[i]]
+            offsets = np.linspace(-0.18, 0.18, len(points)) if len(points) > 1 else np.zeros(1)
+            axes.scatter(positions[i] + offsets, points, s=8, color=colors[planners[i]][:3],
+                         edgecolors="black", linewidths=0.3, zorder=3)
+    axes.set_xticks(positions)
+    axes.set_xticklabels(tick_labels, fontsize=7, rotation=30, ha="right")
+    axes.set_xlim(0.4, len(planners) + 0.6)
+    axes.set_ylabel(ylabel, fontsize=8)
+    axes.tick_params(axis="y", labelsize=7)
+    axes.grid(axis="y", alpha=0.3)
+
+
+def _time_panel(axes, planners, runs, colors) -> None:
+    values = {p: [r["time_s"] for r in runs if r["planner"] == p and r.get("time_s") is not None] for p in planners}
+    labels = [f"{p}\n({sum(1 for r in runs if r['planner'] == p)} runs)" for p in planners]
+    _box_panel(axes, planners, values, colors, ylabel="time (s), all runs", tick_labels=labels)
+    every = [v for vs in values.values() for v in vs if v > 0]
+    if every and max(every) / min(every) > LOG_TIME_RATIO:
+        axes.set_yscale("log")
+    axes.set_title("time", fontsize=9)
+
+
+def _solved_panel(axes, planners, runs, colors, field: str, ylabel: str, title: str) -> None:
+    values = {p: [r[field] for r in runs if r["planner"] == p and r.get("solved") and r.get(field) is not None]
+              for p in planners}
+    labels = []
+    for p in planners:
+        total = sum(1 for r in runs if r["planner"] == p)
+        labels.append(f"{p}\n({sum(1 for r in runs if r['planner'] == p and r.get('solved'))}/{total} solved)")
+    _box_panel(axes, planners, values, colors, ylabel=ylabel, tick_labels=labels)
+    axes.set_title(title, fontsize=9)
+
+
+def _cost_panel(axes, planners, runs, colors) -> None:
+    """Best path length over time: a step line per anytime run, a dot per one-shot solution."""
+    labelled: set[str] = set()
+    for record in runs:
+        planner = record["planner"]
+        label = None if planner in labelled else planner
+        history = record.get("cost_history")
+        if history:
+            times, costs = np.asarray(history, dtype=float).reshape(-1, 2).T
+            finite = np.isfinite(costs)
+            axes.step(times[finite], costs[finite], where="post", color=colors[planner], linewidth=1.0,
+                      alpha=0.8, label=label)
+        elif record.get("solved") and record.get("path_length") is not None:
+            when = record.get("first_solution_s") or record.get("time_s")
+            axes.scatter([when], [record["path_length"]], color=colors[planner], s=14, edgecolors="black",
+                         linewidths=0.3, label=label, zorder=3)
+        else:
+            continue
+        labelled.add(planner)
+    axes.set_xlabel("time (s)", fontsize=8)
+    axes.set_ylabel("best path length", fontsize=8)
+    axes.tick_params(labelsize=7)
+    axes.grid(alpha=0.3)
+    axes.set_title("best cost over time", fontsize=9)
+    if labelled:
+        axes.legend(fontsize=6, frameon=False)
+
+
+def benchmark_figure(worlds: list[World], records: list[dict[str, Any]], *, dpi: float = 100,
+                     panel_in: float = 3.6) -> Figure:
+    """One row per world: 3D view, time, path length, clearance (and best cost over time).
+
+    records : contract run records; colours follow the planners' first-seen
+    order over all records, so a planner has one colour in every row.
+    """
+    if not worlds:
+        raise UsageError("nothing to plot: no worlds")
+    colors = planner_colors(r["planner"] for r in records)
+    with_costs = any(r.get("cost_history") for r in records)
+    columns = 5 if with_costs else 4
+    figure = _new_figure(panel_in * columns, panel_in * len(worlds), dpi)
+    for row, world in enumerate(worlds):
+        runs = [r for r in records if r.get("world") == world.name]
+        planners = _planner_order(runs)
+        view = figure.add_subplot(len(worlds), columns, row * columns + 1, projection="3d")
+        draw_world(view, world, runs, colors=colors)
+        view.set_title(world.name, fontsize=10)
+        if not runs:
+            continue
+        _time_panel(figure.add_subplot(len(worlds), columns, row * columns + 2), planners, runs, colors)
+        _solved_panel(figure.add_subplot(len(worlds), columns, row * columns + 3), planners, runs, colors,
+                      "path_length", "path length, solved runs", "path length")
+        clearance = figure.add_subplot(len(worlds), columns, row * columns + 4)
+        _solved_panel(clearance, planners, runs, colors, "min_clearance", "min clearance, solved runs",
+                      "clearance")
+        if world.safety_rim > 0:
+            clearance.axhline(world.safety_rim, color="black", linestyle="--", linewidth=0.8)
+            clearance.annotate("safety rim", (0.02, world.safety_rim), xycoords=("axes fraction", "data"),
+                               fontsize=6, va="bottom")
+        if with_costs:
+            _cost_panel(figure.add_subplot(len(worlds), columns, row * columns + 5), planners, runs, colors)
+    figure.tight_layout()
+    return figure
+
+
+def write_benchmark_plot(path: str | Path, worlds: list[World], records: list[dict[str, Any]], *,
+                         dpi: float = 100) -> None:
+    """``benchmark_figure`` written to ``path`` (format from the extension), atomically."""
+    plot_format(path)
+    write_figure(path, benchmark_figure(worlds, records, dpi=dpi))
