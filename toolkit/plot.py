@@ -161,7 +161,7 @@ def _box_panel(axes, planners: list[str], values: dict[str, list[float]], colors
     if present:
         boxes = axes.boxplot([values[planners[i]] for i in present], positions=positions[present],
                              widths=0.6, patch_artist=True, showfliers=False,
-                             medianprops={"color": "black"})
+                             medianprops={"color": "black", "gid": "median"})
         for box, i in zip(boxes["boxes"], present):
             box.set_facecolor((*colors[planners[i]][:3], 0.55))
         for i in present:
