@@ -122,6 +122,20 @@ def test_spheres_have_the_world_radii(world):
         assert np.allclose(distances, radius)
 
 
+def test_tubes_thinner_than_the_rim_never_cut_into_an_obstacle(world, records):
+    # valid paths keep rim 0.3 from every obstacle; a 0.1 tube (mitres reach at most 2 x 0.1) stays outside
+    for part in mesh.scene_parts(world, records):
+        if part.name.startswith("path "):
+            gaps = np.linalg.norm(part.mesh.vertices[:, None] - world.obstacle_centers, axis=2) - world.obstacle_radii
+            assert gaps.min() > 0.3 - 2 * 0.1
+
+
+def test_bad_tube_radius_is_refused(world):
+    for radius in (0.0, -1.0, float("inf"), float("nan")):
+        with pytest.raises(UsageError, match="tube radius"):
+            mesh.scene_parts(world, tube_radius=radius)
+
+
 def test_a_run_listed_twice_is_refused(world, records):
     with pytest.raises(UsageError, match="path astar run 0"):
         mesh.scene_parts(world, records[:1] * 2)

@@ -81,10 +81,10 @@ def test_benchmark_figure_box_plots_hold_the_records(world, records):
     figure = plot.benchmark_figure([world], records, **SMALL)
     view, time_axes, length_axes, clearance_axes, cost_axes = figure.axes
     assert view.name == "3d"
-    assert [t.get_text() for t in time_axes.get_xticklabels()] == ["astar\n(2 runs)", "rrtstar\n(2 runs)",
-                                                                   "prm\n(1 runs)"]
+    assert [t.get_text() for t in time_axes.get_xticklabels()] == ["astar\n2 runs", "rrtstar\n2 runs",
+                                                                   "prm\n1 run"]
     assert [t.get_text().split("\n")[1] for t in length_axes.get_xticklabels()] == [
-        "(2/2 solved)", "(2/2 solved)", "(0/1 solved)"]
+        "2/2", "2/2", "0/1"]
     # every run is a dot: the time panel's dots are the records' times
     dots = np.concatenate([c.get_offsets()[:, 1] for c in time_axes.collections])
     assert sorted(dots) == sorted(r["time_s"] for r in records)

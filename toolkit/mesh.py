@@ -205,8 +205,8 @@ def scene_parts(world: World, records: Iterable[dict[str, Any]] = (), *, rim_she
     """
     scale = world.boundary.radius
     radius = TUBE_RADIUS_FRACTION * scale if tube_radius is None else float(tube_radius)
-    if not radius > 0:
-        raise UsageError(f"tube radius must be > 0, got {tube_radius!r}")
+    if not (radius > 0 and np.isfinite(radius)):
+        raise UsageError(f"tube radius must be a finite number > 0, got {tube_radius!r}")
     root = world.name
     parts = [ScenePart("boundary", sphere_mesh(world.boundary.center, world.boundary.radius, 4),
                        BOUNDARY_COLOR, root, double_sided=True)]

@@ -8,8 +8,8 @@ toolkit) and does not disturb a notebook that uses pyplot itself.
 * ``world_figure``: the world in 3D (obstacles as spheres, the boundary as a
   faint wire ball, start and goal marked, equal axis scaling) with each
   solved run's path, one colour per planner (``toolkit.palette``).
-* ``benchmark_figure``: per world, that 3D view, then box plots of time,
-  path length and clearance per planner (as Planner Arena draws them), and,
+* ``benchmark_figure``: per world, that 3D view beside box plots of time,
+  path length and clearance per planner (as Planner Arena draws them) and,
   when any run carries a ``cost_history``, the best cost over time.
 * ``write_figure`` / ``write_world_picture`` / ``write_benchmark_plot``: the
   format comes from the extension (``FORMATS``); files are written atomically.
@@ -46,6 +46,7 @@ _METADATA = {"png": {"Software": None}, "svg": {"Date": None}, "pdf": {"Creation
 # milliseconds next to anytime planners using their whole second).
 LOG_TIME_RATIO = 50.0
 SPHERE_GRID = (18, 10)  # longitude x latitude lines of each drawn sphere
+VIEW_WIDTH = 2.0        # the benchmark figure's 3D view, in chart widths
 
 
 # --------------------------------------------------------------------------- formats and files
@@ -75,8 +76,8 @@ def write_figure(path: str | Path, figure: Figure, *, dpi: float | None = None) 
     write_atomic(path, figure_bytes(figure, plot_format(path), dpi=dpi))
 
 
-def _new_figure(width_in: float, height_in: float, dpi: float) -> Figure:
-    figure = Figure(figsize=(width_in, height_in), dpi=dpi)
+def _new_figure(width_in: float, height_in: float, dpi: float, layout: str | None = None) -> Figure:
+    figure = Figure(figsize=(width_in, height_in), dpi=dpi, layout=layout)
     FigureCanvasAgg(figure)  # headless: the figure renders through Agg, never a GUI
     return figure
 
@@ -171,7 +172,8 @@ def _box_panel(axes, planners: list[str], values: dict[str, list[float]], colors
             axes.scatter(positions[i] + offsets, points, s=8, color=colors[planners[i]][:3],
                          edgecolors="black", linewidths=0.3, zorder=3)
     axes.set_xticks(positions)
-    axes.set_xticklabels(tick_labels, fontsize=7, rotation=30, ha="right")
+    crowded = len(planners) > 5  # more names than fit side by side: slant them
+    axes.set_xticklabels(tick_labels, fontsize=7, rotation=30 if crowded else 0, ha="right" if crowded else "center")
     axes.set_xlim(0.4, len(planners) + 0.6)
     axes.set_ylabel(ylabel, fontsize=8)
     axes.tick_params(axis="y", labelsize=7)
@@ -180,7 +182,8 @@ def _box_panel(axes, planners: list[str], values: dict[str, list[float]], colors
 
 def _time_panel(axes, planners, runs, colors) -> None:
     values = {p: [r["time_s"] for r in runs if r["planner"] == p and r.get("time_s") is not None] for p in planners}
-    labels = [f"{p}\n({sum(1 for r in runs if r['planner'] == p)} runs)" for p in planners]
+    counts = {p: sum(1 for r in runs if r["planner"] == p) for p in planners}
+    labels = [f"{p}\n{counts[p]} run{'' if counts[p] == 1 else 's'}" for p in planners]
     _box_panel(axes, planners, values, colors, ylabel="time (s), all runs", tick_labels=labels)
     every = [v for vs in values.values() for v in vs if v > 0]
     if every and max(every) / min(every) > LOG_TIME_RATIO:
@@ -194,8 +197,9 @@ def _solved_panel(axes, planners, runs, colors, field: str, ylabel: str, title: 
     labels = []
     for p in planners:
         total = sum(1 for r in runs if r["planner"] == p)
-        labels.append(f"{p}\n({sum(1 for r in runs if r['planner'] == p and r.get('solved'))}/{total} solved)")
+        labels.append(f"{p}\n{sum(1 for r in runs if r['planner'] == p and r.get('solved'))}/{total}")
     _box_panel(axes, planners, values, colors, ylabel=ylabel, tick_labels=labels)
+    axes.set_xlabel("planner, solved/runs", fontsize=7)
     axes.set_title(title, fontsize=9)
 
 
@@ -228,8 +232,9 @@ def _cost_panel(axes, planners, runs, colors) -> None:
 
 
 def benchmark_figure(worlds: list[World], records: list[dict[str, Any]], *, dpi: float = 100,
-                     panel_in: float = 3.6) -> Figure:
-    """One row per world: 3D view, time, path length, clearance (and best cost over time).
+                     panel_in: float = 3.2) -> Figure:
+    """Per world: the 3D view (left, two panels tall), then time and path length above,
+    clearance and the best cost over time (when runs carry ``cost_history``) below.
 
     records : contract run records; colours follow the planners' first-seen
     order over all records, so a planner has one colour in every row.
@@ -238,20 +243,23 @@ def benchmark_figure(worlds: list[World], records: list[dict[str, Any]], *, dpi:
         raise UsageError("nothing to plot: no worlds")
     colors = planner_colors(r["planner"] for r in records)
     with_costs = any(r.get("cost_history") for r in records)
-    columns = 5 if with_costs else 4
-    figure = _new_figure(panel_in * columns, panel_in * len(worlds), dpi)
+    # constrained layout: keeps tick labels of the upper charts off the titles of the lower ones
+    figure = _new_figure(panel_in * (VIEW_WIDTH + 2), panel_in * 2 * len(worlds), dpi, layout="constrained")
+    rows = figure.add_gridspec(len(worlds), 1)
     for row, world in enumerate(worlds):
+        grid = rows[row].subgridspec(2, 3, width_ratios=[VIEW_WIDTH, 1, 1])
         runs = [r for r in records if r.get("world") == world.name]
         planners = _planner_order(runs)
-        view = figure.add_subplot(len(worlds), columns, row * columns + 1, projection="3d")
+        view = figure.add_subplot(grid[:, 0], projection="3d")
         draw_world(view, world, runs, colors=colors)
-        view.set_title(world.name, fontsize=10)
+        view.set_title(world.name + (f": {world.description}" if world.description else ""), fontsize=9,
+                       wrap=True)
         if not runs:
             continue
-        _time_panel(figure.add_subplot(len(worlds), columns, row * columns + 2), planners, runs, colors)
-        _solved_panel(figure.add_subplot(len(worlds), columns, row * columns + 3), planners, runs, colors,
+        _time_panel(figure.add_subplot(grid[0, 1]), planners, runs, colors)
+        _solved_panel(figure.add_subplot(grid[0, 2]), planners, runs, colors,
                       "path_length", "path length, solved runs", "path length")
-        clearance = figure.add_subplot(len(worlds), columns, row * columns + 4)
+        clearance = figure.add_subplot(grid[1, 1])
         _solved_panel(clearance, planners, runs, colors, "min_clearance", "min clearance, solved runs",
                       "clearance")
         if world.safety_rim > 0:
@@ -259,8 +267,7 @@ def benchmark_figure(worlds: list[World], records: list[dict[str, Any]], *, dpi:
             clearance.annotate("safety rim", (0.02, world.safety_rim), xycoords=("axes fraction", "data"),
                                fontsize=6, va="bottom")
         if with_costs:
-            _cost_panel(figure.add_subplot(len(worlds), columns, row * columns + 5), planners, runs, colors)
-    figure.tight_layout()
+            _cost_panel(figure.add_subplot(grid[1, 2]), planners, runs, colors)
     return figure
 
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from benchmarks import ompl_log
+from benchmarks import ompl_log, options
 from benchmarks.results import load_results
 from toolkit.errors import UsageError
 from toolkit.files import check_writable
@@ -37,7 +37,7 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--out", metavar="FILE", required=True, help="file to write; its extension picks the format")
     parser.add_argument("--rim-shells", action="store_true",
                         help="meshes: also show each obstacle grown by the safety rim (translucent)")
-    parser.add_argument("--tube-radius", type=float, default=None, metavar="LENGTH",
+    parser.add_argument("--tube-radius", type=options.positive_float, default=None, metavar="LENGTH",
                         help="meshes: radius of the path tubes (default 1%% of the boundary radius)")
     parser.set_defaults(handler=main)
 
@@ -47,8 +47,6 @@ def main(args: argparse.Namespace) -> int:
     known = MESH_FORMATS + PICTURE_FORMATS + LOG_FORMATS
     if suffix not in known:
         raise UsageError(f"--out {args.out}: unknown format {suffix or '(no extension)'!r}; use one of {', '.join(known)}")
-    if args.tube_radius is not None and not args.tube_radius > 0:
-        raise UsageError(f"--tube-radius: must be > 0, got {args.tube_radius!r}")
     if suffix in LOG_FORMATS and not args.results:
         raise UsageError(f"--out {args.out}: an OMPL log is made of runs; give them with --results FILE")
     world = load_world(args.world)
