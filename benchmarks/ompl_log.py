@@ -157,10 +157,10 @@ def benchmark_log(document: dict[str, Any], world: str, *, started: datetime | N
               "<<<|", *_setup_text(data, settings), "|>>>",
               "<<<|", _one_line(environment.get("cpu") or "unknown"),
               _one_line(environment.get("platform") or ""), "|>>>",
-              f"{int(settings.get('seed', 0))} is the random seed",
-              f"{_value(settings.get('time_limit_s', 0.0), 'REAL')} seconds per run",
+              f"{int(settings.get('seed') or 0)} is the random seed",
+              f"{_value(settings.get('time_limit_s') or 0.0, 'REAL')} seconds per run",
               "0 MB per run",  # no memory limit is set; OMPL's reader requires the line
-              f"{int(settings.get('runs', 0))} runs per planner",
+              f"{int(settings.get('runs') or 0)} runs per planner",
               f"{_value(total_time_s, 'REAL')} seconds spent to collect the data",
               "1 enum type",
               "|".join(("status",) + STATUS_NAMES),

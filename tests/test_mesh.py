@@ -155,7 +155,8 @@ def test_glb_loads_back_with_names_geometry_materials_and_y_up(world, records):
         assert np.array_equal(loaded.faces, part.mesh.faces)
     # planners grouped under "paths NAME", everything under the world's root node
     assert scene.graph.transforms.parents["path astar run 1"] == "paths astar"
-    assert scene.graph.transforms.parents["paths astar"] == world.name
+    assert scene.graph.transforms.parents["paths astar"] == "world two balls"
+    assert scene.graph.transforms.parents["world two balls"] == scene.graph.base_frame
     # the root turns +Z up into glTF's +Y up: the goal marker's centre lands at (x, z, -y)
     transform, _ = scene.graph["goal"]
     goal = trimesh.transform_points(scene.geometry["goal"].vertices, transform).mean(axis=0)
@@ -175,7 +176,7 @@ def test_gltf_is_one_file_with_the_same_scene(world, records):
     tree = json.loads(data)
     assert tree["asset"]["version"] == "2.0"
     assert tree["buffers"][0]["uri"].startswith("data:application/octet-stream;base64,")
-    assert {n["name"] for n in tree["nodes"]} >= {"boundary", "path astar run 0", "paths rrtstar", world.name}
+    assert {n["name"] for n in tree["nodes"]} >= {"boundary", "path astar run 0", "paths rrtstar", "world two balls"}
     assert set(mesh.load_scene(data, ".gltf").geometry) == {p.name for p in mesh.scene_parts(world, records)}
 
 

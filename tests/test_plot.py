@@ -77,6 +77,17 @@ def test_one_colour_per_planner_and_every_solved_path_drawn(world, records):
     assert [t.get_text() for t in axes.get_legend().get_texts()] == ["astar", "rrtstar", "start", "goal"]
 
 
+def test_a_planner_keeps_its_colour_in_pictures_and_meshes_even_when_it_solved_nothing(world, records):
+    from toolkit import mesh
+    unsolved_first = [records[-1]] + records[:-1]  # prm (no path) is named first: it takes the first colour
+    expected = planner_colors(["prm", "astar", "rrtstar"])
+    lines = [l for l in plot.world_figure(world, unsolved_first, **SMALL).axes[0].lines if l.get_label() == "astar"]
+    assert np.allclose(lines[0].get_color(), expected["astar"])
+    parts = {p.name: p for p in mesh.scene_parts(world, unsolved_first)}
+    assert parts["path astar run 0"].color == expected["astar"]
+    assert parts["path rrtstar run 0"].color == expected["rrtstar"]
+
+
 def test_benchmark_figure_box_plots_hold_the_records(world, records):
     figure = plot.benchmark_figure([world], records, **SMALL)
     view, time_axes, length_axes, clearance_axes, cost_axes = figure.axes

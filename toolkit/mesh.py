@@ -12,7 +12,7 @@ This is the only module that imports ``trimesh``.  The scene holds:
 Node names say what each piece is: ``boundary``, ``obstacle 3``,
 ``rim shell 3``, ``start``, ``goal``, ``path astar run 0``; the paths of one
 planner hang under a group node ``paths astar``, everything under a root node
-named after the world.
+``world NAME`` (the world's name).
 
 What each format keeps (chosen by the file's extension, see ``EXPORTERS``):
 
@@ -207,7 +207,7 @@ def scene_parts(world: World, records: Iterable[dict[str, Any]] = (), *, rim_she
     radius = TUBE_RADIUS_FRACTION * scale if tube_radius is None else float(tube_radius)
     if not (radius > 0 and np.isfinite(radius)):
         raise UsageError(f"tube radius must be a finite number > 0, got {tube_radius!r}")
-    root = world.name
+    root = root_node(world.name)
     parts = [ScenePart("boundary", sphere_mesh(world.boundary.center, world.boundary.radius, 4),
                        BOUNDARY_COLOR, root, double_sided=True)]
     for k, obstacle in enumerate(world.obstacles):
@@ -220,8 +220,10 @@ def scene_parts(world: World, records: Iterable[dict[str, Any]] = (), *, rim_she
     parts.append(ScenePart("start", sphere_mesh(world.start, marker, 2), START_COLOR, root))
     parts.append(ScenePart("goal", sphere_mesh(world.goal, marker, 2), GOAL_COLOR, root))
 
-    solved = [r for r in records if r.get("world", world.name) == world.name and r.get("path")]
-    colors = planner_colors(r["planner"] for r in solved)
+    records = [r for r in records if r.get("world", world.name) == world.name]
+    # colours from every run, solved or not, so a planner has the colour it has in the pictures
+    colors = planner_colors(r["planner"] for r in records)
+    solved = [r for r in records if r.get("path")]
     for record in solved:
         planner = record["planner"]
         parts.append(ScenePart(f"path {planner} run {record['run']}", path_tube(record["path"], radius),
@@ -233,6 +235,11 @@ def scene_parts(world: World, records: Iterable[dict[str, Any]] = (), *, rim_she
     return parts
 
 
+def root_node(world_name: str) -> str:
+    """The name of the node everything hangs under (never one of the pieces' names)."""
+    return f"world {world_name}"
+
+
 def world_scene(world: World, records: Iterable[dict[str, Any]] = (), *, rim_shells: bool = False,
                 tube_radius: float | None = None, y_up: bool = False) -> trimesh.Scene:
     """The scene as a ``trimesh.Scene`` with one node per piece, materials set for glTF.
@@ -240,7 +247,7 @@ def world_scene(world: World, records: Iterable[dict[str, Any]] = (), *, rim_she
     ``y_up`` gives the root node the +Z to +Y turn glTF expects.
     """
     return _gltf_scene(scene_parts(world, records, rim_shells=rim_shells, tube_radius=tube_radius),
-                       world.name, y_up=y_up)
+                       root_node(world.name), y_up=y_up)
 
 
 def _gltf_scene(parts: list[ScenePart], root: str, *, y_up: bool) -> trimesh.Scene:
@@ -311,7 +318,7 @@ def _obj(parts: list[ScenePart], root: str) -> bytes:
     for part in parts:
         scene.add_geometry(_colored(part), node_name=part.name, geom_name=part.name)
     text = trimesh.exchange.obj.export_obj(scene, include_normals=False, include_texture=False,
-                                           header=f"spherebench world {root}")
+                                           header=f"spherebench {root}")
     return text.encode("utf-8")
 
 
@@ -349,7 +356,7 @@ def scene_bytes(world: World, records: Iterable[dict[str, Any]] = (), *, file_fo
     if file_format not in EXPORTERS:
         raise UsageError(f"unknown mesh format {file_format!r}; use one of {', '.join(EXPORTERS)}")
     parts = scene_parts(world, records, rim_shells=rim_shells, tube_radius=tube_radius)
-    return EXPORTERS[file_format](parts, world.name)
+    return EXPORTERS[file_format](parts, root_node(world.name))
 
 
 def write_mesh(path: str | Path, world: World, records: Iterable[dict[str, Any]] = (), *,

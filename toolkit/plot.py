@@ -93,10 +93,6 @@ def _sphere_grid(center, radius: float) -> tuple[np.ndarray, np.ndarray, np.ndar
     return x, y, z
 
 
-def _solved_paths(world: World, records: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
-    return [r for r in records if r.get("world", world.name) == world.name and r.get("path")]
-
-
 def draw_world(axes, world: World, records: Iterable[dict[str, Any]] = (), *,
                colors: dict[str, tuple] | None = None, legend: bool = True) -> None:
     """Draw ``world`` and the paths of its solved ``records`` into 3D ``axes``."""
@@ -106,8 +102,10 @@ def draw_world(axes, world: World, records: Iterable[dict[str, Any]] = (), *,
     boundary = world.boundary
     axes.plot_wireframe(*_sphere_grid(boundary.center, boundary.radius), color=BOUNDARY_COLOR[:3],
                         alpha=0.5, linewidth=0.4, rstride=3, cstride=3)
-    solved = _solved_paths(world, records)
-    colors = colors or planner_colors(r["planner"] for r in solved)
+    records = [r for r in records if r.get("world", world.name) == world.name]
+    solved = [r for r in records if r.get("path")]
+    # colours from every run, solved or not, as in the mesh and the benchmark charts
+    colors = colors or planner_colors(r["planner"] for r in records)
     labelled: set[str] = set()
     for record in solved:
         path = np.asarray(record["path"], dtype=float).reshape(-1, 3)
