@@ -235,3 +235,13 @@ def test_all_worlds_all_planners_several_seeds_zero_invalid_paths():
     assert {r["world"] for r in solved} == set(by_name)   # every world solved by someone: paths were checked
     for record in solved:
         assert check_path(by_name[record["world"]], record["path"]).valid
+
+
+def test_outputs_get_the_ordinary_file_mode(tmp_path):
+    from toolkit.files import write_atomic
+    target = tmp_path / "out.json"
+    write_atomic(target, "{}")
+    mask = os.umask(0)
+    os.umask(mask)
+    assert (target.stat().st_mode & 0o777) == (0o666 & ~mask)
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]

@@ -4,9 +4,13 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
+from datetime import datetime
 
 from benchmarks import journal, options, report
-from benchmarks.runner import DEFAULT_PLANNERS, WorldEntry, planner_params, run_benchmark
+from benchmarks import outputs as extra_outputs
+from benchmarks.progress import ProgressBar, wanted
+from benchmarks.runner import DEFAULT_PLANNERS, WorldEntry, plan_runs, planner_params, run_benchmark
 from planners.astar import ModifiedAStar, safety_condition_violations
 from toolkit.errors import UsageError
 from toolkit.files import check_writable, write_atomic
@@ -32,6 +36,8 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--csv", metavar="FILE", help="write one CSV row per run")
     parser.add_argument("--resume", action="store_true",
                         help="continue an interrupted benchmark: skip the runs already in --json FILE (or its journal)")
+    extra_outputs.add_arguments(parser)
+    parser.add_argument("--quiet", action="store_true", help="no progress bar (it is also off when stderr is not a terminal)")
     parser.set_defaults(handler=main)
 
 
@@ -45,6 +51,8 @@ def main(args: argparse.Namespace) -> int:
     for flag, path in outputs.items():
         if path:
             check_writable(path, flag)
+    extra = extra_outputs.plan_outputs(mesh=args.mesh, picture=args.plot, log=args.ompl_log,
+                                 world_names=[e.world.name for e in worlds])
 
     if args.resume and not args.json:
         raise UsageError("--resume needs --json FILE: the results file (or its journal) to continue")
@@ -53,15 +61,26 @@ def main(args: argparse.Namespace) -> int:
     settings = {"runs": args.runs, "time_limit_s": args.time_limit, "seed": args.seed, "planners": planners,
                 "jobs": args.jobs, "overrides": overrides}
     previous = journal.finished_runs(args.json, settings) if args.resume else []
+    skip = {journal.run_key(r) for r in previous}
     log = None
     if args.json:
         log = journal.Journal(journal.journal_path(args.json), settings,
                               [{"name": e.world.name, "file": e.file} for e in worlds], previous)
+
+    def on_record(record, done, total):
+        if log is not None:
+            log.append(record)
+        progress.update(record, done, total)
+
+    order = [(s.world.world.name, s.planner)
+             for s in plan_runs(worlds, planners, runs=args.runs, seed=args.seed) if s.key not in skip]
     saved = False
     try:
-        result = run_benchmark(worlds, planners, runs=args.runs, time_limit_s=args.time_limit, seed=args.seed,
-                               jobs=args.jobs, overrides=overrides, skip={journal.run_key(r) for r in previous},
-                               on_record=(lambda record, done, total: log.append(record)) if log else None)
+        started, clock = datetime.now(), time.monotonic()
+        with ProgressBar(order, enabled=wanted(sys.stderr, quiet=args.quiet)) as progress:
+            result = run_benchmark(worlds, planners, runs=args.runs, time_limit_s=args.time_limit, seed=args.seed,
+                                   jobs=args.jobs, overrides=overrides, skip=skip, on_record=on_record)
+        total_time_s = time.monotonic() - clock
         records = _in_plan_order(previous + result.records, worlds, planners)
         document = report.results_document(records, worlds, settings,
                                            interrupted=result.interrupted, not_run=result.not_run)
@@ -70,10 +89,15 @@ def main(args: argparse.Namespace) -> int:
             saved = True
         if args.csv:
             write_atomic(args.csv, report.results_csv(records))
+        extra_outputs.write_outputs(extra, document, [e.world for e in worlds], started=started,
+                                    total_time_s=total_time_s)
     finally:
         if log is not None:
             # the results file now holds every finished run; the journal is only needed after a crash
             log.close(remove=saved)
+    if not args.quiet:
+        for path in extra.derived():
+            sys.stderr.write(f"wrote {path}\n")
     report.write_stdout(report.comparison_table(records))
     for note in report.unsolved_notes(records):
         sys.stderr.write(note + "\n")
