@@ -8,6 +8,13 @@ returns the records.  Nothing here prints or writes files.
 
 Seeds: run r of a benchmark seeded K uses seed K + r for every planner on every
 world, so all planners see the same random stream index per run.
+
+The same rules for every planner: the same time limit, the same goal
+tolerance (the world's), one checker type and one count of collision checks
+(each planner builds its own ``ValidityChecker``), the same objective where a
+planner optimizes one (``objective``), and, with ``simplify``, the same
+OMPL PathSimplifier pass on every planner's path, the A*'s included, run in
+the run's own process (``Simplified``) and re-proven like the raw path.
 """
 
 from __future__ import annotations
@@ -17,13 +24,80 @@ from dataclasses import dataclass, field
 from multiprocessing.connection import wait
 from typing import Any, Callable, Iterable
 
+from toolkit.errors import UsageError
 from toolkit.geometry import check_path
-from toolkit.isolation import RunningPlan, start_isolated
+from toolkit.isolation import RunningPlan, in_worker, run_isolated, start_isolated
 from toolkit.metrics import goal_distance, path_clearance, path_length
-from toolkit.planner import Budget, PlanResult, Problem, Status, make_planner
+from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, make_planner
 from toolkit.world import World
 
 DEFAULT_PLANNERS = ("astar", "astar-w1", "rrtstar", "prm", "rrtconnect")
+
+
+@dataclass(frozen=True)
+class SimplifyOptions:
+    """``--simplify``: OMPL's PathSimplifier on every path; ``smooth`` adds B-spline smoothing."""
+
+    smooth: bool = False
+
+
+class Simplified(Planner):
+    """A planner whose path is then simplified by OMPL's PathSimplifier, in the same process.
+
+    ``plan`` returns the inner planner's result untouched (its path, times and
+    counts are the planner's own) with the simplification in
+    ``extras["simplified"]``: path (n, 3), time_s, collision_checks, rounds.
+    The simplifier is seeded with the run's seed and has no time limit, so its
+    outcome depends on the path and the seed only.  The runner re-proves the
+    simplified path before recording it.
+    """
+
+    def __init__(self, planner: Planner, *, objective: str = "length", smooth: bool = False):
+        super().__init__()
+        self.planner = planner
+        self.objective = objective
+        self.smooth = smooth
+
+    @property
+    def name(self) -> str:  # type: ignore[override]
+        return self.planner.name
+
+    def get_params(self) -> dict[str, Any]:
+        return self.planner.get_params()
+
+    def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
+        if not in_worker():
+            return run_isolated(self, problem, budget, seed)  # OMPL is seeded once per process
+        from planners.ompl import simplify_path
+
+        result = self.planner.plan(problem, budget, seed=seed)
+        if result.status is Status.EXACT and result.path is not None:
+            done = simplify_path(problem, result.path, objective=self.objective, smooth=self.smooth, seed=seed)
+            result.extras["simplified"] = {"path": done.path, "time_s": done.time_s,
+                                           "collision_checks": done.collision_checks, "rounds": done.rounds,
+                                           "smooth": self.smooth, "objective": self.objective}
+        return result
+
+
+def objective_spec(planner: str) -> ParamSpec | None:
+    """The planner's ``objective`` parameter, or None if it optimizes nothing (A*, RRT, KPIECE...)."""
+    return next((spec for spec in make_planner(planner).PARAMS if spec.name == "objective"), None)
+
+
+def with_objective(planner: str, params: dict[str, Any], objective: str | None,
+                   source: str = "--param") -> dict[str, Any]:
+    """``params`` with the benchmark's objective set where the planner can optimize it.
+
+    A planner without an objective ignores it (it is recorded as null); one
+    that optimizes length only keeps length (recorded as such).  An explicit
+    parameter that contradicts ``objective`` is a UsageError.
+    """
+    spec = objective_spec(planner) if objective is not None else None
+    if spec is None or objective not in getattr(spec, "choices", (objective,)):
+        return params
+    if params.get("objective", objective) != objective:
+        raise UsageError(f"{source}: {planner}.objective={params['objective']} contradicts --objective {objective}")
+    return {**params, "objective": objective}
 
 
 @dataclass(frozen=True)
@@ -43,6 +117,16 @@ class RunSpec:
     params: dict[str, Any]
     run: int
     seed: int
+    objective: str | None = None
+    simplify: SimplifyOptions | None = None
+
+    def make_planner(self) -> Planner:
+        """The planner this run uses (parameters only: it is pickled into the run's process)."""
+        planner = make_planner(self.planner, **self.params)
+        if self.simplify is None:
+            return planner
+        return Simplified(planner, objective=self.objective or self.params.get("objective", "length"),
+                          smooth=self.simplify.smooth)
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -66,28 +150,40 @@ def planner_params(world: World, planner: str, overrides: dict[str, dict[str, An
 
 
 def plan_runs(worlds: Iterable[WorldEntry], planners: Iterable[str], *, runs: int, seed: int,
-              overrides: dict[str, dict[str, Any]] | None = None) -> list[RunSpec]:
-    """Every run of the benchmark, world by world, planner by planner, run by run."""
+              overrides: dict[str, dict[str, Any]] | None = None, objective: str | None = None,
+              simplify: SimplifyOptions | None = None) -> list[RunSpec]:
+    """Every run of the benchmark, world by world, planner by planner, run by run.
+
+    ``objective`` None leaves each planner's own setting (length by default).
+    """
     planners = list(planners)
-    return [RunSpec(entry, name, planner_params(entry.world, name, overrides), run, seed + run)
-            for entry in worlds for name in planners for run in range(runs)]
+    specs = []
+    for entry in worlds:
+        for name in planners:
+            params = with_objective(name, planner_params(entry.world, name, overrides), objective,
+                                    source=entry.file or "--param")
+            specs.extend(RunSpec(entry, name, params, run, seed + run, objective, simplify) for run in range(runs))
+    return specs
 
 
 def run_benchmark(worlds: list[WorldEntry], planners: Iterable[str], *, runs: int = 10,
                   time_limit_s: float = 1.0, seed: int = 1, jobs: int = 1,
                   overrides: dict[str, dict[str, Any]] | None = None,
+                  objective: str | None = None, simplify: SimplifyOptions | None = None,
                   skip: set[tuple[str, str, int]] | frozenset = frozenset(),
                   on_record: Callable[[dict[str, Any], int, int], None] | None = None) -> BenchmarkResult:
     """Run the benchmark and return its records.
 
     ``jobs`` child processes run at once (each run is its own process either
-    way, so results do not depend on ``jobs``).  ``skip`` holds (world,
+    way, so results do not depend on ``jobs`` beyond what the load changes:
+    times, and what anytime planners reach within the limit).  ``skip`` holds (world,
     planner, run) keys already done (for resuming).  ``on_record(record,
     done, total)`` is called as each run finishes.  A KeyboardInterrupt stops
     the children and returns what finished, with ``interrupted`` set.
     """
     budget = Budget(time_limit_s)
-    specs = [s for s in plan_runs(worlds, planners, runs=runs, seed=seed, overrides=overrides) if s.key not in skip]
+    specs = [s for s in plan_runs(worlds, planners, runs=runs, seed=seed, overrides=overrides, objective=objective,
+                                  simplify=simplify) if s.key not in skip]
     result = BenchmarkResult()
     finished: dict[int, dict[str, Any]] = {}
     running: dict[int, RunningPlan] = {}
@@ -97,8 +193,7 @@ def run_benchmark(worlds: list[WorldEntry], planners: Iterable[str], *, runs: in
         while pending or running:
             while pending and len(running) < max(1, jobs):
                 index, spec = pending.pop()
-                planner = make_planner(spec.planner, **spec.params)
-                running[index] = start_isolated(planner, Problem(spec.world.world), budget, spec.seed)
+                running[index] = start_isolated(spec.make_planner(), Problem(spec.world.world), budget, spec.seed)
             _wait_for_any(running.values())
             for index in [i for i, r in running.items() if r.done()]:
                 plan_result = running.pop(index).result()
@@ -128,7 +223,9 @@ def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
     """The contract's run record, after re-proving the path independently.
 
     A path that fails the closed-form check turns the run into ``error`` with
-    the reason; it is never counted as solved.
+    the reason; it is never counted as solved.  A simplified path is re-proven
+    the same way; one that fails is left out (``simplify_message`` says why)
+    and the run keeps its raw path.
     """
     world = spec.world.world
     status = plan.status
@@ -141,16 +238,19 @@ def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
         if not verdict.valid:
             status, message, path = Status.ERROR, f"returned path failed the exact re-check: {verdict.reason}", None
     solved = status is Status.EXACT
-    return {
+    extras = plan.extras or {}
+    record = {
         "world": world.name,
         "planner": spec.planner,
         "params": _plain(plan.params or spec.params),
+        "objective": extras.get("objective", (plan.params or spec.params).get("objective")),
         "run": spec.run,
         "seed": spec.seed,
         "status": status.value,
         "solved": solved,
         "time_s": plan.time_s,
         "first_solution_s": plan.first_solution_s if solved else None,
+        "first_solution_cost": _finite(extras.get("first_solution_cost")) if solved else None,
         "path_length": path_length(path) if solved else None,
         "min_clearance": path_clearance(world, path) if solved else None,
         "goal_distance": goal_distance(world, path) if solved else None,
@@ -159,9 +259,41 @@ def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
         "collision_checks": plan.collision_checks,
         "waypoints": len(path) if solved else None,
         "message": message or None,
-        "cost_history": [[float(t), float(c)] for t, c in plan.cost_history] if plan.cost_history else None,
+        "cost_interval_s": extras.get("cost_interval_s") if solved else None,
+        "cost_history": ([[float(t), _finite(c)] for t, c in plan.cost_history]
+                         if solved and plan.cost_history else None),
         "path": path.tolist() if solved else None,
     }
+    if spec.simplify is not None:
+        record.update(_simplified_fields(world, extras.get("simplified") if solved else None))
+    return record
+
+
+def _simplified_fields(world: World, simplified: dict[str, Any] | None) -> dict[str, Any]:
+    """The record's ``simplified_*`` fields: the simplified path re-proven, then measured."""
+    fields: dict[str, Any] = {"simplified_path_length": None, "simplified_min_clearance": None,
+                              "simplified_waypoints": None, "simplify_time_s": None, "simplify_checks": None,
+                              "simplify_message": None, "simplified_path": None}
+    if simplified is None:
+        return fields
+    points = simplified["path"]
+    fields["simplify_time_s"] = simplified["time_s"]
+    fields["simplify_checks"] = simplified["collision_checks"]
+    verdict = check_path(world, points)
+    if not verdict.valid:
+        fields["simplify_message"] = f"simplified path failed the exact re-check: {verdict.reason}"
+        return fields
+    fields.update(simplified_path_length=path_length(points), simplified_min_clearance=path_clearance(world, points),
+                  simplified_waypoints=len(points), simplified_path=points.tolist())
+    return fields
+
+
+def _finite(value: Any) -> float | None:
+    """A float for the JSON file, or None (JSON has no infinities)."""
+    if value is None:
+        return None
+    value = float(value)
+    return value if value == value and abs(value) != float("inf") else None
 
 
 def _plain(params: dict[str, Any]) -> dict[str, Any]:

@@ -6,7 +6,8 @@ import argparse
 import sys
 
 from benchmarks import options, report
-from benchmarks.runner import DEFAULT_PLANNERS, run_benchmark
+from benchmarks.runner import DEFAULT_PLANNERS, SimplifyOptions, objective_spec, run_benchmark
+from toolkit.errors import UsageError
 from toolkit.files import check_writable, write_atomic
 
 
@@ -25,6 +26,13 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--jobs", type=options.positive_int, default=1, help="runs at once, each in its own process (default 1)")
     parser.add_argument("--param", action="append", metavar="PLANNER.NAME=VALUE",
                         help="set a planner parameter, e.g. astar.step=0.25 (repeatable; overrides the world file)")
+    parser.add_argument("--objective", choices=("length", "clearance"), default=None,
+                        help="what optimizing planners optimize: path length (default) or minimum clearance; "
+                             "the A* and planners that stop at their first path ignore it")
+    parser.add_argument("--simplify", action="store_true",
+                        help="run OMPL's PathSimplifier on every planner's path (the A*'s too) and report raw and "
+                             "simplified length and clearance")
+    parser.add_argument("--smooth", action="store_true", help="with --simplify: add B-spline smoothing")
     parser.add_argument("--json", metavar="FILE", help="write the results file (spherebench-results/1)")
     parser.add_argument("--csv", metavar="FILE", help="write one CSV row per run")
     parser.set_defaults(handler=main)
@@ -36,15 +44,21 @@ def main(args: argparse.Namespace) -> int:
     planners = options.parse_planner_list(args.planners, DEFAULT_PLANNERS)
     overrides = options.parse_param_overrides(args.param)
     options.check_planner_params(worlds, planners, overrides)
+    if args.smooth and not args.simplify:
+        raise UsageError("--smooth: only with --simplify")
+    simplify = SimplifyOptions(smooth=args.smooth) if args.simplify else None
+    if args.objective is not None:
+        _note_objective(planners, args.objective)
     outputs = {"--json": args.json, "--csv": args.csv}
     for flag, path in outputs.items():
         if path:
             check_writable(path, flag)
 
     result = run_benchmark(worlds, planners, runs=args.runs, time_limit_s=args.time_limit, seed=args.seed,
-                           jobs=args.jobs, overrides=overrides)
+                           jobs=args.jobs, overrides=overrides, objective=args.objective, simplify=simplify)
     settings = {"runs": args.runs, "time_limit_s": args.time_limit, "seed": args.seed, "planners": planners,
-                "jobs": args.jobs, "overrides": overrides}
+                "jobs": args.jobs, "overrides": overrides, "objective": args.objective or "length",
+                "simplify": None if simplify is None else {"smooth": simplify.smooth}}
     document = report.results_document(result.records, worlds, settings,
                                        interrupted=result.interrupted, not_run=result.not_run)
     if args.json:
@@ -52,7 +66,51 @@ def main(args: argparse.Namespace) -> int:
     if args.csv:
         write_atomic(args.csv, report.results_csv(result.records))
     report.write_stdout(report.comparison_table(result.records))
+    if simplify is not None:
+        report.write_stdout("\n" + simplification_table(result.records))
     if result.interrupted:
         sys.stderr.write(f"interrupted: {len(result.records)} runs finished and kept, {result.not_run} not run\n")
         return 130
     return 0
+
+
+def _note_objective(planners: list[str], objective: str) -> None:
+    """Say on stderr which planners do not optimize ``objective`` (they are still run)."""
+    ignoring = [name for name in planners if objective_spec(name) is None]
+    length_only = [name for name in planners if name not in ignoring
+                   and objective not in getattr(objective_spec(name), "choices", (objective,))]
+    if ignoring:
+        sys.stderr.write(f"--objective {objective}: {', '.join(ignoring)} optimize no objective (ignored)\n")
+    if length_only:
+        sys.stderr.write(f"--objective {objective}: {', '.join(length_only)} optimize length only "
+                         "(see bench planners)\n")
+
+
+def simplification_table(records: list[dict]) -> str:
+    """Medians over solved runs of raw against simplified length and clearance, and the time it took."""
+    import statistics
+
+    def median(values):
+        values = [v for v in values if v is not None]
+        return f"{statistics.median(values):.4g}" if values else "-"
+
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for record in records:
+        if record["solved"]:
+            groups.setdefault((record["world"], record["planner"]), []).append(record)
+    lines = [("world", "planner", "simplified", "length raw", "length simpl", "clearance raw", "clearance simpl",
+              "simplify ms")]
+    for (world, planner), group in groups.items():
+        done = [r for r in group if r.get("simplified_path_length") is not None]
+        lines.append((world, planner, f"{len(done)}/{len(group)}", median(r["path_length"] for r in group),
+                      median(r["simplified_path_length"] for r in done), median(r["min_clearance"] for r in group),
+                      median(r["simplified_min_clearance"] for r in done),
+                      median((r["simplify_time_s"] or 0) * 1000 for r in done)))
+    widths = [max(len(str(line[i])) for line in lines) for i in range(len(lines[0]))]
+    out = []
+    for n, line in enumerate(lines):
+        out.append("  ".join(str(c).ljust(w) if i < 2 else str(c).rjust(w)
+                             for i, (c, w) in enumerate(zip(line, widths))).rstrip())
+        if n == 0:
+            out.append("  ".join("-" * w for w in widths))
+    return "\n".join(out)
