@@ -159,12 +159,13 @@ def _rrtstar_params(*, pruning: bool, informed: bool, ordered: bool, batch: int)
         _bool("delay_collision_checking", True, "check a rewiring motion only when it would be chosen"),
         _bool("tree_pruning", pruning, "prune the tree of states that cannot improve the solution"),
         _float("prune_threshold", 0.05, 0.0, 1.0, "relative cost improvement that triggers pruning"),
-        _bool("pruned_measure", pruning, "use the measure of the pruned subproblem for the rewiring radius"),
         _bool("informed_sampling", informed, "sample only the informed subset (cannot be combined with "
               "sample_rejection)"),
         _bool("sample_rejection", False, "reject samples that cannot improve the solution"),
         _bool("new_state_rejection", False, "reject new states that cannot improve the solution"),
         _bool("use_admissible_heuristic", True, "admissible cost-to-come estimate when pruning and rejecting"),
+        _bool("pruned_measure", pruning, "use the measure of the pruned subproblem for the rewiring radius "
+              "(needs informed_sampling and tree_pruning)"),
         _int("number_sampling_attempts", 100, 10, 100000, "attempts to draw an informed sample"),
         _bool("ordered_sampling", ordered, "draw samples in batches ordered by heuristic cost"),
         _int("ordering_batch_size", batch, 1, 1000000, "batch size of ordered sampling"),
@@ -246,19 +247,17 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {info.name: info for info in (
         _bool("use_graph_pruning", True, "prune the graph when the solution improves"),
         _float("prune_threshold_as_fractional_cost_change", 0.05, 0.0, 1.0,
                "relative cost improvement that triggers pruning"),
-        _bool("delay_rewiring_to_first_solution", False, "rewire only once a solution exists"),
+        # delay_rewiring_to_first_solution and use_strict_queue_ordering are left out:
+        # 2.0.1 says "this option no longer has any effect" when they are touched
         _bool("use_just_in_time_sampling", False, "sample only as the search needs states"),
         _bool("drop_unconnected_samples_on_prune", False, "discard unconnected samples when pruning"),
         _bool("stop_on_each_solution_improvement", False, "return after every improvement"),
-        _bool("use_strict_queue_ordering", True, "re-sort the queue after every rewiring"),
         _bool("find_approximate_solutions", False, "report the nearest approach when no path is found"),
         _OBJECTIVE,
     ), {"rewire_factor": "RewireFactor", "samples_per_batch": "SamplesPerBatch", "use_k_nearest": "UseKNearest",
         "use_graph_pruning": "Pruning", "prune_threshold_as_fractional_cost_change": "PruneThresholdFraction",
-        "delay_rewiring_to_first_solution": "DelayRewiringUntilInitialSolution",
         "use_just_in_time_sampling": "JustInTimeSampling", "drop_unconnected_samples_on_prune": "DropSamplesOnPrune",
         "stop_on_each_solution_improvement": "StopOnSolnImprovement",
-        "use_strict_queue_ordering": "StrictQueueOrdering",
         "find_approximate_solutions": "ConsiderApproximateSolutions"},
         "batch informed trees: ordered search over batches of samples"),
     OmplPlannerInfo("fmt", "FMT", True, False, _fmt_params(radius_multiplier=1.1, heuristics=False,
@@ -285,7 +284,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {info.name: info for info in (
 # the load (while they finish within the time limit).  Anytime planners are
 # reproducible up to their first solution only; PRM and PRM* not at all.
 REPRODUCIBLE = ("rrt", "rrtconnect", "fmt", "bfmt", "kpiece1", "bkpiece1", "lbkpiece1")
-FIRST_SOLUTION_REPRODUCIBLE = REPRODUCIBLE + ("rrtstar", "informedrrtstar", "sorrtstar", "bitstar", "aorrtc")
+FIRST_SOLUTION_REPRODUCIBLE = ("rrtstar", "informedrrtstar", "sorrtstar", "bitstar", "aorrtc")
 
 
 class OmplPlanner(Planner):
@@ -314,11 +313,20 @@ class OmplPlanner(Planner):
     def anytime(self) -> bool:  # type: ignore[override]
         return self.info.anytime
 
+    @property
+    def reproducible(self) -> str:
+        """Does the same seed give the same path: "yes", "first solution" (anytime planners) or "no"."""
+        if self.name in REPRODUCIBLE:
+            return "yes"
+        return "first solution" if self.name in FIRST_SOLUTION_REPRODUCIBLE else "no"
+
     def get_params(self) -> dict[str, Any]:
         params = super().get_params()
         if params.get("informed_sampling") and params.get("sample_rejection"):
             raise ParameterError(f"{self.name}: informed_sampling and sample_rejection cannot both be true "
                                  "(OMPL refuses the combination)")
+        if params.get("pruned_measure") and not (params.get("informed_sampling") and params.get("tree_pruning")):
+            raise ParameterError(f"{self.name}: pruned_measure needs informed_sampling and tree_pruning")
         if params.get("ordered_sampling") and not (params.get("informed_sampling") or params.get("sample_rejection")):
             raise ParameterError(f"{self.name}: ordered_sampling needs informed_sampling or sample_rejection "
                                  "(OMPL 2.0.1 crashes without one)")
@@ -409,7 +417,7 @@ def _solve_here(info: OmplPlannerInfo, params: dict[str, Any], problem: Problem,
     planner = getattr(og, info.class_name)(scene.si)
     _ALIVE.append(planner)  # AORRTC crashes if destroyed before setup(): never let it go
     defaults = {spec.name: spec.default for spec in info.params}
-    for key, value in params.items():  # in table order: informed / rejection before ordered sampling
+    for key, value in params.items():  # table order: the options others depend on come first
         setter = info.setters.get(key)
         # Only what differs from OMPL's default is set: a setter can switch other options
         # too (setFocusSearch flips four), and None / a range of 0 mean OMPL's own choice.
@@ -708,6 +716,29 @@ def simplify_path(problem: Problem, path, *, objective: str = "length", smooth: 
     elapsed = time.perf_counter() - clock_start
     del simplifier, ompl_path, scene
     return SimplifiedPath(simplified, elapsed, checker.counts.total, rounds)
+
+
+def ompl_getter_defaults(name: str) -> dict[str, Any]:
+    """What OMPL's getters report for a fresh planner ``name``, before set-up (to check the table).
+
+    (PRM reports 0 neighbours until set-up puts in its default, 10.)
+
+    Builds OMPL objects and keeps them to the end of the process (AORRTC
+    cannot be destroyed unconfigured): call it in a throwaway process.
+    """
+    from ompl import base as ob, geometric as og
+
+    info = OMPL_PLANNERS[name]
+    space = ob.RealVectorStateSpace(3)
+    bounds = ob.RealVectorBounds(3)
+    bounds.setLow(-1.0)
+    bounds.setHigh(1.0)
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    planner = getattr(og, info.class_name)(si)
+    _ALIVE.extend((planner, si, space))
+    return {spec.name: getattr(planner, "get" + info.setters[spec.name])()
+            for spec in info.params if spec.name in info.setters}
 
 
 for _info in OMPL_PLANNERS.values():
