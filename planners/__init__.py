@@ -2,7 +2,11 @@
 
 * ``astar``: the paper's modified A* with F* = g + 2h (``planners.astar``);
 * ``astar-w1``: the same planner with the original F = g + h;
-* OMPL's geometric planners by lower-case class name (``planners.ompl``).
+* every geometric planner of OMPL 2.0.1's bindings, by lower-case class name
+  (``planners.ompl``): rrt, rrtconnect, rrtstar, informedrrtstar, sorrtstar,
+  prm, prmstar, bitstar, fmt, bfmt, kpiece1, bkpiece1, lbkpiece1, aorrtc.
+
+``bench planners`` lists them with their capabilities and parameters.
 """
 
 from planners.astar import ModifiedAStar, OriginalAStar

@@ -29,29 +29,48 @@ Other planners stop at their first solution.
 
 Seeding.  ``plan()`` runs the planner in a fresh child process (see
 ``toolkit.isolation``) where ``ou.RNG.setSeed`` is called before any planner
-exists.  Planners that stop at their first solution (and the first solution
-of the single-threaded anytime planners) are then the same for the same seed
-whatever the load; what an anytime planner finds after that depends on how
-much work fits in the time limit, and PRM / PRM* grow their roadmap in timed
-phases and check it from a second thread, so neither is reproducible.
-``REPRODUCIBLE`` lists what is.
+exists.  Planners that stop at their first solution are then the same for the
+same seed whatever the load (``REPRODUCIBLE``); so is the first solution of
+the single-threaded anytime planners (``FIRST_SOLUTION_REPRODUCIBLE``), but
+what they find after it depends on how much work fits in the time limit.
+PRM and PRM* check their growing roadmap from a second thread and grow it in
+timed phases: no promise at all.
 
-Quirks of the 2.0.1 bindings handled here (see also the README):
+Quirks of OMPL 2.0.1 and its bindings, found by probing each planner in a
+child process, and what each required:
 
-* the bindings' ``MotionValidator`` forwards the 3-argument
-  ``checkMotion(s1, s2, lastValid)`` (used by the KPIECE family) to the
+* the bindings' ``MotionValidator`` answers the 3-argument
+  ``checkMotion(s1, s2, lastValid)`` (the KPIECE family's) with the
   2-argument one and leaves ``lastValid`` as the caller set it, a fraction of
-  0: an invalid motion is then rejected whole, never cut at a half-checked
-  state, so no state the checker did not accept enters a tree;
-* ``og.AORRTC`` crashes when destroyed before ``setup()``: it is always set up,
-  and a run that fails before that keeps it alive until the process exits;
-* ``og.AORRTC`` can answer "invalid goal" for a valid goal and leave a bogus
-  path: only an exact status backed by an exact solution counts;
-* a Python termination condition deadlocks PRM: only
-  ``ob.timedPlannerTerminationCondition`` is used;
-* planner specs and parameters cannot be read through the bindings, so the
-  table below declares them (and the tests compare its defaults with OMPL's
-  getters).
+  0: an invalid motion is rejected whole, never kept in part (tested on the
+  KPIECE trees);
+* ``og.AORRTC`` crashes when destroyed before ``setup()``, ignores cost
+  thresholds, crashes in a ``solve()`` that follows one stopped mid-search,
+  and its own simplifier turns a straight-line path into [goal, goal] and
+  answers "invalid goal" (so it fails in an empty world): it is never
+  destroyed, stops at its first solution through
+  ``exactSolnPlannerTerminationCondition``, improves in one more call (no
+  cost history), an exact status counts only with an exact solution, and
+  "invalid goal" for a goal the checker accepts is reported as ``error``;
+* ordered sampling without informed sampling or rejection crashes RRT* and
+  SORRTstar in ``solve()`` (``setFocusSearch(False)`` does that to SORRTstar):
+  refused, as are the combinations OMPL itself rejects; only values that
+  differ from OMPL's defaults are set;
+* FMT and BFMT crash in their destructor with a Python objective: no OMPL
+  object of a run is destroyed (the run's process exits instead);
+* with a Python objective PRM's solution thread deadlocks, FMT finds no path
+  and AORRTC measures by length anyway: these take the length objective only;
+* a Python termination condition deadlocks PRM: only OMPL's own (timed,
+  exact-solution, their "or") are used;
+* a resumed anytime planner keeps its first, threshold-meeting solution first
+  unless ``pdef.clearSolutionPaths()`` is called before each slice;
+* planner specs and parameters cannot be read through the bindings: the
+  table below declares them, and a test compares its defaults with OMPL's
+  getters (BIT*'s delay_rewiring_to_first_solution and
+  use_strict_queue_ordering are left out: "no longer has any effect");
+* ``RNG.setSeed(0)`` means "pick a seed": seeds are mapped to 1 .. 2**32 - 1
+  (``ompl_seed``);
+* there is no ``MaximizeMinClearanceObjective``: it is ported here.
 """
 
 from __future__ import annotations
