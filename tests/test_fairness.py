@@ -141,10 +141,11 @@ def test_bench_planners_lists_every_planner_with_its_capabilities(capsys):
 def test_jobs_2_gives_the_records_of_jobs_1_apart_from_times():
     names = ["astar"] + sorted(REPRODUCIBLE)
     # a generous limit: these stop at their first path, and a timeout under load would hide the point
-    one = run_benchmark([CROWDED], names, runs=2, time_limit_s=5.0, seed=9, jobs=1).records
-    two = run_benchmark([CROWDED], names, runs=2, time_limit_s=5.0, seed=9, jobs=2).records
+    one = run_benchmark([CROWDED], names, runs=2, time_limit_s=5.0, seed=9, jobs=1, simplify=SimplifyOptions()).records
+    two = run_benchmark([CROWDED], names, runs=2, time_limit_s=5.0, seed=9, jobs=2, simplify=SimplifyOptions()).records
     assert [comparable(r) for r in one] == [comparable(r) for r in two]
-    assert all(r["solved"] for r in one)
+    assert all(r["solved"] and r["simplified_path"] is not None for r in one)
+    assert len({json.dumps(r["path"]) for r in one}) > 1  # the records differ between planners and seeds
 
 
 def test_jobs_2_keeps_the_first_solution_of_anytime_planners():
