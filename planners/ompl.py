@@ -367,7 +367,7 @@ def ompl_seed(seed: int) -> int:
 
 @dataclass
 class _Scene:
-    """The OMPL objects of one run; kept together so they are released in one place."""
+    """The OMPL objects of one run (space, problem, checkers, objective), kept together."""
 
     ob: Any
     space: Any
@@ -733,7 +733,7 @@ def simplify_path(problem: Problem, path, *, objective: str = "length", smooth: 
         simplifier.smoothBSpline(ompl_path, 3, ompl_path.length() / 100.0)
     simplified = _path_array(ompl_path)
     elapsed = time.perf_counter() - clock_start
-    del simplifier, ompl_path, scene
+    _ALIVE.extend((simplifier, ompl_path, scene))  # as in _solve_here: never destroyed
     return SimplifiedPath(simplified, elapsed, checker.counts.total, rounds)
 
 
