@@ -37,7 +37,14 @@ def assert_valid(world, result):
     assert verdict.valid, verdict.reason
 
 
-@pytest.mark.parametrize("name", ALL)
+# OMPL 2.0.1's AORRTC cannot solve a world whose straight start-goal line is free: it collapses its
+# path to [goal, goal] and answers "invalid goal" (reported as error). Strict: if OMPL fixes it,
+# this test starts passing and the marker must go.
+FREE_WORLD_BROKEN = {"aorrtc": "OMPL 2.0.1 AORRTC answers 'invalid goal' when the straight line is free"}
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.xfail(reason=FREE_WORLD_BROKEN[n], strict=True))
+                                  if n in FREE_WORLD_BROKEN else n for n in ALL])
 def test_solves_a_free_world(name):
     world = make_world(start=(-4.0, 1.0, 0.0), goal=(4.0, -1.0, 2.0))
     planner = make_planner(name)

@@ -19,9 +19,19 @@ from toolkit.world import load_world, world_from_dict
 import faulty_planners
 from conftest import REPO, WORLDS, make_world, sealed_world
 
-for _cls in (faulty_planners.CheatingPlanner, faulty_planners.RaisingPlanner,
-             faulty_planners.HangingPlanner, faulty_planners.DyingPlanner):
-    register(_cls.name, _cls)
+FAULTY = (faulty_planners.CheatingPlanner, faulty_planners.RaisingPlanner,
+          faulty_planners.HangingPlanner, faulty_planners.DyingPlanner)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def faulty_planners_registered():
+    """Register the misbehaving planners for this module only (other suites list every planner)."""
+    from toolkit import planner as registry
+    for cls in FAULTY:
+        register(cls.name, cls)
+    yield
+    for cls in FAULTY:
+        registry._REGISTRY.pop(cls.name, None)
 
 
 def bench(*args, timeout=300):
@@ -225,7 +235,7 @@ def test_all_worlds_all_planners_several_seeds_zero_invalid_paths():
     from toolkit.geometry import check_path
     from toolkit.planner import planner_names
     worlds = [WorldEntry(load_world(path), str(path)) for path in sorted(WORLDS.glob("*.json"))]
-    planners = [name for name in planner_names() if name not in {"cheater", "raiser", "hanger", "dier"}]
+    planners = [name for name in planner_names() if name not in {cls.name for cls in FAULTY}]
     result = run_benchmark(worlds, planners, runs=2, time_limit_s=0.2, seed=7, jobs=2)
     assert len(result.records) == len(worlds) * len(planners) * 2
     errors = [(r["world"], r["planner"], r["message"]) for r in result.records if r["status"] == "error"]

@@ -10,7 +10,8 @@ from datetime import datetime
 from benchmarks import journal, options, report
 from benchmarks import outputs as extra_outputs
 from benchmarks.progress import ProgressBar, wanted
-from benchmarks.runner import DEFAULT_PLANNERS, WorldEntry, plan_runs, planner_params, run_benchmark
+from benchmarks.runner import (DEFAULT_PLANNERS, SimplifyOptions, WorldEntry, objective_spec, plan_runs,
+                               planner_params, run_benchmark)
 from planners.astar import ModifiedAStar, safety_condition_violations
 from toolkit.errors import UsageError
 from toolkit.files import check_writable, write_atomic
@@ -32,6 +33,13 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--jobs", type=options.positive_int, default=1, help="runs at once, each in its own process (default 1)")
     parser.add_argument("--param", action="append", metavar="PLANNER.NAME=VALUE",
                         help="set a planner parameter, e.g. astar.step=0.25 (repeatable; overrides the world file)")
+    parser.add_argument("--objective", choices=("length", "clearance"), default=None,
+                        help="what optimizing planners optimize: path length (default) or minimum clearance; "
+                             "the A* and planners that stop at their first path ignore it")
+    parser.add_argument("--simplify", action="store_true",
+                        help="run OMPL's PathSimplifier on every planner's path (the A*'s too) and report raw and "
+                             "simplified length and clearance")
+    parser.add_argument("--smooth", action="store_true", help="with --simplify: add B-spline smoothing")
     parser.add_argument("--json", metavar="FILE", help="write the results file (spherebench-results/1)")
     parser.add_argument("--csv", metavar="FILE", help="write one CSV row per run")
     parser.add_argument("--resume", action="store_true",
@@ -47,6 +55,11 @@ def main(args: argparse.Namespace) -> int:
     planners = options.parse_planner_list(args.planners, DEFAULT_PLANNERS)
     overrides = options.parse_param_overrides(args.param)
     options.check_planner_params(worlds, planners, overrides)
+    if args.smooth and not args.simplify:
+        raise UsageError("--smooth: only with --simplify")
+    simplify = SimplifyOptions(smooth=args.smooth) if args.simplify else None
+    if args.objective is not None:
+        _note_objective(planners, args.objective)
     outputs = {"--json": args.json, "--csv": args.csv}
     for flag, path in outputs.items():
         if path:
@@ -59,7 +72,8 @@ def main(args: argparse.Namespace) -> int:
     for line in safety_warnings(worlds, planners, overrides):
         sys.stderr.write(line + "\n")
     settings = {"runs": args.runs, "time_limit_s": args.time_limit, "seed": args.seed, "planners": planners,
-                "jobs": args.jobs, "overrides": overrides}
+                "jobs": args.jobs, "overrides": overrides, "objective": args.objective or "length",
+                "simplify": None if simplify is None else {"smooth": simplify.smooth}}
     previous = journal.finished_runs(args.json, settings) if args.resume else []
     skip = {journal.run_key(r) for r in previous}
     log = None
@@ -79,7 +93,8 @@ def main(args: argparse.Namespace) -> int:
         started, clock = datetime.now(), time.monotonic()
         with ProgressBar(order, enabled=wanted(sys.stderr, quiet=args.quiet)) as progress:
             result = run_benchmark(worlds, planners, runs=args.runs, time_limit_s=args.time_limit, seed=args.seed,
-                                   jobs=args.jobs, overrides=overrides, skip=skip, on_record=on_record)
+                                   jobs=args.jobs, overrides=overrides, objective=args.objective,
+                                   simplify=simplify, skip=skip, on_record=on_record)
         total_time_s = time.monotonic() - clock
         records = _in_plan_order(previous + result.records, worlds, planners)
         document = report.results_document(records, worlds, settings,
@@ -99,6 +114,8 @@ def main(args: argparse.Namespace) -> int:
         for path in extra.derived():
             sys.stderr.write(f"wrote {path}\n")
     report.write_stdout(report.comparison_table(records))
+    if simplify is not None:
+        report.write_stdout("\n" + simplification_table(records))
     for note in report.unsolved_notes(records):
         sys.stderr.write(note + "\n")
     if previous:
@@ -135,3 +152,45 @@ def safety_warnings(worlds: list[WorldEntry], planners: list[str], overrides=Non
             lines += [f"warning: {where}: {', '.join(names)}: {message}"
                       for message in safety_condition_violations(entry.world, step)]
     return lines
+
+
+def _note_objective(planners: list[str], objective: str) -> None:
+    """Say on stderr which planners do not optimize ``objective`` (they are still run)."""
+    ignoring = [name for name in planners if objective_spec(name) is None]
+    length_only = [name for name in planners if name not in ignoring
+                   and objective not in getattr(objective_spec(name), "choices", (objective,))]
+    if ignoring:
+        sys.stderr.write(f"--objective {objective}: {', '.join(ignoring)} optimize no objective (ignored)\n")
+    if length_only:
+        sys.stderr.write(f"--objective {objective}: {', '.join(length_only)} optimize length only "
+                         "(see bench planners)\n")
+
+
+def simplification_table(records: list[dict]) -> str:
+    """Medians over solved runs of raw against simplified length and clearance, and the time it took."""
+    import statistics
+
+    def median(values):
+        values = [v for v in values if v is not None]
+        return f"{statistics.median(values):.4g}" if values else "-"
+
+    groups: dict[tuple[str, str], list[dict]] = {}
+    for record in records:
+        if record["solved"]:
+            groups.setdefault((record["world"], record["planner"]), []).append(record)
+    lines = [("world", "planner", "simplified", "length raw", "length simpl", "clearance raw", "clearance simpl",
+              "simplify ms")]
+    for (world, planner), group in groups.items():
+        done = [r for r in group if r.get("simplified_path_length") is not None]
+        lines.append((world, planner, f"{len(done)}/{len(group)}", median(r["path_length"] for r in group),
+                      median(r["simplified_path_length"] for r in done), median(r["min_clearance"] for r in group),
+                      median(r["simplified_min_clearance"] for r in done),
+                      median((r["simplify_time_s"] or 0) * 1000 for r in done)))
+    widths = [max(len(str(line[i])) for line in lines) for i in range(len(lines[0]))]
+    out = []
+    for n, line in enumerate(lines):
+        out.append("  ".join(str(c).ljust(w) if i < 2 else str(c).rjust(w)
+                             for i, (c, w) in enumerate(zip(line, widths))).rstrip())
+        if n == 0:
+            out.append("  ".join("-" * w for w in widths))
+    return "\n".join(out)
