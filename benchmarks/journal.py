@@ -23,7 +23,7 @@ from toolkit.errors import UsageError
 
 JOURNAL_FORMAT = "spherebench-journal/1"
 # settings that must match for finished runs to be reused
-RESUME_KEYS = ("time_limit_s", "seed", "planners", "overrides", "objective", "simplify")
+RESUME_KEYS = ("time_limit_s", "seed", "planners", "overrides", "objective", "simplify", "iterations")
 
 
 def journal_path(results_path: str | Path) -> Path:

@@ -170,6 +170,7 @@ def run_benchmark(worlds: list[WorldEntry], planners: Iterable[str], *, runs: in
                   time_limit_s: float = 1.0, seed: int = 1, jobs: int = 1,
                   overrides: dict[str, dict[str, Any]] | None = None,
                   objective: str | None = None, simplify: SimplifyOptions | None = None,
+                  iterations: int | None = None,
                   skip: set[tuple[str, str, int]] | frozenset = frozenset(),
                   on_record: Callable[[dict[str, Any], int, int], None] | None = None) -> BenchmarkResult:
     """Run the benchmark and return its records.
@@ -181,7 +182,7 @@ def run_benchmark(worlds: list[WorldEntry], planners: Iterable[str], *, runs: in
     done, total)`` is called as each run finishes.  A KeyboardInterrupt stops
     the children and returns what finished, with ``interrupted`` set.
     """
-    budget = Budget(time_limit_s)
+    budget = Budget(time_limit_s, iterations)
     specs = [s for s in plan_runs(worlds, planners, runs=runs, seed=seed, overrides=overrides, objective=objective,
                                   simplify=simplify) if s.key not in skip]
     result = BenchmarkResult()
@@ -260,6 +261,8 @@ def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
         "waypoints": len(path) if solved else None,
         "message": message or None,
         "cost_interval_s": extras.get("cost_interval_s") if solved else None,
+        "cost_interval_iterations": extras.get("cost_interval_iterations") if solved else None,
+        "stopped_by": extras.get("stopped_by") if solved else None,
         "cost_history": ([[float(t), _finite(c)] for t, c in plan.cost_history]
                          if solved and plan.cost_history else None),
         "path": path.tolist() if solved else None,

@@ -304,6 +304,12 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {info.name: info for info in (
 # reproducible up to their first solution only; PRM and PRM* not at all.
 REPRODUCIBLE = ("rrt", "rrtconnect", "fmt", "bfmt", "kpiece1", "bkpiece1", "lbkpiece1")
 FIRST_SOLUTION_REPRODUCIBLE = ("rrtstar", "informedrrtstar", "sorrtstar", "bitstar", "aorrtc")
+# PRM and PRM* grow their roadmap in a second thread: a Python termination condition
+# deadlocks them, so an iteration budget cannot be applied (time only).
+THREADED = ("prm", "prmstar")
+# iterations per slice when an anytime planner improves under an iteration budget
+# (the cost history is then sampled every this many iterations, not on the time grid)
+ITERATION_SLICES = 20
 
 
 class OmplPlanner(Planner):
@@ -334,7 +340,8 @@ class OmplPlanner(Planner):
 
     @property
     def reproducible(self) -> str:
-        """Does the same seed give the same path: "yes", "first solution" (anytime planners) or "no"."""
+        """Does the same seed give the same path: "yes"; "first solution" (anytime planners: the
+        whole path too under an iteration budget, ``--iterations``); or "no"."""
         if self.name in REPRODUCIBLE:
             return "yes"
         return "first solution" if self.name in FIRST_SOLUTION_REPRODUCIBLE else "no"
@@ -457,11 +464,18 @@ def _solve_here(info: OmplPlannerInfo, params: dict[str, Any], problem: Problem,
     first_cost = None
     path = None
     history = None
+    stopped_by = "time"
     if status is Status.EXACT and pdef.hasExactSolution():
         first_solution_s = time.perf_counter() - clock_start
         path = _path_array(pdef.getSolutionPath())
         first_cost = cost(path)
-        if info.anytime and not info.resumable:
+        counted = budget.iterations is not None and info.name not in THREADED
+        if info.anytime and counted:
+            path, history, stopped_by = _improve_counted(
+                planner, pdef, objective, ob, path, cost, objective_name, never_threshold, clock_start, deadline,
+                budget.iterations, slices=1 if not info.resumable else ITERATION_SLICES,
+                clear_between=info.honours_threshold)
+        elif info.anytime and not info.resumable:
             path = _improve_once(planner, pdef, ob, path, cost, objective_name, deadline)
         elif info.anytime:
             path, history = _improve(planner, pdef, objective, ob, path, cost, objective_name,
@@ -488,7 +502,11 @@ def _solve_here(info: OmplPlannerInfo, params: dict[str, Any], problem: Problem,
     extras: dict[str, Any] = {"objective": params.get("objective")}
     if info.anytime:
         extras["first_solution_cost"] = first_cost
-        extras["cost_interval_s"] = PROGRESS_INTERVAL_S if history is not None else None
+        counted = budget.iterations is not None and info.name not in THREADED
+        extras["cost_interval_s"] = PROGRESS_INTERVAL_S if history is not None and not counted else None
+        extras["cost_interval_iterations"] = (-(-budget.iterations // ITERATION_SLICES)
+                                              if counted and info.resumable else None)
+        extras["stopped_by"] = stopped_by if first_solution_s is not None else "time"
     result = PlanResult(status=status, path=path if status is Status.EXACT else None, time_s=elapsed,
                         first_solution_s=first_solution_s, expanded=None, graph_states=graph_states,
                         collision_checks=checker.counts.total, params=used, message=message,
@@ -545,6 +563,44 @@ def _improve(planner, pdef, objective, ob, path: np.ndarray, cost, objective_nam
         while pending and pending[0] <= now + 1e-9:
             history.append((pending.pop(0), best_cost))
     return path, history
+
+
+def _improve_counted(planner, pdef, objective, ob, path: np.ndarray, cost, objective_name: str,
+                     never_threshold: float, clock_start: float, deadline: float, iterations: int, *,
+                     slices: int, clear_between: bool):
+    """Resume an anytime planner for ``iterations`` more iterations, in ``slices`` equal parts.
+
+    An iteration is one look at the termination condition (the planner's own loop).
+    The count, not the clock, ends each part, so the result is the same under any
+    load; the time limit still stops everything (then ``stopped_by`` says "time").
+    Returns (best path, [(seconds, best cost) after each part], stopped_by).
+    """
+    better = (lambda a, b: a < b) if objective_name == "length" else (lambda a, b: a > b)
+    best_cost = cost(path)
+    history: list[tuple[float, float | None]] = [(time.perf_counter() - clock_start, best_cost)]
+    objective.setCostThreshold(ob.Cost(never_threshold))
+    per_slice = [iterations // slices + (1 if k < iterations % slices else 0) for k in range(slices)]
+    stopped_by = "iterations"
+    for allowance in (n for n in per_slice if n > 0):
+        counter = [0]
+
+        def exhausted(allowance=allowance, counter=counter) -> bool:
+            counter[0] += 1
+            return counter[0] > allowance or time.perf_counter() >= deadline
+
+        if clear_between:
+            pdef.clearSolutionPaths()  # see _improve
+        status = _status(ob, planner.solve(ob.PlannerTerminationCondition(exhausted)))
+        if status is Status.EXACT and pdef.hasExactSolution():
+            candidate = _path_array(pdef.getSolutionPath())
+            candidate_cost = cost(candidate)
+            if better(candidate_cost, best_cost):
+                path, best_cost = candidate, candidate_cost
+        history.append((time.perf_counter() - clock_start, best_cost))
+        if time.perf_counter() >= deadline:
+            stopped_by = "time"
+            break
+    return path, history, stopped_by
 
 
 def _improve_once(planner, pdef, ob, path: np.ndarray, cost, objective_name: str, deadline: float) -> np.ndarray:

@@ -185,3 +185,17 @@ def test_bad_options_one_line_exit_2(tmp_path, args, expected):
 def test_missing_world_file(tmp_path):
     done = bench("run", str(tmp_path / "nope.json"))
     assert done.returncode == 2 and "nope.json: no such file" in done.stderr
+
+
+def test_iterations_make_anytime_planners_reproducible_end_to_end(tmp_path):
+    paths = []
+    for n in (1, 2):
+        done = bench("run", str(WORLDS / "single.json"), "--planners", "rrtstar,bitstar", "--runs", "2",
+                     "--iterations", "200", "--time-limit", "20", "--jobs", str(n), "--json", str(tmp_path / f"{n}.json"))
+        assert done.returncode == 0, done.stderr
+        runs = json.loads((tmp_path / f"{n}.json").read_text())["runs"]
+        assert all(r["stopped_by"] == "iterations" for r in runs)
+        paths.append([r["path"] for r in runs])
+    assert paths[0] == paths[1]
+    done = bench("run", CROWDED, "--iterations", "0")
+    assert done.returncode == 2 and "--iterations" in done.stderr

@@ -87,13 +87,35 @@ def test_respects_the_time_limit(name):
     assert waited <= hard_limit_s(budget) + 1.0
 
 
-@pytest.mark.parametrize("name", [n for n in ALL if not make_planner(n).anytime])
+def reproducibility(name):
+    return getattr(make_planner(name), "reproducible", "yes")
+
+
+@pytest.mark.parametrize("name", [n for n in ALL if reproducibility(n) == "yes"])
 def test_same_seed_same_path(name):
     world = load_world(WORLDS / "multi.json")
     planner = make_planner(name)
     first, second = (planner.plan(Problem(world), budget_for(planner), seed=11) for _ in range(2))
     assert_valid(world, first)
     assert np.array_equal(first.path, second.path)
+
+
+@pytest.mark.parametrize("name", [n for n in ALL if reproducibility(n) == "first solution"])
+def test_same_seed_same_path_under_an_iteration_budget(name):
+    # anytime planners: a work budget instead of the clock ends the improvement, so the
+    # whole path (not only the first solution) is the same for the same seed
+    world = load_world(WORLDS / "multi.json")
+    planner = make_planner(name)
+    budget = Budget(20.0, iterations=300)
+    first, second = (planner.plan(Problem(world), budget, seed=11) for _ in range(2))
+    assert_valid(world, first)
+    assert first.extras["stopped_by"] == "iterations"
+    assert np.array_equal(first.path, second.path)
+    assert first.cost_history == [] or [c for _, c in first.cost_history] == [c for _, c in second.cost_history]
+
+
+def test_only_the_multi_threaded_planners_are_declared_not_reproducible():
+    assert [n for n in ALL if reproducibility(n) == "no"] == ["prm", "prmstar"]
 
 
 def test_different_seeds_explore_differently():

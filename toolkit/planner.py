@@ -49,14 +49,26 @@ class Status(str, enum.Enum):
 
 @dataclass(frozen=True)
 class Budget:
-    """The resources a run may use: wall-clock seconds (> 0)."""
+    """The resources a run may use.
+
+    time_limit_s : wall-clock seconds (> 0), for every planner.
+    iterations : optional work budget for anytime planners once they hold a
+        solution: they stop improving after this many more iterations (or at the
+        time limit, whichever comes first).  Work, unlike time, does not depend
+        on the machine's load, so single-threaded anytime planners then give the
+        same path for the same seed.  None: improve until the time limit.
+    """
 
     time_limit_s: float = 1.0
+    iterations: int | None = None
 
     def __post_init__(self):
         if not (isinstance(self.time_limit_s, (int, float)) and self.time_limit_s > 0
                 and np.isfinite(self.time_limit_s)):
             raise ParameterError(f"time limit must be a finite number of seconds > 0, got {self.time_limit_s!r}")
+        if self.iterations is not None and (isinstance(self.iterations, bool) or not isinstance(self.iterations, int)
+                                            or self.iterations < 1):
+            raise ParameterError(f"iterations must be a whole number >= 1, got {self.iterations!r}")
 
 
 @dataclass(frozen=True)

@@ -30,6 +30,10 @@ def add_parser(subparsers) -> None:
                         help="time limit of each run in seconds (default 1)")
     parser.add_argument("--seed", type=options.positive_int, default=1,
                         help="seed of run 0; run r uses seed+r (default 1)")
+    parser.add_argument("--iterations", type=options.positive_int, default=None, metavar="N",
+                        help="anytime planners stop improving after N more iterations (or at the time limit): "
+                             "makes their paths reproducible for a seed; PRM and PRM* are multi-threaded and "
+                             "keep using the time limit")
     parser.add_argument("--jobs", type=options.positive_int, default=1, help="runs at once, each in its own process (default 1)")
     parser.add_argument("--param", action="append", metavar="PLANNER.NAME=VALUE",
                         help="set a planner parameter, e.g. astar.step=0.25 (repeatable; overrides the world file)")
@@ -60,6 +64,10 @@ def main(args: argparse.Namespace) -> int:
     simplify = SimplifyOptions(smooth=args.smooth) if args.simplify else None
     if args.objective is not None:
         _note_objective(planners, args.objective)
+    threaded = [name for name in planners if name in ("prm", "prmstar")]
+    if args.iterations is not None and threaded:
+        sys.stderr.write(f"--iterations: {', '.join(threaded)} grow their roadmap in a second thread and keep "
+                         "using the time limit; their paths are not reproducible\n")
     outputs = {"--json": args.json, "--csv": args.csv}
     for flag, path in outputs.items():
         if path:
@@ -72,7 +80,8 @@ def main(args: argparse.Namespace) -> int:
     for line in safety_warnings(worlds, planners, overrides):
         sys.stderr.write(line + "\n")
     settings = {"runs": args.runs, "time_limit_s": args.time_limit, "seed": args.seed, "planners": planners,
-                "jobs": args.jobs, "overrides": overrides, "objective": args.objective or "length",
+                "jobs": args.jobs, "iterations": args.iterations, "overrides": overrides,
+                "objective": args.objective or "length",
                 "simplify": None if simplify is None else {"smooth": simplify.smooth}}
     previous = journal.finished_runs(args.json, settings) if args.resume else []
     skip = {journal.run_key(r) for r in previous}
@@ -94,7 +103,8 @@ def main(args: argparse.Namespace) -> int:
         with ProgressBar(order, enabled=wanted(sys.stderr, quiet=args.quiet)) as progress:
             result = run_benchmark(worlds, planners, runs=args.runs, time_limit_s=args.time_limit, seed=args.seed,
                                    jobs=args.jobs, overrides=overrides, objective=args.objective,
-                                   simplify=simplify, skip=skip, on_record=on_record)
+                                   simplify=simplify, iterations=args.iterations, skip=skip,
+                                   on_record=on_record)
         total_time_s = time.monotonic() - clock
         records = _in_plan_order(previous + result.records, worlds, planners)
         document = report.results_document(records, worlds, settings,
