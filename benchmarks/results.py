@@ -7,7 +7,6 @@ every metric (the file is the toolkit's own output).
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,6 +14,7 @@ from typing import Any
 
 from benchmarks.report import RESULTS_FORMAT
 from toolkit.errors import UsageError
+from toolkit.files import read_json
 from toolkit.world import World, world_from_dict
 
 
@@ -34,25 +34,10 @@ class Results:
         return [r for r in self.runs if r["world"] == world]
 
 
-def _reject_constant(name: str):
-    raise ValueError(f"{name} is not a number JSON allows")
-
-
 def load_results(path: str | Path) -> Results:
     """Read and check ``path``; UsageError naming the file and field otherwise."""
     source = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise UsageError(f"{source}: no such results file") from None
-    except IsADirectoryError:
-        raise UsageError(f"{source}: is a directory, not a results file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise UsageError(f"{source}: cannot read ({exc.__class__.__name__}: {exc})") from None
-    try:
-        document = json.loads(text, parse_constant=_reject_constant)
-    except (ValueError, RecursionError) as exc:
-        raise UsageError(f"{source}: not valid JSON ({exc})") from None
+    document = read_json(path, UsageError, "results file")
     if not isinstance(document, dict):
         raise UsageError(f"{source}: not a results file (the top level must be a JSON object)")
     if document.get("format") != RESULTS_FORMAT:

@@ -549,20 +549,27 @@ def _improve(planner, pdef, objective, ob, path: np.ndarray, cost, objective_nam
     while pending:
         slice_s = clock_start + pending[0] - time.perf_counter()
         if slice_s > 0:
-            if clear_between:
-                # else the first solution, which met the threshold, keeps sorting first; AORRTC
-                # needs its solutions kept (it crashes resuming without them)
-                pdef.clearSolutionPaths()
-            status = _status(ob, planner.solve(ob.timedPlannerTerminationCondition(slice_s)))
-            if status is Status.EXACT and pdef.hasExactSolution():
-                candidate = _path_array(pdef.getSolutionPath())
-                candidate_cost = cost(candidate)
-                if better(candidate_cost, best_cost):
-                    path, best_cost = candidate, candidate_cost
+            path, best_cost = _resume(planner, pdef, ob, ob.timedPlannerTerminationCondition(slice_s),
+                                      path, best_cost, cost, better, clear_between=clear_between)
         now = time.perf_counter() - clock_start
         while pending and pending[0] <= now + 1e-9:
             history.append((pending.pop(0), best_cost))
     return path, history
+
+
+def _resume(planner, pdef, ob, condition, path: np.ndarray, best_cost, cost, better, *, clear_between: bool):
+    """One more solve() under ``condition``; returns the better of the old and the new (path, cost)."""
+    if clear_between:
+        # else the first solution, which met the threshold, keeps sorting first; AORRTC
+        # needs its solutions kept (it crashes resuming without them)
+        pdef.clearSolutionPaths()
+    status = _status(ob, planner.solve(condition))
+    if status is Status.EXACT and pdef.hasExactSolution():
+        candidate = _path_array(pdef.getSolutionPath())
+        candidate_cost = cost(candidate)
+        if better(candidate_cost, best_cost):
+            return candidate, candidate_cost
+    return path, best_cost
 
 
 def _improve_counted(planner, pdef, objective, ob, path: np.ndarray, cost, objective_name: str,
@@ -588,14 +595,8 @@ def _improve_counted(planner, pdef, objective, ob, path: np.ndarray, cost, objec
             counter[0] += 1
             return counter[0] > allowance or time.perf_counter() >= deadline
 
-        if clear_between:
-            pdef.clearSolutionPaths()  # see _improve
-        status = _status(ob, planner.solve(ob.PlannerTerminationCondition(exhausted)))
-        if status is Status.EXACT and pdef.hasExactSolution():
-            candidate = _path_array(pdef.getSolutionPath())
-            candidate_cost = cost(candidate)
-            if better(candidate_cost, best_cost):
-                path, best_cost = candidate, candidate_cost
+        path, best_cost = _resume(planner, pdef, ob, ob.PlannerTerminationCondition(exhausted),
+                                  path, best_cost, cost, better, clear_between=clear_between)
         history.append((time.perf_counter() - clock_start, best_cost))
         if time.perf_counter() >= deadline:
             stopped_by = "time"

@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
 
-from toolkit.errors import UsageError
+from toolkit.errors import SpherebenchError, UsageError
 
 
 def check_writable(path: str | Path, what: str) -> Path:
@@ -55,3 +57,30 @@ def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def _reject_constant(name: str):
+    raise ValueError(f"{name} is not a number JSON allows")
+
+
+def read_json(path: str | Path, error: type[SpherebenchError], kind: str) -> Any:
+    """Parse the JSON file ``path`` (a ``kind``, e.g. "world file"), or raise ``error`` in one line.
+
+    Python's json accepts NaN and Infinity literals by default; the contract does not.
+    """
+    path = Path(path)
+    source = str(path)
+    if path.is_dir():
+        raise error(f"{source}: is a directory, not a {kind}")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise error(f"{source}: no such {'file' if kind == 'world file' else kind}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise error(f"{source}: cannot read ({exc.__class__.__name__}: {exc})") from None
+    try:
+        return json.loads(text, parse_constant=_reject_constant)
+    except ValueError as exc:
+        raise error(f"{source}: not valid JSON ({exc})") from None
+    except RecursionError:
+        raise error(f"{source}: not valid JSON (nested too deeply)") from None

@@ -30,6 +30,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from toolkit.errors import WorldError
+from toolkit.files import read_json
 
 DEFAULT_GOAL_TOLERANCE = 0.02
 DEFAULT_SAFETY_RIM = 0.0
@@ -112,10 +113,6 @@ class World:
 
 # --------------------------------------------------------------------------- loading
 
-def _reject_constant(name: str):
-    raise ValueError(f"{name} is not a number JSON allows")
-
-
 def load_world(path: str | Path) -> World:
     """Read, validate and return the world in ``path``.
 
@@ -123,23 +120,8 @@ def load_world(path: str | Path) -> World:
     breaks the contract, including a start or goal that is not a valid point.
     """
     path = Path(path)
-    source = str(path)
-    if path.is_dir():
-        raise WorldError(f"{source}: is a directory, not a world file")
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise WorldError(f"{source}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise WorldError(f"{source}: cannot read ({exc.__class__.__name__}: {exc})") from None
-    try:
-        # Python's json accepts NaN and Infinity literals by default; the contract does not.
-        data = json.loads(text, parse_constant=_reject_constant)
-    except ValueError as exc:
-        raise WorldError(f"{source}: not valid JSON ({exc})") from None
-    except RecursionError:
-        raise WorldError(f"{source}: not valid JSON (nested too deeply)") from None
-    return world_from_dict(data, source=source, default_name=path.stem, check_points=True)
+    data = read_json(path, WorldError, "world file")
+    return world_from_dict(data, source=str(path), default_name=path.stem, check_points=True)
 
 
 def world_from_dict(data: Any, *, source: str = "<world>", default_name: str = "world",
