@@ -84,3 +84,15 @@ def read_json(path: str | Path, error: type[SpherebenchError], kind: str) -> Any
         raise error(f"{source}: not valid JSON ({exc})") from None
     except RecursionError:
         raise error(f"{source}: not valid JSON (nested too deeply)") from None
+
+
+def format_of(path: str | Path, formats, what: str, kind: str) -> str:
+    """The lower-case extension of ``path`` if it is one of ``formats``, else UsageError naming them.
+
+    ``what`` names the option or file ("--plot"), ``kind`` the sort of file ("picture").
+    """
+    suffix = Path(path).suffix.lower()
+    if suffix not in formats:
+        raise UsageError(f"{what} {path}: unknown {kind} format {suffix or '(no extension)'!r}; "
+                         f"use one of {', '.join(formats)}")
+    return suffix

@@ -47,7 +47,7 @@ import numpy as np
 import trimesh
 
 from toolkit.errors import UsageError
-from toolkit.files import write_atomic
+from toolkit.files import format_of, write_atomic
 from toolkit.palette import (BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, RIM_COLOR, START_COLOR,
                              planner_colors)
 from toolkit.world import World
@@ -343,11 +343,7 @@ EXPORTERS: dict[str, Callable[[list[ScenePart], str], bytes]] = {
 
 def mesh_format(path: str | Path, what: str = "mesh file") -> str:
     """The exporter key for ``path``'s extension, or UsageError naming the ones there are."""
-    suffix = Path(path).suffix.lower()
-    if suffix not in EXPORTERS:
-        raise UsageError(f"{what} {path}: unknown mesh format {suffix or '(no extension)'!r}; "
-                         f"use one of {', '.join(EXPORTERS)}")
-    return suffix
+    return format_of(path, EXPORTERS, what, "mesh")
 
 
 def scene_bytes(world: World, records: Iterable[dict[str, Any]] = (), *, file_format: str = ".glb",

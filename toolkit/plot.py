@@ -34,7 +34,7 @@ from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" projection)
 
 from toolkit.errors import UsageError
-from toolkit.files import write_atomic
+from toolkit.files import format_of, write_atomic
 from toolkit.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR, planner_colors
 from toolkit.world import World
 
@@ -53,11 +53,7 @@ VIEW_WIDTH = 2.0        # the benchmark figure's 3D view, in chart widths
 
 def plot_format(path: str | Path, what: str = "picture") -> str:
     """The extension of ``path`` if it is a picture format, else UsageError naming the ones there are."""
-    suffix = Path(path).suffix.lower()
-    if suffix not in FORMATS:
-        raise UsageError(f"{what} {path}: unknown picture format {suffix or '(no extension)'!r}; "
-                         f"use one of {', '.join(FORMATS)}")
-    return suffix
+    return format_of(path, FORMATS, what, "picture")
 
 
 def figure_bytes(figure: Figure, file_format: str = ".png", *, dpi: float | None = None) -> bytes:
