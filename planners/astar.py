@@ -25,16 +25,20 @@ What the search does, in the paper's terms (section 4):
   distance to goal, G only), sets d to the new distance and repeats until d is
   within the goal tolerance.  If every such move is blocked the node is left
   and the search goes on with the open list.
+
+Speed: the loop runs in C (``csrc/lattice_astar.c``, built as ``toolkit._core``
+by ``pip install``), a port of the plain-Python specification kept in
+``planners/astar_reference.py``; nodes exist only once reached (a hash table of
+packed keys), so work grows with the search, not with the arena.
 """
 
 from __future__ import annotations
 
-import heapq
-import math
 import time
 
 import numpy as np
 
+from toolkit import _core
 from toolkit.errors import ParameterError
 from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status
 from toolkit.validity import ValidityChecker
@@ -133,7 +137,16 @@ class ModifiedAStar(Planner):
 
 
 class _Search:
-    """One A* search; holds the lists so ``plan`` stays short."""
+    """One A* search, run by the compiled core (``csrc/lattice_astar.c``).
+
+    The core is a port of ``planners.astar_reference.ReferenceSearch`` (the
+    plain-Python specification): same lattice, directions, heap order, close
+    list, convergence phase, exact edge checks, counters and statuses; tests
+    demand identical paths and counts from both.  It asks the same compiled
+    checker as every other planner and adds to the same check counters, and
+    it reads the clock while it searches (every 64 expansions and at every
+    convergence step), so the budget holds.
+    """
 
     def __init__(self, problem: Problem, checker: ValidityChecker, params: dict, tolerance: float,
                  deadline: float):
@@ -149,11 +162,8 @@ class _Search:
         self.expanded = 0
         self.generated = 0
         self.convergence_steps = 0
+        # computed here with numpy, as the reference does, so every float the core starts from is the same
         self.edge_costs = self.step * _DIRECTION_LENGTHS
-
-    def point_of(self, index) -> np.ndarray:
-        # Always start + step * index (never accumulated), so a node has one exact position.
-        return self.start + self.step * np.asarray(index, dtype=float)
 
     def run(self) -> tuple[Status, np.ndarray | None, str]:
         checker = self.checker
@@ -161,82 +171,17 @@ class _Search:
             return Status.INVALID_START, None, "start is outside the boundary or inside an obstacle grown by the rim"
         if not checker.point_valid(self.goal):
             return Status.INVALID_GOAL, None, "goal is outside the boundary or inside an obstacle grown by the rim"
-
-        start_key = pack(0, 0, 0)
         h_start = float(np.linalg.norm(self.goal - self.start))
-        g_cost = {start_key: 0.0}
-        parent: dict[int, int] = {}
-        closed: set[int] = set()
-        counter = 0
-        open_heap = [(self.weight * h_start, h_start, counter, start_key)]
-        directions = DIRECTIONS
-        while open_heap:
-            if self.expanded % _CLOCK_EVERY == 0 and time.perf_counter() > self.deadline:
-                return Status.TIMEOUT, None, f"time limit reached after {self.expanded} expansions"
-            _, h, _, key = heapq.heappop(open_heap)
-            if key in closed:
-                continue  # a stale entry: this node was already expanded with a better g
-            closed.add(key)
-            index = np.array(unpack(key), dtype=np.int64)
-            point = self.point_of(index)
-            if h <= self.trigger:
-                tail = self.converge(point, h)
-                if tail is not None:
-                    return Status.EXACT, self.reconstruct(parent, key, tail), ""
-            self.expanded += 1
-            # close-list check first: it is free, the geometric checks are not
-            fresh = [n for n, off in enumerate(_OFFSET_KEYS) if key + off not in closed]
-            if not fresh:
-                continue
-            successor_index = index + directions[fresh]
-            successors = self.point_of(successor_index)
-            valid = checker.motions_valid_from(point, successors)
-            g_here = g_cost[key]
-            h_next = np.linalg.norm(successors - self.goal, axis=1)
-            for slot in np.flatnonzero(valid):
-                n = fresh[slot]
-                next_key = key + _OFFSET_KEYS[n]
-                g_next = g_here + self.edge_costs[n]
-                if g_next < g_cost.get(next_key, math.inf):
-                    g_cost[next_key] = g_next
-                    parent[next_key] = key
-                    counter += 1
-                    self.generated += 1
-                    hn = float(h_next[slot])
-                    heapq.heappush(open_heap, (g_next + self.weight * hn, hn, counter, next_key))
+        status, path, self.expanded, self.generated, self.convergence_steps = _core.lattice_astar(
+            checker.core, self.start.tolist(), self.goal.tolist(), self.step, self.weight, self.trigger,
+            self.tolerance, self.convergence, h_start, self.edge_costs.tolist(),
+            self.deadline - time.perf_counter())
+        if status == "exact":
+            return Status.EXACT, np.frombuffer(path, dtype=float).reshape(-1, 3), ""
+        if status == "timeout":
+            return Status.TIMEOUT, None, f"time limit reached after {self.expanded} expansions"
         return Status.INFEASIBLE, None, (f"no path: all {self.expanded} reachable lattice nodes expanded "
                                          f"(step {self.step:g})")
-
-    def converge(self, point: np.ndarray, distance: float) -> list[np.ndarray] | None:
-        """The accurate-convergence tail from ``point``, or None if it is blocked.
-
-        Each move is one of the 26 directions at step d / 2, chosen by the
-        distance to the goal alone; d then becomes the new distance.
-        """
-        tail: list[np.ndarray] = []
-        current = point
-        while distance > self.tolerance:
-            if time.perf_counter() > self.deadline:
-                return None
-            candidates = current + (distance / 2.0) * DIRECTIONS
-            valid = self.checker.motions_valid_from(current, candidates)
-            remaining = np.linalg.norm(candidates - self.goal, axis=1)
-            remaining[~valid] = math.inf
-            best = int(np.argmin(remaining))  # first of equals: DIRECTIONS order
-            if not remaining[best] < distance:
-                return None
-            current = candidates[best]
-            distance = float(remaining[best])
-            tail.append(current)
-            self.convergence_steps += 1
-        return tail
-
-    def reconstruct(self, parent: dict[int, int], key: int, tail: list[np.ndarray]) -> np.ndarray:
-        keys = [key]
-        while keys[-1] in parent:
-            keys.append(parent[keys[-1]])
-        lattice = [self.point_of(unpack(k)) for k in reversed(keys)]
-        return np.array(lattice + tail, dtype=float).reshape(-1, 3)
 
 
 class OriginalAStar(ModifiedAStar):

@@ -1,40 +1,71 @@
-"""The shared validity checker: FCL broad phase, closed-form decisions.
+"""The shared validity checker: a compiled broad phase, closed-form decisions.
 
 This is the only module that imports ``fcl``.  Every planner (the A* and every
 OMPL planner) asks one ``ValidityChecker`` per run, so they all answer to the
 same rule and their collision checks are counted the same way.
 
-How a query is answered: the obstacles, grown by the safety rim (plus a
-hair-thin margin so that a touching sphere is never missed), sit in an FCL
-dynamic AABB tree.  A query asks the tree which grown spheres meet the query's
-axis-aligned box (FCL's exact box-sphere test), and only those candidates are
-decided, in closed form, with the contract's strict inequalities.  FCL keeps
-the work near-logarithmic in the obstacle count; the closed form keeps the
-answer exact (no sampling resolution, no tolerance).
+How a query is answered: point and motion questions go to the compiled core
+(``toolkit._core``, C sources in ``csrc/``).  Its broad phase is a uniform grid
+over the boundary's bounding cube, cells about one obstacle across and at most
+~8 per obstacle, listing each obstacle (grown by the safety rim plus a
+hair-thin margin) in every cell its box touches; the obstacles listed in the
+cells a query touches are then decided in closed form, with the contract's
+strict inequalities, in the same order of floating-point operations as
+``toolkit.geometry`` (no sampling resolution, no tolerance).  For obstacles
+spread through the arena a query looks at O(1) obstacles whatever their
+number.  Clearance (a nearest-surface distance, rarely asked) uses FCL's
+dynamic AABB tree, built on the first such question.
+
+Fast entry points for per-call callers (OMPL's callbacks): ``point_valid_xyz(x,
+y, z)``, ``motion_valid_xyz(ax, ay, az, bx, by, bz)``, ``state_valid(state)`` and
+``motion_valid_states(a, b)`` (any object indexable by 0, 1, 2) are C functions:
+no numpy, no Python frame per call.  They count exactly like ``point_valid`` and
+``motion_valid``.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import fcl
 import numpy as np
 
 from toolkit.world import World
 
+try:
+    from toolkit import _core
+except ImportError as error:  # pragma: no cover - an install without the compiled core
+    raise ImportError("toolkit._core (the compiled validity checker and A* core) is missing: reinstall "
+                      "Spherebench with `python -m pip install .` (it needs a C compiler)") from error
 
-@dataclass
+
 class CheckCounts:
-    """How many questions the checker answered (one per point, one per motion)."""
+    """How many questions the checker answered (one per point, one per motion).
 
-    points: int = 0
-    motions: int = 0
-    clearances: int = 0
+    A live view of the compiled core's counters, so the A* core, the OMPL
+    callbacks and the Python methods all add to the same numbers.
+    """
+
+    __slots__ = ("_core",)
+
+    def __init__(self, core):
+        self._core = core
+
+    points = property(lambda self: self._core.points, lambda self, value: setattr(self._core, "points", value))
+    motions = property(lambda self: self._core.motions, lambda self, value: setattr(self._core, "motions", value))
+    clearances = property(lambda self: self._core.clearances,
+                          lambda self, value: setattr(self._core, "clearances", value))
 
     @property
     def total(self) -> int:
         """Point plus motion checks: the number reported as ``collision_checks``."""
-        return self.points + self.motions
+        return self._core.points + self._core.motions
+
+    def __repr__(self) -> str:
+        return f"CheckCounts(points={self.points}, motions={self.motions}, clearances={self.clearances})"
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, CheckCounts):
+            return NotImplemented
+        return (self.points, self.motions, self.clearances) == (other.points, other.motions, other.clearances)
 
 
 class ValidityChecker:
@@ -49,21 +80,32 @@ class ValidityChecker:
     (False, True)
     >>> c.motion_valid([-5, 0, 0], [5, 0, 0])
     False
+    >>> c.point_valid_xyz(1.5001, 0.0, 0.0), c.counts.total
+    (True, 4)
     """
 
     def __init__(self, world: World):
         self.world = world
-        self.counts = CheckCounts()
         self._centre = np.asarray(world.boundary.center, dtype=float)
         self._wall = world.boundary.radius - world.safety_rim
-        self._centers = world.obstacle_centers
-        self._grown = world.obstacle_radii + world.safety_rim
+        self._centers = np.ascontiguousarray(world.obstacle_centers, dtype=float)
+        self._grown = np.ascontiguousarray(world.obstacle_radii + world.safety_rim, dtype=float)
         self._radii = world.obstacle_radii
         self._margin = 1e-6 * max(1.0, world.boundary.radius)
-        self._manager = None
-        self._index_of_geometry: dict[int, int] = {}
-        if len(self._centers):
-            self._build_tree()
+        self._core = _core.Checker(self._centers, self._grown, tuple(float(c) for c in self._centre),
+                                   float(world.boundary.radius), float(self._wall), self._margin)
+        self.counts = CheckCounts(self._core)
+        # the per-call entry points: bound C methods (see the module docstring)
+        self.point_valid_xyz = self._core.point_valid_xyz
+        self.motion_valid_xyz = self._core.motion_valid_xyz
+        self.state_valid = self._core.state_valid
+        self.motion_valid_states = self._core.motion_valid_states
+        self._manager = None  # FCL's tree, for clearance only, built on first use
+
+    @property
+    def core(self):
+        """The compiled checker (``toolkit._core.Checker``): what the A* core searches with."""
+        return self._core
 
     def _build_tree(self) -> None:
         geometries = [fcl.Sphere(float(r) + self._margin) for r in self._grown]
@@ -71,49 +113,33 @@ class ValidityChecker:
         self._manager = fcl.DynamicAABBTreeCollisionManager()
         self._manager.registerObjects(objects)
         self._manager.setup()
-        # keep the Python geometry objects alive: contacts are mapped back through them
+        # keep the Python geometry objects alive while the tree refers to them
         self._geometries, self._objects = geometries, objects
-        self._index_of_geometry = {id(g): i for i, g in enumerate(geometries)}
-        self._probe = fcl.CollisionObject(fcl.Box(1.0, 1.0, 1.0), fcl.Transform())
-        self._request = fcl.CollisionRequest(num_max_contacts=len(geometries) + 1, enable_contact=True)
 
     # ------------------------------------------------------------------ candidates
     def candidates(self, lo, hi) -> np.ndarray:
         """Indices of obstacles whose rim-grown sphere may meet the box [lo, hi].
 
         A superset of the obstacles that matter for any point or segment inside
-        the box; (m,) int array, sorted.
+        the box and inside the boundary; (m,) int array, sorted.
         """
-        if self._manager is None:
-            return np.empty(0, dtype=np.intp)
-        lo = np.asarray(lo, dtype=float)
-        hi = np.asarray(hi, dtype=float)
-        size = np.maximum(hi - lo, 0.0) + 2 * self._margin
-        self._probe = fcl.CollisionObject(fcl.Box(*size), fcl.Transform((lo + hi) / 2))
-        data = fcl.CollisionData(request=self._request)
-        self._manager.collide(self._probe, data, fcl.defaultCollisionCallback)
-        found = {self._index_of_geometry.get(id(c.o1), self._index_of_geometry.get(id(c.o2)))
-                 for c in data.result.contacts}
-        found.discard(None)
+        lo = np.asarray(lo, dtype=float).reshape(3)
+        hi = np.asarray(hi, dtype=float).reshape(3)
+        found = self._core.candidates(*lo.tolist(), *hi.tolist())
         return np.array(sorted(found), dtype=np.intp)
 
     # ------------------------------------------------------------------ points
     def point_valid(self, p) -> bool:
         """Is ``p`` (3,) a valid point?  Counts one point check."""
-        return bool(self.points_valid(np.asarray(p, dtype=float).reshape(1, 3))[0])
+        x, y, z = np.asarray(p, dtype=float).reshape(3).tolist()
+        return self._core.point_valid_xyz(x, y, z)
 
     def points_valid(self, points) -> np.ndarray:
         """Validity of each row of ``points`` (n, 3): (n,) bool.  Counts n checks."""
-        points = np.asarray(points, dtype=float).reshape(-1, 3)
-        self.counts.points += len(points)
-        inside = np.linalg.norm(points - self._centre, axis=1) <= self._wall
-        if not len(points) or self._manager is None:
-            return inside
-        near = self.candidates(points.min(axis=0), points.max(axis=0))
-        if near.size:
-            gaps = np.linalg.norm(points[:, None, :] - self._centers[near][None, :, :], axis=2)
-            inside &= np.all(gaps > self._grown[near][None, :], axis=1)
-        return inside
+        points = np.ascontiguousarray(points, dtype=float).reshape(-1, 3)
+        out = np.empty(len(points), dtype=bool)
+        self._core.points_valid(points, out)
+        return out
 
     # ------------------------------------------------------------------ motions
     def motion_valid(self, p, q) -> bool:
@@ -121,42 +147,24 @@ class ValidityChecker:
 
         Counts one motion check (its endpoint tests are part of it).
         """
-        p = np.asarray(p, dtype=float).reshape(3)
-        return bool(self.motions_valid_from(p, np.asarray(q, dtype=float).reshape(1, 3), count_points=False)[0])
+        ax, ay, az = np.asarray(p, dtype=float).reshape(3).tolist()
+        bx, by, bz = np.asarray(q, dtype=float).reshape(3).tolist()
+        return self._core.motion_valid_xyz(ax, ay, az, bx, by, bz)
 
     def motions_valid_from(self, p, targets, *, count_points: bool = True) -> np.ndarray:
-        """For one valid origin ``p`` (3,), which motions p -> targets[i] are valid?
+        """For one origin ``p`` (3,), which motions p -> targets[i] are valid?
 
-        targets : (n, 3) float.  Returns (n,) bool: target i is a valid point and
-        the segment to it clears every grown obstacle.  One FCL query covers all
-        n segments; this is the batch form the A* uses for its 26 successors.
-        Counts n motion checks (and n point checks when ``count_points``).
+        targets : (n, 3) float.  Returns (n,) bool: p and target i are valid
+        points and the segment between them clears every grown obstacle.  One
+        broad-phase query covers all n segments; this is the batch form the
+        Python reference A* uses for its 26 successors.  Counts n motion checks
+        (and n point checks when ``count_points``).
         """
-        p = np.asarray(p, dtype=float).reshape(3)
-        targets = np.asarray(targets, dtype=float).reshape(-1, 3)
-        n = len(targets)
-        self.counts.motions += n
-        if count_points:
-            self.counts.points += n
-        ok = np.linalg.norm(targets - self._centre, axis=1) <= self._wall
-        ok &= np.linalg.norm(p - self._centre) <= self._wall
-        if not n or self._manager is None:
-            return ok
-        near = self.candidates(np.minimum(targets.min(axis=0), p), np.maximum(targets.max(axis=0), p))
-        if not near.size:
-            return ok
-        centers = self._centers[near]                     # (m, 3)
-        grown = self._grown[near]                         # (m,)
-        d = targets - p                                   # (n, 3)
-        dd = np.einsum("ij,ij->i", d, d)                  # (n,)
-        rel = centers - p                                 # (m, 3)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            t = np.where(dd[:, None] > 0, (d @ rel.T) / dd[:, None], 0.0)   # (n, m)
-        t = np.clip(t, 0.0, 1.0)
-        closest = p + t[:, :, None] * d[:, None, :]       # (n, m, 3)
-        distances = np.linalg.norm(closest - centers[None, :, :], axis=2)
-        ok &= np.all(distances > grown[None, :], axis=1)
-        return ok
+        p = np.ascontiguousarray(p, dtype=float).reshape(3)
+        targets = np.ascontiguousarray(targets, dtype=float).reshape(-1, 3)
+        out = np.empty(len(targets), dtype=bool)
+        self._core.motions_valid_from(p, targets, out, count_points)
+        return out
 
     # ------------------------------------------------------------------ clearance
     def clearance(self, p) -> float:
@@ -165,10 +173,12 @@ class ValidityChecker:
         Negative inside an obstacle or outside the boundary.
         """
         p = np.asarray(p, dtype=float).reshape(3)
-        self.counts.clearances += 1
+        self._core.clearances += 1
         best = float(self.world.boundary.radius - np.linalg.norm(p - self._centre))
-        if self._manager is None:
+        if not len(self._centers):
             return best
+        if self._manager is None:
+            self._build_tree()
         # FCL finds the nearest grown sphere (sphere-sphere distance is exact in FCL);
         # every sphere is grown by the same rim + margin, so the nearest grown sphere
         # is also the nearest surface.
@@ -178,7 +188,6 @@ class ValidityChecker:
         if data.result.min_distance > 0:
             surface = data.result.min_distance + 1e-12 + self._margin + self.world.safety_rim
         else:
-            # inside a grown sphere: decide among the spheres that contain p, in closed form
-            near = self.candidates(p, p)
-            surface = float((np.linalg.norm(self._centers[near] - p, axis=1) - self._radii[near]).min())
+            # inside a grown sphere (rare): the nearest surface in closed form, over all obstacles
+            surface = float((np.linalg.norm(self._centers - p, axis=1) - self._radii).min())
         return min(best, float(surface))

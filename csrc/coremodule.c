@@ -1,0 +1,424 @@
+/* toolkit._core: CPython bindings of the C checker and the lattice A*.
+ *
+ * Python code uses it only through toolkit/validity.py (the Checker) and
+ * planners/astar.py (lattice_astar); see those modules for the contract.
+ * No numpy C API: arrays cross as buffers (float64 in, bool/uint8 out), so the
+ * extension builds against nothing but Python's headers.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <structmember.h>
+
+#include "lattice_astar.h"
+#include "sphere_checker.h"
+
+typedef struct {
+    PyObject_HEAD
+    sc_world world;
+    int ready;
+    long long points, motions, clearances;  /* the shared check counters */
+} CheckerObject;
+
+static PyObject *INDEX[3];  /* 0, 1, 2 as Python ints: state[i] without building them per call */
+
+/* ------------------------------------------------------------------ buffers */
+
+static int read_doubles(PyObject *obj, Py_buffer *view, Py_ssize_t multiple, const char *what)
+{
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0)
+        return -1;
+    if (view->itemsize != 8 || !view->format || strcmp(view->format, "d") != 0
+        || (view->len / 8) % multiple != 0) {
+        PyErr_Format(PyExc_TypeError, "%s must be a C-contiguous float64 buffer of %zd-vectors", what, multiple);
+        PyBuffer_Release(view);
+        return -1;
+    }
+    return 0;
+}
+
+static int write_bytes(PyObject *obj, Py_buffer *view, Py_ssize_t n, const char *what)
+{
+    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_WRITABLE) < 0)
+        return -1;
+    if (view->itemsize != 1 || view->len != n) {
+        PyErr_Format(PyExc_ValueError, "%s must be a writable 1-byte buffer of length %zd", what, n);
+        PyBuffer_Release(view);
+        return -1;
+    }
+    return 0;
+}
+
+static int read_xyz(PyObject *const *args, double out[3])
+{
+    for (int axis = 0; axis < 3; axis++) {
+        out[axis] = PyFloat_AsDouble(args[axis]);
+        if (out[axis] == -1.0 && PyErr_Occurred())
+            return -1;
+    }
+    return 0;
+}
+
+/* state[0], state[1], state[2] of any indexable object (an OMPL state, a tuple, an array) */
+static int read_state(PyObject *state, double out[3])
+{
+    for (int axis = 0; axis < 3; axis++) {
+        PyObject *item = PyObject_GetItem(state, INDEX[axis]);
+        if (!item)
+            return -1;
+        out[axis] = PyFloat_AsDouble(item);
+        Py_DECREF(item);
+        if (out[axis] == -1.0 && PyErr_Occurred())
+            return -1;
+    }
+    return 0;
+}
+
+static int need_args(const char *name, Py_ssize_t nargs, Py_ssize_t low, Py_ssize_t high)
+{
+    if (nargs < low || nargs > high) {
+        if (low == high)
+            PyErr_Format(PyExc_TypeError, "%s() takes %zd arguments (%zd given)", name, low, nargs);
+        else
+            PyErr_Format(PyExc_TypeError, "%s() takes %zd to %zd arguments (%zd given)", name, low, high, nargs);
+        return -1;
+    }
+    return 0;
+}
+
+/* ------------------------------------------------------------------ Checker */
+
+static int Checker_init(CheckerObject *self, PyObject *args, PyObject *kwargs)
+{
+    static char *keywords[] = {"centers", "grown", "center", "radius", "wall", "margin", NULL};
+    PyObject *centers_obj, *grown_obj;
+    double center[3], radius, wall, margin;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OO(ddd)ddd", keywords, &centers_obj, &grown_obj,
+                                     &center[0], &center[1], &center[2], &radius, &wall, &margin))
+        return -1;
+    if (!(radius > 0) || !(margin >= 0)) {
+        PyErr_SetString(PyExc_ValueError, "radius must be > 0 and margin >= 0");
+        return -1;
+    }
+    Py_buffer centers, grown;
+    if (read_doubles(centers_obj, &centers, 3, "centers") < 0)
+        return -1;
+    if (read_doubles(grown_obj, &grown, 1, "grown") < 0) {
+        PyBuffer_Release(&centers);
+        return -1;
+    }
+    Py_ssize_t n = grown.len / 8;
+    int status = -2;
+    if (centers.len / 24 == n && n < INT32_MAX) {
+        if (self->ready)
+            sc_free(&self->world);
+        self->ready = 0;
+        status = sc_init(&self->world, (const double *)centers.buf, (const double *)grown.buf, (int)n,
+                         center, radius, wall, margin);
+    }
+    PyBuffer_Release(&centers);
+    PyBuffer_Release(&grown);
+    if (status == -2) {
+        PyErr_SetString(PyExc_ValueError, "centers must hold 3 numbers per entry of grown");
+        return -1;
+    }
+    if (status < 0) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    self->ready = 1;
+    self->points = self->motions = self->clearances = 0;
+    return 0;
+}
+
+static void Checker_dealloc(CheckerObject *self)
+{
+    if (self->ready)
+        sc_free(&self->world);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static int ready(CheckerObject *self)
+{
+    if (!self->ready) {
+        PyErr_SetString(PyExc_RuntimeError, "Checker was not initialised");
+        return 0;
+    }
+    return 1;
+}
+
+static PyObject *Checker_point_valid_xyz(CheckerObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    double p[3];
+    if (!ready(self) || need_args("point_valid_xyz", nargs, 3, 3) < 0 || read_xyz(args, p) < 0)
+        return NULL;
+    self->points++;
+    return PyBool_FromLong(sc_point_valid(&self->world, p));
+}
+
+static PyObject *Checker_motion_valid_xyz(CheckerObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    double p[3], q[3];
+    if (!ready(self) || need_args("motion_valid_xyz", nargs, 6, 6) < 0 || read_xyz(args, p) < 0
+        || read_xyz(args + 3, q) < 0)
+        return NULL;
+    self->motions++;
+    return PyBool_FromLong(sc_motion_valid(&self->world, p, q));
+}
+
+static PyObject *Checker_state_valid(CheckerObject *self, PyObject *state)
+{
+    double p[3];
+    if (!ready(self) || read_state(state, p) < 0)
+        return NULL;
+    self->points++;
+    return PyBool_FromLong(sc_point_valid(&self->world, p));
+}
+
+static PyObject *Checker_motion_valid_states(CheckerObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    /* (a, b) or (a, b, last_valid): the third is OMPL's out-parameter, left untouched */
+    double p[3], q[3];
+    if (!ready(self) || need_args("motion_valid_states", nargs, 2, 3) < 0 || read_state(args[0], p) < 0
+        || read_state(args[1], q) < 0)
+        return NULL;
+    self->motions++;
+    return PyBool_FromLong(sc_motion_valid(&self->world, p, q));
+}
+
+static PyObject *Checker_points_valid(CheckerObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    Py_buffer points, out;
+    if (!ready(self) || need_args("points_valid", nargs, 2, 2) < 0)
+        return NULL;
+    if (read_doubles(args[0], &points, 3, "points") < 0)
+        return NULL;
+    Py_ssize_t n = points.len / 24;
+    if (write_bytes(args[1], &out, n, "out") < 0) {
+        PyBuffer_Release(&points);
+        return NULL;
+    }
+    const double *p = (const double *)points.buf;
+    unsigned char *o = (unsigned char *)out.buf;
+    for (Py_ssize_t i = 0; i < n; i++)
+        o[i] = (unsigned char)sc_point_valid(&self->world, p + 3 * i);
+    self->points += n;
+    PyBuffer_Release(&points);
+    PyBuffer_Release(&out);
+    Py_RETURN_NONE;
+}
+
+static PyObject *Checker_motions_valid_from(CheckerObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    /* (origin, targets, out, count_points) */
+    Py_buffer origin, targets, out;
+    if (!ready(self) || need_args("motions_valid_from", nargs, 4, 4) < 0)
+        return NULL;
+    int count_points = PyObject_IsTrue(args[3]);
+    if (count_points < 0 || read_doubles(args[0], &origin, 3, "origin") < 0)
+        return NULL;
+    if (origin.len != 24) {
+        PyBuffer_Release(&origin);
+        PyErr_SetString(PyExc_ValueError, "origin must hold 3 numbers");
+        return NULL;
+    }
+    if (read_doubles(args[1], &targets, 3, "targets") < 0) {
+        PyBuffer_Release(&origin);
+        return NULL;
+    }
+    Py_ssize_t n = targets.len / 24;
+    if (n > INT32_MAX || write_bytes(args[2], &out, n, "out") < 0) {
+        PyBuffer_Release(&origin);
+        PyBuffer_Release(&targets);
+        if (!PyErr_Occurred())
+            PyErr_SetString(PyExc_ValueError, "too many targets");
+        return NULL;
+    }
+    sc_motions_from(&self->world, (const double *)origin.buf, (const double *)targets.buf, (int)n,
+                    (unsigned char *)out.buf);
+    self->motions += n;
+    if (count_points)
+        self->points += n;
+    PyBuffer_Release(&origin);
+    PyBuffer_Release(&targets);
+    PyBuffer_Release(&out);
+    Py_RETURN_NONE;
+}
+
+static PyObject *Checker_candidates(CheckerObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    double lo[3], hi[3];
+    if (!ready(self) || need_args("candidates", nargs, 6, 6) < 0 || read_xyz(args, lo) < 0
+        || read_xyz(args + 3, hi) < 0)
+        return NULL;
+    for (int axis = 0; axis < 3; axis++)
+        if (!isfinite(lo[axis]) || !isfinite(hi[axis])) {
+            PyErr_SetString(PyExc_ValueError, "candidates: the box must be finite");
+            return NULL;
+        }
+    int32_t *found = (int32_t *)malloc((size_t)(self->world.n > 0 ? self->world.n : 1) * sizeof(int32_t));
+    if (!found)
+        return PyErr_NoMemory();
+    int count = sc_candidates(&self->world, lo, hi, found);
+    PyObject *list = PyList_New(count);
+    for (int s = 0; list && s < count; s++) {
+        PyObject *value = PyLong_FromLong(found[s]);
+        if (!value) {
+            Py_CLEAR(list);
+            break;
+        }
+        PyList_SET_ITEM(list, s, value);
+    }
+    free(found);
+    return list;
+}
+
+static PyObject *Checker_get_cells_per_axis(CheckerObject *self, void *closure)
+{
+    return PyLong_FromLong(self->ready ? self->world.dims : 0);
+}
+
+static PyMethodDef Checker_methods[] = {
+    {"point_valid_xyz", (PyCFunction)(void (*)(void))Checker_point_valid_xyz, METH_FASTCALL,
+     "point_valid_xyz(x, y, z) -> bool: the point rule; counts one point check."},
+    {"motion_valid_xyz", (PyCFunction)(void (*)(void))Checker_motion_valid_xyz, METH_FASTCALL,
+     "motion_valid_xyz(ax, ay, az, bx, by, bz) -> bool: the motion rule; counts one motion check."},
+    {"state_valid", (PyCFunction)Checker_state_valid, METH_O,
+     "state_valid(state) -> bool: the point rule for state[0..2]; counts one point check."},
+    {"motion_valid_states", (PyCFunction)(void (*)(void))Checker_motion_valid_states, METH_FASTCALL,
+     "motion_valid_states(a, b[, ignored]) -> bool: the motion rule for a[0..2] -> b[0..2]; counts one motion."},
+    {"points_valid", (PyCFunction)(void (*)(void))Checker_points_valid, METH_FASTCALL,
+     "points_valid(points, out): out[i] = point rule for row i of points (n, 3); counts n point checks."},
+    {"motions_valid_from", (PyCFunction)(void (*)(void))Checker_motions_valid_from, METH_FASTCALL,
+     "motions_valid_from(origin, targets, out, count_points): out[i] = motion rule origin -> targets[i]."},
+    {"candidates", (PyCFunction)(void (*)(void))Checker_candidates, METH_FASTCALL,
+     "candidates(lox, loy, loz, hix, hiy, hiz) -> list: obstacles whose grown sphere may meet the box."},
+    {NULL}
+};
+
+static PyMemberDef Checker_members[] = {
+    {"points", T_LONGLONG, offsetof(CheckerObject, points), 0, "point checks answered"},
+    {"motions", T_LONGLONG, offsetof(CheckerObject, motions), 0, "motion checks answered"},
+    {"clearances", T_LONGLONG, offsetof(CheckerObject, clearances), 0, "clearance queries answered"},
+    {NULL}
+};
+
+static PyGetSetDef Checker_getset[] = {
+    {"cells_per_axis", (getter)Checker_get_cells_per_axis, NULL, "grid resolution of the broad phase", NULL},
+    {NULL}
+};
+
+static PyTypeObject CheckerType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "toolkit._core.Checker",
+    .tp_basicsize = sizeof(CheckerObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "Checker(centers, grown, center, radius, wall, margin): the contract's validity rule in C.",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)Checker_init,
+    .tp_dealloc = (destructor)Checker_dealloc,
+    .tp_methods = Checker_methods,
+    .tp_members = Checker_members,
+    .tp_getset = Checker_getset,
+};
+
+/* ------------------------------------------------------------------ lattice_astar */
+
+static int check_signals(void *unused)
+{
+    return PyErr_CheckSignals() < 0;
+}
+
+static int read_vector(PyObject *obj, double *out, Py_ssize_t n, const char *what)
+{
+    PyObject *seq = PySequence_Fast(obj, what);
+    if (!seq)
+        return -1;
+    if (PySequence_Fast_GET_SIZE(seq) != n) {
+        PyErr_Format(PyExc_ValueError, "%s must hold %zd numbers", what, n);
+        Py_DECREF(seq);
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        out[i] = PyFloat_AsDouble(PySequence_Fast_GET_ITEM(seq, i));
+        if (out[i] == -1.0 && PyErr_Occurred()) {
+            Py_DECREF(seq);
+            return -1;
+        }
+    }
+    Py_DECREF(seq);
+    return 0;
+}
+
+static PyObject *lattice_astar(PyObject *module, PyObject *args, PyObject *kwargs)
+{
+    static char *keywords[] = {"checker", "start", "goal", "step", "weight", "trigger", "tolerance",
+                               "convergence", "h_start", "edge_costs", "time_left_s", NULL};
+    CheckerObject *checker;
+    PyObject *start, *goal, *edge_costs;
+    la_params params;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "O!OOddddpdOd", keywords, &CheckerType, &checker,
+                                     &start, &goal, &params.step, &params.weight, &params.trigger,
+                                     &params.tolerance, &params.convergence, &params.h_start, &edge_costs,
+                                     &params.time_left_s))
+        return NULL;
+    if (!ready(checker) || read_vector(start, params.start, 3, "start") < 0
+        || read_vector(goal, params.goal, 3, "goal") < 0
+        || read_vector(edge_costs, params.edge_cost, 26, "edge_costs") < 0)
+        return NULL;
+    la_result result;
+    la_search(&checker->world, &params, &result, check_signals, NULL);
+    checker->points += result.point_checks;
+    checker->motions += result.motion_checks;
+    if (result.status == LA_INTERRUPTED) {
+        free(result.path);
+        return NULL;  /* the signal handler's exception (KeyboardInterrupt) is set */
+    }
+    if (result.status == LA_NO_MEMORY) {
+        free(result.path);
+        return PyErr_NoMemory();
+    }
+    const char *status = result.status == LA_EXACT ? "exact" : result.status == LA_TIMEOUT ? "timeout" : "infeasible";
+    PyObject *path;
+    if (result.path) {
+        path = PyByteArray_FromStringAndSize((const char *)result.path,
+                                             (Py_ssize_t)(result.path_len * 3 * sizeof(double)));
+        free(result.path);
+        if (!path)
+            return NULL;
+    } else {
+        path = Py_NewRef(Py_None);
+    }
+    return Py_BuildValue("sNLLL", status, path, result.expanded, result.generated, result.convergence_steps);
+}
+
+static PyMethodDef module_methods[] = {
+    {"lattice_astar", (PyCFunction)(void (*)(void))lattice_astar, METH_VARARGS | METH_KEYWORDS,
+     "lattice_astar(checker, start, goal, step, weight, trigger, tolerance, convergence, h_start, edge_costs, "
+     "time_left_s) -> (status, path bytes or None, expanded, generated, convergence_steps)."},
+    {NULL}
+};
+
+static struct PyModuleDef core_module = {
+    PyModuleDef_HEAD_INIT, "toolkit._core",
+    "The compiled core: the validity rule and the lattice A* (see toolkit/validity.py, planners/astar.py).",
+    -1, module_methods,
+};
+
+PyMODINIT_FUNC PyInit__core(void)
+{
+    if (PyType_Ready(&CheckerType) < 0)
+        return NULL;
+    for (int axis = 0; axis < 3; axis++)
+        if (!INDEX[axis] && !(INDEX[axis] = PyLong_FromLong(axis)))
+            return NULL;
+    PyObject *module = PyModule_Create(&core_module);
+    if (!module)
+        return NULL;
+    Py_INCREF(&CheckerType);
+    if (PyModule_AddObject(module, "Checker", (PyObject *)&CheckerType) < 0) {
+        Py_DECREF(&CheckerType);
+        Py_DECREF(module);
+        return NULL;
+    }
+    return module;
+}

@@ -1,0 +1,323 @@
+/* The contract's validity rule in C; see sphere_checker.h. */
+#include "sphere_checker.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* Cells per obstacle the grid may spend, and the per-axis cap (memory stays O(n)). */
+#define CELLS_PER_OBSTACLE 8.0
+#define MAX_DIMS 512
+/* Listings (obstacle-in-cell entries) allowed before the grid is coarsened. */
+#define LISTINGS_PER_OBSTACLE 64
+
+static int cell_of(const sc_world *w, double v, int axis)
+{
+    /* monotone in v, so a point inside a box always lands in the box's cell range */
+    double f = (v - w->origin[axis]) * w->inv_cell;
+    if (!(f >= 0.0))
+        return 0;
+    if (f >= (double)w->dims)
+        return w->dims - 1;
+    return (int)f;
+}
+
+static void cell_range(const sc_world *w, const double lo[3], const double hi[3], int a[3], int b[3])
+{
+    for (int axis = 0; axis < 3; axis++) {
+        a[axis] = cell_of(w, lo[axis] - w->margin, axis);
+        b[axis] = cell_of(w, hi[axis] + w->margin, axis);
+    }
+}
+
+/* Can obstacle k matter at all?  Only points within the wall ball are ever tested against it. */
+static int obstacle_reachable(const sc_world *w, int k)
+{
+    const double *c = w->xyz + 3 * k;
+    double dx = c[0] - w->center[0], dy = c[1] - w->center[1], dz = c[2] - w->center[2];
+    double reach = w->wall + w->grown[k] + w->margin;
+    return (dx * dx + dy * dy) + dz * dz <= reach * reach * (1.0 + 1e-9);
+}
+
+static int build_grid(sc_world *w, double radius, int dims)
+{
+    size_t cells = (size_t)dims * dims * dims;
+    w->dims = dims;
+    for (int axis = 0; axis < 3; axis++)
+        w->origin[axis] = w->center[axis] - radius;
+    w->inv_cell = (double)dims / (2.0 * radius);
+    free(w->cell_start);
+    free(w->items);
+    w->items = NULL;
+    w->cell_start = (int32_t *)calloc(cells + 1, sizeof(int32_t));
+    if (!w->cell_start)
+        return -1;
+    /* pass 1: count listings per cell */
+    size_t total = 0;
+    for (int k = 0; k < w->n; k++) {
+        if (!obstacle_reachable(w, k))
+            continue;
+        const double *c = w->xyz + 3 * k;
+        double lo[3], hi[3];
+        int a[3], b[3];
+        for (int axis = 0; axis < 3; axis++) {
+            lo[axis] = c[axis] - w->grown[k];
+            hi[axis] = c[axis] + w->grown[k];
+        }
+        cell_range(w, lo, hi, a, b);
+        for (int i = a[0]; i <= b[0]; i++)
+            for (int j = a[1]; j <= b[1]; j++)
+                for (int l = a[2]; l <= b[2]; l++)
+                    w->cell_start[((size_t)i * dims + j) * dims + l + 1]++;
+        total += (size_t)(b[0] - a[0] + 1) * (b[1] - a[1] + 1) * (b[2] - a[2] + 1);
+        if (total > (size_t)LISTINGS_PER_OBSTACLE * w->n + (1u << 20) && dims > 1)
+            return 1;  /* too fine for these obstacles: the caller coarsens */
+    }
+    for (size_t cell = 0; cell < cells; cell++)
+        w->cell_start[cell + 1] += w->cell_start[cell];
+    w->items = (int32_t *)malloc((total ? total : 1) * sizeof(int32_t));
+    int32_t *fill = (int32_t *)malloc((cells + 1) * sizeof(int32_t));
+    if (!w->items || !fill) {
+        free(fill);
+        return -1;
+    }
+    memcpy(fill, w->cell_start, (cells + 1) * sizeof(int32_t));
+    /* pass 2: list each obstacle in its cells (ascending index within a cell) */
+    for (int k = 0; k < w->n; k++) {
+        if (!obstacle_reachable(w, k))
+            continue;
+        const double *c = w->xyz + 3 * k;
+        double lo[3], hi[3];
+        int a[3], b[3];
+        for (int axis = 0; axis < 3; axis++) {
+            lo[axis] = c[axis] - w->grown[k];
+            hi[axis] = c[axis] + w->grown[k];
+        }
+        cell_range(w, lo, hi, a, b);
+        for (int i = a[0]; i <= b[0]; i++)
+            for (int j = a[1]; j <= b[1]; j++)
+                for (int l = a[2]; l <= b[2]; l++)
+                    w->items[fill[((size_t)i * dims + j) * dims + l]++] = k;
+    }
+    free(fill);
+    return 0;
+}
+
+int sc_init(sc_world *w, const double *xyz, const double *grown, int n,
+            const double center[3], double radius, double wall, double margin)
+{
+    memset(w, 0, sizeof(*w));
+    for (int axis = 0; axis < 3; axis++)
+        w->center[axis] = center[axis];
+    w->wall = wall;
+    w->margin = margin;
+    w->n = n;
+    size_t count = n > 0 ? (size_t)n : 1;
+    w->xyz = (double *)malloc(3 * count * sizeof(double));
+    w->grown = (double *)malloc(count * sizeof(double));
+    w->stamp = (uint32_t *)calloc(count, sizeof(uint32_t));
+    w->scratch = (int32_t *)malloc(count * sizeof(int32_t));
+    if (!w->xyz || !w->grown || !w->stamp || !w->scratch) {
+        sc_free(w);
+        return -1;
+    }
+    if (n > 0) {
+        memcpy(w->xyz, xyz, 3 * (size_t)n * sizeof(double));
+        memcpy(w->grown, grown, (size_t)n * sizeof(double));
+    }
+    w->epoch = 0;
+    /* cells about one mean obstacle diameter across, at most ~8 cells per obstacle */
+    int dims = 1;
+    if (n > 0) {
+        double sum = 0.0;
+        for (int k = 0; k < n; k++)
+            sum += w->grown[k];
+        double diameter = 2.0 * sum / n;
+        double wanted = diameter > 0 ? ceil(2.0 * radius / diameter) : 1.0;
+        double cap = floor(cbrt(CELLS_PER_OBSTACLE * n));
+        if (cap < 1)
+            cap = 1;
+        if (wanted > cap)
+            wanted = cap;
+        if (wanted > MAX_DIMS)
+            wanted = MAX_DIMS;
+        dims = wanted < 1 ? 1 : (int)wanted;
+    }
+    for (;;) {
+        int status = build_grid(w, radius, dims);
+        if (status == 0)
+            return 0;
+        if (status < 0 || dims == 1) {
+            sc_free(w);
+            return -1;
+        }
+        dims = dims / 2 > 0 ? dims / 2 : 1;
+    }
+}
+
+void sc_free(sc_world *w)
+{
+    free(w->xyz);
+    free(w->grown);
+    free(w->cell_start);
+    free(w->items);
+    free(w->stamp);
+    free(w->scratch);
+    memset(w, 0, sizeof(*w));
+}
+
+/* The obstacles to decide for the box [lo, hi]: a cell's own list when the box
+ * sits in one cell (no copy), else a de-duplicated list in w->scratch. */
+static int near_list(sc_world *w, const double lo[3], const double hi[3], const int32_t **list)
+{
+    int a[3], b[3];
+    int dims = w->dims;
+    cell_range(w, lo, hi, a, b);
+    if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) {
+        size_t cell = ((size_t)a[0] * dims + a[1]) * dims + a[2];
+        *list = w->items + w->cell_start[cell];
+        return w->cell_start[cell + 1] - w->cell_start[cell];
+    }
+    if (++w->epoch == 0) {  /* wrapped: forget every stamp */
+        memset(w->stamp, 0, (size_t)(w->n > 0 ? w->n : 1) * sizeof(uint32_t));
+        w->epoch = 1;
+    }
+    uint32_t epoch = w->epoch;
+    int count = 0;
+    for (int i = a[0]; i <= b[0]; i++)
+        for (int j = a[1]; j <= b[1]; j++)
+            for (int l = a[2]; l <= b[2]; l++) {
+                size_t cell = ((size_t)i * dims + j) * dims + l;
+                for (int32_t s = w->cell_start[cell]; s < w->cell_start[cell + 1]; s++) {
+                    int32_t k = w->items[s];
+                    if (w->stamp[k] != epoch) {
+                        w->stamp[k] = epoch;
+                        w->scratch[count++] = k;
+                    }
+                }
+            }
+    *list = w->scratch;
+    return count;
+}
+
+int sc_candidates(sc_world *w, const double lo[3], const double hi[3], int32_t *out)
+{
+    const int32_t *list;
+    int count = near_list(w, lo, hi, &list);
+    if (list != out)
+        memmove(out, list, (size_t)count * sizeof(int32_t));
+    return count;
+}
+
+/* |c - p| > g, as geometry.py computes it: sqrt(((c-p)x^2 + (c-p)y^2) + (c-p)z^2). */
+static inline int clear_of_point(const double *c, double g, const double p[3])
+{
+    double ex = c[0] - p[0], ey = c[1] - p[1], ez = c[2] - p[2];
+    return sqrt((ex * ex + ey * ey) + ez * ez) > g;
+}
+
+/* dist(segment p -> p + d, c) > g, as geometry.segment_point_distances computes it. */
+static inline int clear_of_segment(const double *c, double g, const double p[3], const double d[3], double dd)
+{
+    double t = 0.0;
+    if (dd != 0.0) {
+        double rx = c[0] - p[0], ry = c[1] - p[1], rz = c[2] - p[2];
+        t = ((rx * d[0] + ry * d[1]) + rz * d[2]) / dd;
+        t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);
+    }
+    double ex = c[0] - (p[0] + t * d[0]);
+    double ey = c[1] - (p[1] + t * d[1]);
+    double ez = c[2] - (p[2] + t * d[2]);
+    return sqrt((ex * ex + ey * ey) + ez * ez) > g;
+}
+
+int sc_inside_wall(const sc_world *w, const double p[3])
+{
+    double dx = p[0] - w->center[0], dy = p[1] - w->center[1], dz = p[2] - w->center[2];
+    return sqrt((dx * dx + dy * dy) + dz * dz) <= w->wall;
+}
+
+int sc_point_valid(sc_world *w, const double p[3])
+{
+    if (!sc_inside_wall(w, p))
+        return 0;  /* also refuses NaN and infinities before the grid sees them */
+    const int32_t *list;
+    int count = near_list(w, p, p, &list);
+    for (int s = 0; s < count; s++) {
+        int32_t k = list[s];
+        if (!clear_of_point(w->xyz + 3 * k, w->grown[k], p))
+            return 0;
+    }
+    return 1;
+}
+
+int sc_motion_valid(sc_world *w, const double p[3], const double q[3])
+{
+    if (!sc_inside_wall(w, p) || !sc_inside_wall(w, q))
+        return 0;  /* the ball is convex: the whole segment is inside too */
+    double lo[3], hi[3], d[3];
+    for (int axis = 0; axis < 3; axis++) {
+        lo[axis] = p[axis] < q[axis] ? p[axis] : q[axis];
+        hi[axis] = p[axis] < q[axis] ? q[axis] : p[axis];
+        d[axis] = q[axis] - p[axis];
+    }
+    double dd = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+    const int32_t *list;
+    int count = near_list(w, lo, hi, &list);
+    for (int s = 0; s < count; s++) {
+        int32_t k = list[s];
+        const double *c = w->xyz + 3 * k;
+        double g = w->grown[k];
+        if (!clear_of_point(c, g, p) || !clear_of_point(c, g, q) || !clear_of_segment(c, g, p, d, dd))
+            return 0;
+    }
+    return 1;
+}
+
+void sc_motions_from(sc_world *w, const double p[3], const double *targets, int n, unsigned char *out)
+{
+    if (n <= 0)
+        return;
+    if (!sc_point_valid(w, p)) {
+        memset(out, 0, (size_t)n);
+        return;
+    }
+    double lo[3] = {p[0], p[1], p[2]}, hi[3] = {p[0], p[1], p[2]};
+    double reach2 = 0.0;
+    for (int i = 0; i < n; i++) {
+        const double *q = targets + 3 * i;
+        double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
+        double length2 = (dx * dx + dy * dy) + dz * dz;
+        if (length2 > reach2)
+            reach2 = length2;
+        for (int axis = 0; axis < 3; axis++) {
+            if (q[axis] < lo[axis]) lo[axis] = q[axis];
+            if (q[axis] > hi[axis]) hi[axis] = q[axis];
+        }
+    }
+    for (int i = 0; i < n; i++)
+        out[i] = (unsigned char)sc_inside_wall(w, targets + 3 * i);
+    const int32_t *list;
+    int count = near_list(w, lo, hi, &list);
+    double reach = sqrt(reach2);
+    for (int s = 0; s < count; s++) {
+        int32_t k = list[s];
+        const double *c = w->xyz + 3 * k;
+        double g = w->grown[k];
+        /* A sphere farther from p than g + the longest motion clears every motion and
+         * endpoint by a wide margin (1e-9 relative, far above rounding): skip it. */
+        double ex = c[0] - p[0], ey = c[1] - p[1], ez = c[2] - p[2];
+        double far = g + reach + w->margin;
+        if ((ex * ex + ey * ey) + ez * ez > far * far * (1.0 + 1e-9))
+            continue;
+        for (int i = 0; i < n; i++) {
+            if (!out[i])
+                continue;
+            const double *q = targets + 3 * i;
+            double d[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
+            double dd = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+            if (!clear_of_point(c, g, q) || !clear_of_segment(c, g, p, d, dd))
+                out[i] = 0;
+        }
+    }
+}

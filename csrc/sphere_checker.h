@@ -1,0 +1,74 @@
+/* The contract's validity rule for sphere worlds, in plain C99.
+ *
+ * Shared by the Python extension (toolkit._core) and the C++ OMPL harness in
+ * benchmarks/perf/, so both sides of every speed ratio answer with the same
+ * code.  Decisions are the closed form of toolkit/geometry.py, written in the
+ * same order of operations (compile with -ffp-contract=off so no fused
+ * multiply-add changes a rounding):
+ *
+ *   point p valid   iff |p - C| <= R - rim  and  |p - c_k| > r_k + rim for all k
+ *   motion p->q     iff p, q valid and dist(segment, c_k) > r_k + rim for all k
+ *
+ * Broad phase: a uniform grid over the boundary's bounding cube, cells about
+ * one obstacle across, capped at ~8 cells per obstacle (memory O(n)).  Each
+ * obstacle is listed in every cell its grown bounding box (plus a margin)
+ * touches, so the cells a query's box touches hold every obstacle that can
+ * matter: a superset, decided exactly afterwards.  For obstacles spread
+ * through the arena a query looks at O(1) of them, whatever their number.
+ *
+ * Nothing here counts checks; callers count, so the count means the same
+ * thing for every planner (see toolkit/validity.py).
+ */
+#ifndef SPHERE_CHECKER_H
+#define SPHERE_CHECKER_H
+
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    double center[3];     /* boundary centre C */
+    double wall;          /* R - rim: the largest valid |p - C| */
+    double margin;        /* slack added to every box, far above rounding error */
+    int n;                /* obstacle count */
+    double *xyz;          /* (n, 3) centres */
+    double *grown;        /* (n,) radius + rim */
+    /* grid */
+    double origin[3];
+    double inv_cell;
+    int dims;             /* cells per axis (a cube of dims^3 cells) */
+    int32_t *cell_start;  /* (dims^3 + 1) CSR offsets into items */
+    int32_t *items;       /* obstacle indices, cell by cell */
+    uint32_t *stamp;      /* (n,) last query that listed each obstacle: de-duplication */
+    uint32_t epoch;
+    int32_t *scratch;     /* (n,) candidate buffer */
+} sc_world;
+
+/* Build the checker.  xyz (n*3) and grown (n) are copied.  Returns 0, or -1 when out of memory. */
+int sc_init(sc_world *w, const double *xyz, const double *grown, int n,
+            const double center[3], double radius, double wall, double margin);
+void sc_free(sc_world *w);
+
+/* Obstacles whose grown sphere may meet the box [lo, hi] (a superset), written to
+ * out (room for n); returns how many.  Order: grid order, each index once. */
+int sc_candidates(sc_world *w, const double lo[3], const double hi[3], int32_t *out);
+
+/* |p - C| <= R - rim: the boundary half of the point rule. */
+int sc_inside_wall(const sc_world *w, const double p[3]);
+
+/* The point rule. */
+int sc_point_valid(sc_world *w, const double p[3]);
+
+/* The motion rule (both endpoints and the exact segment). */
+int sc_motion_valid(sc_world *w, const double p[3], const double q[3]);
+
+/* out[i] = motion rule for p -> targets[i] (targets: n*3), one broad-phase query for all. */
+void sc_motions_from(sc_world *w, const double p[3], const double *targets, int n, unsigned char *out);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

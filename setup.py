@@ -1,0 +1,19 @@
+"""Build the compiled core (toolkit._core); everything else is in pyproject.toml.
+
+The C sources in csrc/ need only Python's headers and a C compiler.  No fused
+multiply-add contraction: the checker must round exactly like toolkit/geometry.py.
+"""
+
+import sys
+
+from setuptools import Extension, setup
+
+unix_flags = ["-O3", "-std=c99", "-ffp-contract=off", "-fno-fast-math"]
+core = Extension(
+    "toolkit._core",
+    sources=["csrc/coremodule.c", "csrc/sphere_checker.c", "csrc/lattice_astar.c"],
+    depends=["csrc/sphere_checker.h", "csrc/lattice_astar.h"],
+    extra_compile_args=[] if sys.platform == "win32" else unix_flags,
+)
+
+setup(ext_modules=[core])
