@@ -87,40 +87,77 @@ static int need_args(const char *name, Py_ssize_t nargs, Py_ssize_t low, Py_ssiz
 
 /* ------------------------------------------------------------------ Checker */
 
+/* obstacles[k].center[0..2] and obstacles[k].radius + rim, read straight from the World's
+ * Sphere objects: no numpy on the way in, which matters in a freshly forked run */
+static int read_obstacles(PyObject *obstacles, double rim, double **xyz_out, double **grown_out, Py_ssize_t *n_out)
+{
+    PyObject *seq = PySequence_Fast(obstacles, "obstacles must be a sequence of spheres");
+    if (!seq)
+        return -1;
+    Py_ssize_t n = PySequence_Fast_GET_SIZE(seq);
+    double *xyz = (double *)malloc((size_t)(n > 0 ? n : 1) * 3 * sizeof(double));
+    double *grown = (double *)malloc((size_t)(n > 0 ? n : 1) * sizeof(double));
+    if (!xyz || !grown) {
+        free(xyz);
+        free(grown);
+        Py_DECREF(seq);
+        PyErr_NoMemory();
+        return -1;
+    }
+    for (Py_ssize_t k = 0; k < n; k++) {
+        PyObject *sphere = PySequence_Fast_GET_ITEM(seq, k);
+        PyObject *center = PyObject_GetAttrString(sphere, "center");
+        PyObject *radius = center ? PyObject_GetAttrString(sphere, "radius") : NULL;
+        int bad = !radius || read_state(center, xyz + 3 * k) < 0;
+        if (!bad) {
+            double r = PyFloat_AsDouble(radius);
+            bad = r == -1.0 && PyErr_Occurred();
+            grown[k] = r + rim;  /* the same single rounding as numpy's radii + rim */
+        }
+        Py_XDECREF(center);
+        Py_XDECREF(radius);
+        if (bad) {
+            free(xyz);
+            free(grown);
+            Py_DECREF(seq);
+            return -1;
+        }
+    }
+    Py_DECREF(seq);
+    *xyz_out = xyz;
+    *grown_out = grown;
+    *n_out = n;
+    return 0;
+}
+
 static int Checker_init(CheckerObject *self, PyObject *args, PyObject *kwargs)
 {
-    static char *keywords[] = {"centers", "grown", "center", "radius", "wall", "margin", NULL};
-    PyObject *centers_obj, *grown_obj;
-    double center[3], radius, wall, margin;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OO(ddd)ddd", keywords, &centers_obj, &grown_obj,
+    static char *keywords[] = {"obstacles", "rim", "center", "radius", "wall", "margin", NULL};
+    PyObject *obstacles;
+    double rim, center[3], radius, wall, margin;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "Od(ddd)ddd", keywords, &obstacles, &rim,
                                      &center[0], &center[1], &center[2], &radius, &wall, &margin))
         return -1;
     if (!(radius > 0) || !(margin >= 0)) {
         PyErr_SetString(PyExc_ValueError, "radius must be > 0 and margin >= 0");
         return -1;
     }
-    Py_buffer centers, grown;
-    if (read_doubles(centers_obj, &centers, 3, "centers") < 0)
+    double *xyz, *grown;
+    Py_ssize_t n;
+    if (read_obstacles(obstacles, rim, &xyz, &grown, &n) < 0)
         return -1;
-    if (read_doubles(grown_obj, &grown, 1, "grown") < 0) {
-        PyBuffer_Release(&centers);
-        return -1;
-    }
-    Py_ssize_t n = grown.len / 8;
-    int status = -2;
-    if (centers.len / 24 == n && n < INT32_MAX) {
-        if (self->ready)
-            sc_free(&self->world);
-        self->ready = 0;
-        status = sc_init(&self->world, (const double *)centers.buf, (const double *)grown.buf, (int)n,
-                         center, radius, wall, margin);
-    }
-    PyBuffer_Release(&centers);
-    PyBuffer_Release(&grown);
-    if (status == -2) {
-        PyErr_SetString(PyExc_ValueError, "centers must hold 3 numbers per entry of grown");
+    if (n >= INT32_MAX) {
+        free(xyz);
+        free(grown);
+        PyErr_SetString(PyExc_ValueError, "too many obstacles");
         return -1;
     }
+    if (self->ready)
+        sc_free(&self->world);
+    self->ready = 0;
+    int status = sc_init(&self->world, xyz, grown, (int)n, center, radius, wall, margin);
+    free(xyz);
+    free(grown);
     if (status < 0) {
         PyErr_NoMemory();
         return -1;
@@ -312,7 +349,7 @@ static PyTypeObject CheckerType = {
     .tp_name = "toolkit._core.Checker",
     .tp_basicsize = sizeof(CheckerObject),
     .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_doc = "Checker(centers, grown, center, radius, wall, margin): the contract's validity rule in C.",
+    .tp_doc = "Checker(obstacles, rim, center, radius, wall, margin): the contract's validity rule in C; obstacles: objects with .center (3) and .radius.",
     .tp_new = PyType_GenericNew,
     .tp_init = (initproc)Checker_init,
     .tp_dealloc = (destructor)Checker_dealloc,

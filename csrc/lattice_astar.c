@@ -2,6 +2,7 @@
 #define _POSIX_C_SOURCE 199309L  /* clock_gettime under -std=c99 */
 #include "lattice_astar.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -58,37 +59,76 @@ static long long pack(long long i, long long j, long long k)
     return ((i + BIAS) << (2 * BITS)) | ((j + BIAS) << BITS) | (k + BIAS);
 }
 
-/* ------------------------------------------------------------------ nodes and their index */
+/* ------------------------------------------------------------------ nodes, in blocks
+ *
+ * Nodes live in 4x4x4 blocks of the lattice, created when a search first
+ * reaches them and found through a hash table of block keys.  The 26
+ * neighbours of a node mostly share its block, and A* expands nodes near the
+ * last one, so the lookups of the close-list and g checks stay in cache.  A
+ * node is (block, slot); it exists once its g is finite.
+ */
+
+#define BLOCK_BITS 2
+#define ID_BITS 31                 /* node ids: block index * BLOCK_NODES + slot < 2^31 */
+#define MAX_COUNTER ((1ULL << (64 - ID_BITS)) - 1)
+#define BLOCK_SIDE (1 << BLOCK_BITS)
+#define BLOCK_NODES (BLOCK_SIDE * BLOCK_SIDE * BLOCK_SIDE)
+#define LOCAL_MASK (BLOCK_SIDE - 1)
 
 typedef struct {
-    long long key;
-    double g;
-    int parent;      /* node id, -1 for the start */
-    int closed;
-} node;
+    long long key;                 /* block coordinates, packed */
+    unsigned long long closed;     /* bit per slot: expanded */
+    double g[BLOCK_NODES];         /* +inf until reached */
+    int parent[BLOCK_NODES];       /* node id of the parent, -1 for the start */
+} block;
 
 typedef struct {
-    node *nodes;
+    block *blocks;
     int count, capacity;
-    int *slots;      /* hash table of node ids, -1 empty; capacity a power of two */
+    int *slots;                    /* hash table of block indices, -1 empty; a power of two long */
     unsigned long long slot_mask;
     int slot_bits;
+    long long last_key;            /* one-entry memo of the last block looked up */
+    int last_index;
 } node_table;
 
-static unsigned long long slot_of(const node_table *t, long long key)
+/* node id = block index * BLOCK_NODES + slot */
+#define NODE_BLOCK(id) ((id) >> (3 * BLOCK_BITS))
+#define NODE_SLOT(id) ((id) & (BLOCK_NODES - 1))
+
+static void split_key(long long key, long long *block_key, int *slot)
 {
-    return ((unsigned long long)key * 0x9E3779B97F4A7C15ULL) >> (64 - t->slot_bits);
+    long long fi = (key >> (2 * BITS)) & MASK, fj = (key >> BITS) & MASK, fk = key & MASK;  /* biased, >= 0 */
+    *block_key = ((fi >> BLOCK_BITS) << (2 * BITS)) | ((fj >> BLOCK_BITS) << BITS) | (fk >> BLOCK_BITS);
+    *slot = (int)(((fi & LOCAL_MASK) << (2 * BLOCK_BITS)) | ((fj & LOCAL_MASK) << BLOCK_BITS) | (fk & LOCAL_MASK));
+}
+
+static long long key_of(const node_table *t, int id)
+{
+    long long bk = t->blocks[NODE_BLOCK(id)].key;
+    int slot = NODE_SLOT(id);
+    long long fi = (((bk >> (2 * BITS)) & MASK) << BLOCK_BITS) | (slot >> (2 * BLOCK_BITS));
+    long long fj = (((bk >> BITS) & MASK) << BLOCK_BITS) | ((slot >> BLOCK_BITS) & LOCAL_MASK);
+    long long fk = ((bk & MASK) << BLOCK_BITS) | (slot & LOCAL_MASK);
+    return (fi << (2 * BITS)) | (fj << BITS) | fk;
+}
+
+static unsigned long long slot_of(const node_table *t, long long block_key)
+{
+    return ((unsigned long long)block_key * 0x9E3779B97F4A7C15ULL) >> (64 - t->slot_bits);
 }
 
 static int table_init(node_table *t)
 {
     t->count = 0;
-    t->capacity = 1024;
-    t->slot_bits = 11;
+    t->capacity = 64;
+    t->slot_bits = 8;
     t->slot_mask = (1ULL << t->slot_bits) - 1;
-    t->nodes = (node *)malloc((size_t)t->capacity * sizeof(node));
+    t->last_key = -1;
+    t->last_index = -1;
+    t->blocks = (block *)malloc((size_t)t->capacity * sizeof(block));
     t->slots = (int *)malloc(((size_t)t->slot_mask + 1) * sizeof(int));
-    if (!t->nodes || !t->slots)
+    if (!t->blocks || !t->slots)
         return -1;
     memset(t->slots, 0xff, ((size_t)t->slot_mask + 1) * sizeof(int));
     return 0;
@@ -96,22 +136,29 @@ static int table_init(node_table *t)
 
 static void table_free(node_table *t)
 {
-    free(t->nodes);
+    free(t->blocks);
     free(t->slots);
 }
 
-static int table_find(const node_table *t, long long key)
+static int block_find(node_table *t, long long block_key)
 {
-    unsigned long long s = slot_of(t, key);
+    if (block_key == t->last_key)
+        return t->last_index;
+    unsigned long long s = slot_of(t, block_key);
     for (;;) {
-        int id = t->slots[s];
-        if (id < 0 || t->nodes[id].key == key)
-            return id;
+        int index = t->slots[s];
+        if (index < 0)
+            return -1;
+        if (t->blocks[index].key == block_key) {
+            t->last_key = block_key;
+            t->last_index = index;
+            return index;
+        }
         s = (s + 1) & t->slot_mask;
     }
 }
 
-static int table_grow_slots(node_table *t)
+static int grow_slots(node_table *t)
 {
     int bits = t->slot_bits + 1;
     unsigned long long size = 1ULL << bits;
@@ -123,62 +170,76 @@ static int table_grow_slots(node_table *t)
     t->slots = slots;
     t->slot_bits = bits;
     t->slot_mask = size - 1;
-    for (int id = 0; id < t->count; id++) {
-        unsigned long long s = slot_of(t, t->nodes[id].key);
+    for (int index = 0; index < t->count; index++) {
+        unsigned long long s = slot_of(t, t->blocks[index].key);
         while (t->slots[s] >= 0)
             s = (s + 1) & t->slot_mask;
-        t->slots[s] = id;
+        t->slots[s] = index;
     }
     return 0;
 }
 
-/* a new node for a key known to be absent; returns its id or -1 (no memory) */
-static int table_add(node_table *t, long long key)
+/* a new, empty block for a key known to be absent; its index, or -1 (no memory) */
+static int block_add(node_table *t, long long block_key)
 {
     if (t->count == t->capacity) {
-        if (t->capacity > (1 << 29))
+        if (t->capacity >= (int)((1LL << ID_BITS) >> (3 * BLOCK_BITS)) / 2)
             return -1;
-        node *grown = (node *)realloc(t->nodes, (size_t)t->capacity * 2 * sizeof(node));
+        block *grown = (block *)realloc(t->blocks, (size_t)t->capacity * 2 * sizeof(block));
         if (!grown)
             return -1;
-        t->nodes = grown;
+        t->blocks = grown;
         t->capacity *= 2;
     }
-    if ((unsigned long long)(t->count + 1) * 2 > t->slot_mask + 1 && table_grow_slots(t) < 0)
+    if ((unsigned long long)(t->count + 1) * 2 > t->slot_mask + 1 && grow_slots(t) < 0)
         return -1;
-    int id = t->count++;
-    t->nodes[id].key = key;
-    t->nodes[id].g = INFINITY;
-    t->nodes[id].parent = -1;
-    t->nodes[id].closed = 0;
-    unsigned long long s = slot_of(t, key);
+    int index = t->count++;
+    block *b = &t->blocks[index];
+    b->key = block_key;
+    b->closed = 0;
+    for (int slot = 0; slot < BLOCK_NODES; slot++) {
+        b->g[slot] = INFINITY;
+        b->parent[slot] = -1;
+    }
+    unsigned long long s = slot_of(t, block_key);
     while (t->slots[s] >= 0)
         s = (s + 1) & t->slot_mask;
-    t->slots[s] = id;
-    return id;
+    t->slots[s] = index;
+    t->last_key = block_key;
+    t->last_index = index;
+    return index;
 }
 
-/* ------------------------------------------------------------------ the open list */
+/* ------------------------------------------------------------------ the open list
+ *
+ * A 4-ary heap: half the depth of a binary one, and the four children of an
+ * entry share one or two cache lines.  Any correct priority queue pops in the
+ * same order here, because the order is total (the counter is unique).
+ */
 
+/* 24 bytes: the push counter (unique, so it decides every remaining tie) in the high
+ * bits of `order`, the node id in the low 31 */
 typedef struct {
     double f, h;
-    long long counter;
-    int id;
+    unsigned long long order;
 } entry;
+
+#define ENTRY(f, h, counter, id) ((entry){(f), (h), ((unsigned long long)(counter) << ID_BITS) | (unsigned)(id)})
+#define ENTRY_ID(e) ((int)((e).order & ((1ULL << ID_BITS) - 1)))
 
 typedef struct {
     entry *items;
     size_t size, capacity;
 } heap;
 
-/* Python's tuple order on (f, h, counter, key): counter is unique, so this is total. */
+/* Python's tuple order on (f, h, counter, key) */
 static int before(const entry *a, const entry *b)
 {
     if (a->f != b->f)
         return a->f < b->f;
     if (a->h != b->h)
         return a->h < b->h;
-    return a->counter < b->counter;
+    return a->order < b->order;
 }
 
 static int heap_push(heap *q, entry e)
@@ -193,7 +254,7 @@ static int heap_push(heap *q, entry e)
     }
     size_t i = q->size++;
     while (i > 0) {
-        size_t up = (i - 1) / 2;
+        size_t up = (i - 1) / 4;
         if (!before(&e, &q->items[up]))
             break;
         q->items[i] = q->items[up];
@@ -209,15 +270,17 @@ static entry heap_pop(heap *q)
     entry last = q->items[--q->size];
     size_t i = 0, n = q->size;
     for (;;) {
-        size_t child = 2 * i + 1;
-        if (child >= n)
+        size_t first = 4 * i + 1;
+        if (first >= n)
             break;
-        if (child + 1 < n && before(&q->items[child + 1], &q->items[child]))
-            child++;
-        if (!before(&q->items[child], &last))
+        size_t best = first, end = first + 4 < n ? first + 4 : n;
+        for (size_t child = first + 1; child < end; child++)
+            if (before(&q->items[child], &q->items[best]))
+                best = child;
+        if (!before(&q->items[best], &last))
             break;
-        q->items[i] = q->items[child];
-        i = child;
+        q->items[i] = q->items[best];
+        i = best;
     }
     if (n)
         q->items[i] = last;
@@ -314,16 +377,16 @@ static int converge(search *s, const double point[3], double distance)
 static int reconstruct(search *s, node_table *t, int id)
 {
     long long lattice = 0;
-    for (int at = id; at >= 0; at = t->nodes[at].parent)
+    for (int at = id; at >= 0; at = t->blocks[NODE_BLOCK(at)].parent[NODE_SLOT(at)])
         lattice++;
     long long total = lattice + s->tail_len;
     double *path = (double *)malloc((size_t)total * 3 * sizeof(double));
     if (!path)
         return -1;
     long long row = lattice - 1;
-    for (int at = id; at >= 0; at = t->nodes[at].parent, row--) {
+    for (int at = id; at >= 0; at = t->blocks[NODE_BLOCK(at)].parent[NODE_SLOT(at)], row--) {
         long long i, j, k;
-        index_of(t->nodes[at].key, &i, &j, &k);
+        index_of(key_of(t, at), &i, &j, &k);
         point_of(s->params, i, j, k, path + 3 * row);
     }
     if (s->tail_len)
@@ -343,18 +406,21 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
     result->status = LA_NO_MEMORY;
     if (table_init(&t) < 0)
         goto done;
-    int start = table_add(&t, pack(0, 0, 0));
-    if (start < 0)
+    long long start_block;
+    int start_slot;
+    split_key(pack(0, 0, 0), &start_block, &start_slot);
+    int start_index = block_add(&t, start_block);
+    if (start_index < 0)
         goto done;
-    t.nodes[start].g = 0.0;
+    t.blocks[start_index].g[start_slot] = 0.0;
+    int start = start_index * BLOCK_NODES + start_slot;
     long long counter = 0;
-    if (heap_push(&open, (entry){params->weight * params->h_start, params->h_start, counter, start}) < 0)
+    if (heap_push(&open, ENTRY(params->weight * params->h_start, params->h_start, counter, start)) < 0)
         goto done;
 
     double targets[26 * 3];
-    double successor_h[26];
     unsigned char valid[26];
-    int fresh[26];
+    int fresh[26], fresh_block[26], fresh_slot[26];
     for (;;) {
         if (open.size == 0) {
             result->status = LA_INFEASIBLE;
@@ -371,11 +437,14 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
             }
         }
         entry top = heap_pop(&open);
-        node *here = &t.nodes[top.id];
-        if (here->closed)
+        int top_id = ENTRY_ID(top);
+        block *home = &t.blocks[NODE_BLOCK(top_id)];
+        unsigned long long bit = 1ULL << NODE_SLOT(top_id);
+        if (home->closed & bit)
             continue;  /* a stale entry: this node was already expanded with a better g */
-        here->closed = 1;
-        long long key = here->key, i, j, k;
+        home->closed |= bit;
+        double g_here = home->g[NODE_SLOT(top_id)];
+        long long key = key_of(&t, top_id), i, j, k;
         index_of(key, &i, &j, &k);
         double point[3];
         point_of(params, i, j, k, point);
@@ -384,7 +453,7 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
             if (outcome < 0)
                 break;
             if (outcome > 0) {
-                result->status = reconstruct(&s, &t, top.id) < 0 ? LA_NO_MEMORY : LA_EXACT;
+                result->status = reconstruct(&s, &t, top_id) < 0 ? LA_NO_MEMORY : LA_EXACT;
                 break;
             }
         }
@@ -392,37 +461,47 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
         /* close-list check first: it is free, the geometric checks are not */
         int n_fresh = 0;
         for (int n = 0; n < 26; n++) {
-            int id = table_find(&t, key + OFFSET[n]);
-            if (id < 0 || !t.nodes[id].closed) {
-                fresh[n_fresh] = n;
-                point_of(params, i + DIR[n][0], j + DIR[n][1], k + DIR[n][2], targets + 3 * n_fresh);
-                n_fresh++;
-            }
+            long long block_key;
+            int slot;
+            split_key(key + OFFSET[n], &block_key, &slot);
+            int index = block_find(&t, block_key);
+            if (index >= 0 && (t.blocks[index].closed >> slot) & 1ULL)
+                continue;
+            fresh[n_fresh] = n;
+            fresh_block[n_fresh] = index;  /* -1: not created yet */
+            fresh_slot[n_fresh] = slot;
+            point_of(params, i + DIR[n][0], j + DIR[n][1], k + DIR[n][2], targets + 3 * n_fresh);
+            n_fresh++;
         }
         if (!n_fresh)
             continue;
         sc_motions_from(w, point, targets, n_fresh, valid);
         result->point_checks += n_fresh;
         result->motion_checks += n_fresh;
-        double g_here = t.nodes[top.id].g;
-        for (int slot = 0; slot < n_fresh; slot++) {
-            if (!valid[slot])
+        for (int f = 0; f < n_fresh; f++) {
+            if (!valid[f])
                 continue;
-            int n = fresh[slot];
-            long long next_key = key + OFFSET[n];
+            int n = fresh[f];
             double g_next = g_here + params->edge_cost[n];
-            int id = table_find(&t, next_key);
-            if (id >= 0 && !(g_next < t.nodes[id].g))
+            int index = fresh_block[f], slot = fresh_slot[f];
+            if (index < 0) {
+                long long block_key;
+                split_key(key + OFFSET[n], &block_key, &slot);
+                /* an earlier successor of this node may have created the block since */
+                if ((index = block_find(&t, block_key)) < 0 && (index = block_add(&t, block_key)) < 0)
+                    goto done;
+                fresh_block[f] = index;
+            }
+            block *b = &t.blocks[index];
+            if (!(g_next < b->g[slot]))
                 continue;
-            if (id < 0 && (id = table_add(&t, next_key)) < 0)
-                goto done;
-            t.nodes[id].g = g_next;
-            t.nodes[id].parent = top.id;
-            counter++;
+            b->g[slot] = g_next;
+            b->parent[slot] = top_id;
+            if (++counter > (long long)MAX_COUNTER)
+                goto done;  /* 8.6e9 pushes: far beyond any search that fits in memory */
             result->generated++;
-            successor_h[slot] = goal_distance(params, targets + 3 * slot);
-            double h = successor_h[slot];
-            if (heap_push(&open, (entry){g_next + params->weight * h, h, counter, id}) < 0)
+            double h = goal_distance(params, targets + 3 * f);
+            if (heap_push(&open, ENTRY(g_next + params->weight * h, h, counter, index * BLOCK_NODES + slot)) < 0)
                 goto done;
         }
     }

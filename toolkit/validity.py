@@ -37,6 +37,13 @@ except ImportError as error:  # pragma: no cover - an install without the compil
                       "Spherebench with `python -m pip install .` (it needs a C compiler)") from error
 
 
+def _triple(p):
+    """``p`` itself when it is a flat sequence of three (read directly by the core), else reshaped."""
+    if (type(p) is tuple or type(p) is list or (type(p) is np.ndarray and p.ndim == 1)) and len(p) == 3:
+        return p
+    return np.asarray(p, dtype=float).reshape(3)
+
+
 class CheckCounts:
     """How many questions the checker answered (one per point, one per motion).
 
@@ -85,14 +92,14 @@ class ValidityChecker:
     """
 
     def __init__(self, world: World):
+        # No numpy here: the core reads the Sphere objects itself.  A run in a freshly forked
+        # process pays for every first touch of numpy's machinery, and set-up is on the clock.
         self.world = world
-        self._centre = np.asarray(world.boundary.center, dtype=float)
         self._wall = world.boundary.radius - world.safety_rim
-        self._centers = np.ascontiguousarray(world.obstacle_centers, dtype=float)
-        self._grown = np.ascontiguousarray(world.obstacle_radii + world.safety_rim, dtype=float)
-        self._radii = world.obstacle_radii
         self._margin = 1e-6 * max(1.0, world.boundary.radius)
-        self._core = _core.Checker(self._centers, self._grown, tuple(float(c) for c in self._centre),
+        centre = world.boundary.center
+        self._core = _core.Checker(world.obstacles, float(world.safety_rim),
+                                   (float(centre[0]), float(centre[1]), float(centre[2])),
                                    float(world.boundary.radius), float(self._wall), self._margin)
         self.counts = CheckCounts(self._core)
         # the per-call entry points: bound C methods (see the module docstring)
@@ -108,8 +115,9 @@ class ValidityChecker:
         return self._core
 
     def _build_tree(self) -> None:
-        geometries = [fcl.Sphere(float(r) + self._margin) for r in self._grown]
-        objects = [fcl.CollisionObject(g, fcl.Transform(c)) for g, c in zip(geometries, self._centers)]
+        grown = self.world.obstacle_radii + self.world.safety_rim
+        geometries = [fcl.Sphere(float(r) + self._margin) for r in grown]
+        objects = [fcl.CollisionObject(g, fcl.Transform(c)) for g, c in zip(geometries, self.world.obstacle_centers)]
         self._manager = fcl.DynamicAABBTreeCollisionManager()
         self._manager.registerObjects(objects)
         self._manager.setup()
@@ -131,8 +139,7 @@ class ValidityChecker:
     # ------------------------------------------------------------------ points
     def point_valid(self, p) -> bool:
         """Is ``p`` (3,) a valid point?  Counts one point check."""
-        x, y, z = np.asarray(p, dtype=float).reshape(3).tolist()
-        return self._core.point_valid_xyz(x, y, z)
+        return self._core.state_valid(_triple(p))
 
     def points_valid(self, points) -> np.ndarray:
         """Validity of each row of ``points`` (n, 3): (n,) bool.  Counts n checks."""
@@ -147,9 +154,7 @@ class ValidityChecker:
 
         Counts one motion check (its endpoint tests are part of it).
         """
-        ax, ay, az = np.asarray(p, dtype=float).reshape(3).tolist()
-        bx, by, bz = np.asarray(q, dtype=float).reshape(3).tolist()
-        return self._core.motion_valid_xyz(ax, ay, az, bx, by, bz)
+        return self._core.motion_valid_states(_triple(p), _triple(q))
 
     def motions_valid_from(self, p, targets, *, count_points: bool = True) -> np.ndarray:
         """For one origin ``p`` (3,), which motions p -> targets[i] are valid?
@@ -174,8 +179,8 @@ class ValidityChecker:
         """
         p = np.asarray(p, dtype=float).reshape(3)
         self._core.clearances += 1
-        best = float(self.world.boundary.radius - np.linalg.norm(p - self._centre))
-        if not len(self._centers):
+        best = float(self.world.boundary.radius - np.linalg.norm(p - np.asarray(self.world.boundary.center)))
+        if not self.world.obstacles:
             return best
         if self._manager is None:
             self._build_tree()
@@ -189,5 +194,6 @@ class ValidityChecker:
             surface = data.result.min_distance + 1e-12 + self._margin + self.world.safety_rim
         else:
             # inside a grown sphere (rare): the nearest surface in closed form, over all obstacles
-            surface = float((np.linalg.norm(self._centers - p, axis=1) - self._radii).min())
+            gaps = np.linalg.norm(self.world.obstacle_centers - p, axis=1) - self.world.obstacle_radii
+            surface = float(gaps.min())
         return min(best, float(surface))
