@@ -14,7 +14,7 @@ import sys
 from toolkit.errors import SpherebenchError
 
 # subcommand modules, in the order ``bench --help`` lists them
-COMMANDS = ("run",)
+COMMANDS = ("run", "perf")
 
 
 class _Parser(argparse.ArgumentParser):

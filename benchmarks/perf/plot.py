@@ -1,0 +1,86 @@
+"""The suite's figure: log-log scaling panels and the end-to-end comparison.
+
+matplotlib is imported here only (toolkit/plot.py does not exist yet; move
+this there when it does, to keep one matplotlib module).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def plot(results: dict, path: Path) -> None:
+    panels = [p for p in ("scale_radius", "scale_obstacles", "end_to_end", "ompl") if _has(results, p)]
+    if not panels:
+        return
+    figure, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.4))
+    axes = [axes] if len(panels) == 1 else list(axes)
+    for axis, panel in zip(axes, panels):
+        globals()["_" + panel](axis, results)
+    figure.tight_layout()
+    figure.savefig(path, dpi=110)
+    plt.close(figure)
+
+
+def _has(results: dict, panel: str) -> bool:
+    if panel.startswith("scale"):
+        return bool(results.get("scale"))
+    return bool(results.get(panel if panel != "ompl" else "ompl", None))
+
+
+def _scale_radius(axis, results):
+    section = results["scale"]
+    for name, marker in (("step_sweep", "o"), ("arena_sweep", "s")):
+        rows = [r for r in section[name] if r.get("time_s")]
+        label = "R 100, step 100/x" if name == "step_sweep" else "step 1, R = x (same density)"
+        axis.plot([r["radius_over_step"] for r in rows], [1e3 * r["time_s"] for r in rows], marker + "-",
+                  label=f"time (ms), {label}")
+        axis.plot([r["radius_over_step"] for r in rows], [max(r["process_peak_mb"], 1e-3) for r in rows],
+                  marker + "--", label=f"process peak (MB), {label}")
+    axis.set(xscale="log", yscale="log", xlabel="arena radius / step", title="astar: time and memory vs lattice size")
+    axis.legend(fontsize=7)
+    axis.grid(True, which="both", alpha=0.3)
+
+
+def _scale_obstacles(axis, results):
+    rows = results["scale"]["obstacle_sweep"]
+    counts = [r["obstacles"] for r in rows]
+    axis.plot(counts, [r["ns_per_motion_check"] for r in rows], "o-", label="ns per motion check")
+    axis.plot(counts, [1e3 * r["time_s"] for r in rows if r.get("time_s")], "s-", label="astar plan (ms)")
+    axis.plot(counts, [max(r["candidates_per_query"], 1e-2) for r in rows], "^-", label="candidates per query")
+    axis.set(xscale="log", yscale="log", xlabel="obstacles (radius 100, step 1)", title="cost vs obstacle count")
+    axis.legend(fontsize=7)
+    axis.grid(True, which="both", alpha=0.3)
+
+
+def _end_to_end(axis, results):
+    rows = [r for r in results["end_to_end"] if r.get("total_s")]
+    methods = list(dict.fromkeys(r["method"] for r in rows))
+    worlds = list(dict.fromkeys(r["world"] for r in rows))
+    width = 0.8 / len(methods)
+    for m, method in enumerate(methods):
+        values = [next((1e3 * r["total_s"] for r in rows if r["world"] == w and r["method"] == method), 0) for w in worlds]
+        axis.bar([i + m * width for i in range(len(worlds))], values, width, label=method)
+    axis.set_xticks([i + 0.4 - width / 2 for i in range(len(worlds))], worlds, rotation=30, fontsize=7)
+    axis.set(yscale="log", ylabel="ms, end to end", title="load + set up + plan")
+    axis.legend(fontsize=7)
+
+
+def _ompl(axis, results):
+    rows = results["ompl"]["worlds"]
+    worlds = [r["world"] for r in rows]
+    series = [("python_isolated_s", "Python, fresh child"), ("python_warm_s", "Python, warm"),
+              ("python_numpy_warm_s", "Python, numpy callbacks"), ("cpp_warm_s", "C++ warm"),
+              ("cpp_cold_s", "C++ first run")]
+    series = [(k, label) for k, label in series if any(r.get(k) for r in rows)]
+    width = 0.8 / len(series)
+    for s, (key, label) in enumerate(series):
+        axis.bar([i + s * width for i in range(len(worlds))], [1e6 * (r.get(key) or 0) for r in rows], width, label=label)
+    axis.set_xticks([i + 0.4 - width / 2 for i in range(len(worlds))], worlds, rotation=30, fontsize=7)
+    axis.set(yscale="log", ylabel="us to first solution", title="RRTConnect: Python vs C++")
+    axis.legend(fontsize=7)
