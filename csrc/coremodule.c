@@ -20,6 +20,7 @@ typedef struct {
 } CheckerObject;
 
 static PyObject *INDEX[3];  /* 0, 1, 2 as Python ints: state[i] without building them per call */
+static PyObject *CENTER, *RADIUS;  /* interned attribute names */
 
 /* ------------------------------------------------------------------ buffers */
 
@@ -61,6 +62,16 @@ static int read_xyz(PyObject *const *args, double out[3])
 /* state[0], state[1], state[2] of any indexable object (an OMPL state, a tuple, an array) */
 static int read_state(PyObject *state, double out[3])
 {
+    if ((PyTuple_CheckExact(state) && PyTuple_GET_SIZE(state) == 3)
+        || (PyList_CheckExact(state) && PyList_GET_SIZE(state) == 3)) {
+        PyObject **items = PySequence_Fast_ITEMS(state);
+        for (int axis = 0; axis < 3; axis++) {
+            out[axis] = PyFloat_AsDouble(items[axis]);
+            if (out[axis] == -1.0 && PyErr_Occurred())
+                return -1;
+        }
+        return 0;
+    }
     for (int axis = 0; axis < 3; axis++) {
         PyObject *item = PyObject_GetItem(state, INDEX[axis]);
         if (!item)
@@ -106,8 +117,8 @@ static int read_obstacles(PyObject *obstacles, double rim, double **xyz_out, dou
     }
     for (Py_ssize_t k = 0; k < n; k++) {
         PyObject *sphere = PySequence_Fast_GET_ITEM(seq, k);
-        PyObject *center = PyObject_GetAttrString(sphere, "center");
-        PyObject *radius = center ? PyObject_GetAttrString(sphere, "radius") : NULL;
+        PyObject *center = PyObject_GetAttr(sphere, CENTER);
+        PyObject *radius = center ? PyObject_GetAttr(sphere, RADIUS) : NULL;
         int bad = !radius || read_state(center, xyz + 3 * k) < 0;
         if (!bad) {
             double r = PyFloat_AsDouble(radius);
@@ -448,6 +459,9 @@ PyMODINIT_FUNC PyInit__core(void)
     for (int axis = 0; axis < 3; axis++)
         if (!INDEX[axis] && !(INDEX[axis] = PyLong_FromLong(axis)))
             return NULL;
+    if ((!CENTER && !(CENTER = PyUnicode_InternFromString("center")))
+        || (!RADIUS && !(RADIUS = PyUnicode_InternFromString("radius"))))
+        return NULL;
     PyObject *module = PyModule_Create(&core_module);
     if (!module)
         return NULL;

@@ -202,3 +202,19 @@ def test_clearance_is_the_nearest_surface():
         surfaces = np.linalg.norm(world.obstacle_centers - p, axis=1) - world.obstacle_radii
         expected = min(world.boundary.radius - np.linalg.norm(p - centre), surfaces.min())
         assert checker.clearance(p) == pytest.approx(expected, abs=1e-6 * world.boundary.radius + 1e-9)
+
+
+def test_ompl_callbacks_answer_through_the_compiled_checker():
+    # planners/ompl.py hands OMPL the checker's C entry points; the run must still solve,
+    # count its checks, and return a path the closed form accepts
+    from pathlib import Path
+
+    from toolkit.planner import Budget, Problem, make_planner
+    from toolkit.world import load_world
+
+    world = load_world(Path(__file__).resolve().parent.parent / "worlds" / "crowded.json")
+    result = make_planner("rrtconnect").plan(Problem(world), Budget(2.0), seed=3)
+    assert result.solved
+    assert result.collision_checks > 2  # start and goal, then OMPL's own state and motion checks
+    verdict = geometry.check_path(world, result.path)
+    assert verdict.valid, verdict.reason

@@ -114,6 +114,13 @@ def python_warm(world_file: Path, runs: int, variant: str) -> list[float]:
     return [t for t in json.loads(done.stdout.strip().splitlines()[-1]) if t is not None]
 
 
+def phases(world_file: Path, runs: int) -> dict:
+    """Where the time goes: benchmarks.perf.ompl_phases in its own process."""
+    done = subprocess.run([sys.executable, "-m", "benchmarks.perf.ompl_phases", str(world_file), str(runs)],
+                          capture_output=True, text=True, check=True, cwd=ROOT)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
 def median(values) -> float | None:
     values = list(values)
     return statistics.median(values) if values else None

@@ -253,7 +253,10 @@ def ompl(settings: Settings, world_files: dict[str, Path]) -> dict:
         rows.append(ompl_suite.measure(load_world(path), path, binary, runs=10 if settings.quick else 30,
                                        warm_runs=30 if settings.quick else 100,
                                        cold_processes=5 if settings.quick else 15))
-    return {"cpp_harness": str(binary) if binary else None, "cpp_missing": why, "worlds": rows}
+    say("  ompl: where the time goes (crowded)")
+    breakdown = ompl_suite.phases(world_files["crowded"], 10 if settings.quick else 40)
+    return {"cpp_harness": str(binary) if binary else None, "cpp_missing": why, "worlds": rows,
+            "phases_crowded": breakdown}
 
 
 # ------------------------------------------------------------------ targets
@@ -401,6 +404,15 @@ def report(results: dict) -> str:
             lines.append(f"| {r['world']} | {r['obstacles']} | {_ms(r['python_isolated_s'])} | {_ms(r['python_warm_s'])} | "
                          f"{_ms(r['python_numpy_warm_s'])} | {_ms(r.get('cpp_warm_s'))} | {_ms(r.get('cpp_cold_s'))} | "
                          f"{ratio('isolated_vs_cpp_warm')} | {ratio('warm_vs_cpp_warm')} | {ratio('isolated_vs_cpp_cold')} |")
+        breakdown = section.get("phases_crowded")
+        if breakdown:
+            lines.append("")
+            lines.append(f"Where the time goes (crowded, median of runs; {breakdown['fresh']['callbacks']:.0f} validity callbacks per run):")
+            lines.append("| phase | fresh forked child | warm process |")
+            lines.append("|---|---|---|")
+            for name, fresh_s in breakdown["fresh"]["phases_s"].items():
+                lines.append(f"| {name} | {_ms(fresh_s)} | {_ms(breakdown['warm']['phases_s'][name])} |")
+            lines.append(f"| total | {_ms(breakdown['fresh']['total_s'])} | {_ms(breakdown['warm']['total_s'])} |")
         g = goals.get("4")
         if g:
             lines.append(f"Target 4 (within {TARGET_OMPL_RATIO:g}x of C++): warm process at most {g['max_warm_vs_cpp_warm']:.1f}x "
