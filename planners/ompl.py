@@ -227,11 +227,11 @@ def _make_state_checker(ob, si, checker: ValidityChecker):
     class SphereStateChecker(ob.StateValidityChecker):
         """OMPL's view of the shared checker's point rule."""
 
+        # a C function of the checker, called by OMPL with the state: no Python frame per check
+        isValid = checker.state_valid
+
         def __init__(self):
             super().__init__(si)
-
-        def isValid(self, state) -> bool:
-            return checker.point_valid((state[0], state[1], state[2]))
 
         def clearance(self, state) -> float:
             return checker.clearance((state[0], state[1], state[2]))
@@ -243,11 +243,11 @@ def _make_motion_checker(ob, si, checker: ValidityChecker):
     class SphereMotionChecker(ob.MotionValidator):
         """The exact segment test: OMPL never samples a motion at a resolution here."""
 
+        # a C function of the checker taking (a, b) or (a, b, last_valid), the last left untouched
+        checkMotion = checker.motion_valid_states
+
         def __init__(self):
             super().__init__(si)
-
-        def checkMotion(self, a, b, *last_valid) -> bool:
-            return checker.motion_valid((a[0], a[1], a[2]), (b[0], b[1], b[2]))
 
     return SphereMotionChecker()
 
