@@ -12,16 +12,20 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import NullFormatter  # noqa: E402
 
 
 def plot(results: dict, path: Path) -> None:
     panels = [p for p in ("scale_radius", "scale_obstacles", "end_to_end", "ompl") if _has(results, p)]
     if not panels:
         return
-    figure, axes = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.4))
-    axes = [axes] if len(panels) == 1 else list(axes)
-    for axis, panel in zip(axes, panels):
+    columns = 2 if len(panels) > 1 else 1
+    rows = (len(panels) + columns - 1) // columns
+    figure, axes = plt.subplots(rows, columns, figsize=(6.4 * columns, 4.8 * rows), squeeze=False)
+    for axis, panel in zip(axes.flat, panels):
         globals()["_" + panel](axis, results)
+    for axis in list(axes.flat)[len(panels):]:
+        axis.set_visible(False)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
     plt.close(figure)
@@ -37,12 +41,15 @@ def _scale_radius(axis, results):
     section = results["scale"]
     for name, marker in (("step_sweep", "o"), ("arena_sweep", "s")):
         rows = [r for r in section[name] if r.get("time_s")]
-        label = "R 100, step 100/x" if name == "step_sweep" else "step 1, R = x (same density)"
+        label = "R 100, step 100/x" if name == "step_sweep" else "step 1, R = x, same density (set-up grows with spheres)"
         axis.plot([r["radius_over_step"] for r in rows], [1e3 * r["time_s"] for r in rows], marker + "-",
                   label=f"time (ms), {label}")
         axis.plot([r["radius_over_step"] for r in rows], [max(r["process_peak_mb"], 1e-3) for r in rows],
                   marker + "--", label=f"process peak (MB), {label}")
     axis.set(xscale="log", yscale="log", xlabel="arena radius / step", title="astar: time and memory vs lattice size")
+    ticks = sorted({r["radius_over_step"] for name in ("step_sweep", "arena_sweep") for r in section[name]})
+    axis.set_xticks(ticks, [f"{t:g}" for t in ticks])
+    axis.xaxis.set_minor_formatter(NullFormatter())
     axis.legend(fontsize=7)
     axis.grid(True, which="both", alpha=0.3)
 
@@ -68,7 +75,7 @@ def _end_to_end(axis, results):
         axis.bar([i + m * width for i in range(len(worlds))], values, width, label=method)
     axis.set_xticks([i + 0.4 - width / 2 for i in range(len(worlds))], worlds, rotation=30, fontsize=7)
     axis.set(yscale="log", ylabel="ms, end to end", title="load + set up + plan")
-    axis.legend(fontsize=7)
+    axis.legend(fontsize=7, ncol=2)
 
 
 def _ompl(axis, results):
@@ -83,4 +90,4 @@ def _ompl(axis, results):
         axis.bar([i + s * width for i in range(len(worlds))], [1e6 * (r.get(key) or 0) for r in rows], width, label=label)
     axis.set_xticks([i + 0.4 - width / 2 for i in range(len(worlds))], worlds, rotation=30, fontsize=7)
     axis.set(yscale="log", ylabel="us to first solution", title="RRTConnect: Python vs C++")
-    axis.legend(fontsize=7)
+    axis.legend(fontsize=7, ncol=2)

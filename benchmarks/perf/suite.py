@@ -176,6 +176,8 @@ def probe(spec: dict, timeout_s: float = 600.0) -> dict:
         return {"status": "did_not_finish", "note": f"did not finish in {timeout_s:g} s"}
     if done.returncode:
         last = (done.stderr.strip().splitlines() or ["?"])[-1]
+        if "MemoryError" in last:
+            last = "ran out of memory (the probe's 8 GB address-space cap)"
         return {"status": "failed", "note": last[:200]}
     return json.loads(done.stdout.strip().splitlines()[-1])
 
