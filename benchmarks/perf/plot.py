@@ -1,18 +1,18 @@
 """The suite's figure: log-log scaling panels and the end-to-end comparison.
 
-matplotlib is imported here only (toolkit/plot.py does not exist yet; move
-this there when it does, to keep one matplotlib module).
+The figure is a plain ``matplotlib.figure.Figure`` on its own Agg canvas: no
+pyplot, no global backend, so it renders headless and disturbs nobody.  (It
+imports matplotlib itself because this branch has no toolkit/plot.py; once that
+module exists, ``plot`` belongs there.)
 """
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-from matplotlib.ticker import NullFormatter  # noqa: E402
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.ticker import NullFormatter
 
 
 def plot(results: dict, path: Path) -> None:
@@ -21,14 +21,15 @@ def plot(results: dict, path: Path) -> None:
         return
     columns = 2 if len(panels) > 1 else 1
     rows = (len(panels) + columns - 1) // columns
-    figure, axes = plt.subplots(rows, columns, figsize=(6.4 * columns, 4.8 * rows), squeeze=False)
+    figure = Figure(figsize=(6.4 * columns, 4.8 * rows))
+    FigureCanvasAgg(figure)
+    axes = figure.subplots(rows, columns, squeeze=False)
     for axis, panel in zip(axes.flat, panels):
         globals()["_" + panel](axis, results)
     for axis in list(axes.flat)[len(panels):]:
         axis.set_visible(False)
     figure.tight_layout()
     figure.savefig(path, dpi=110)
-    plt.close(figure)
 
 
 def _has(results: dict, panel: str) -> bool:
