@@ -36,10 +36,10 @@ SLOW = settings(max_examples=25, deadline=None, suppress_health_check=[HealthChe
 @settings(max_examples=60, deadline=None)
 def test_checker_agrees_with_closed_form(obstacles, rim, queries):
     world = make_world(obstacles, radius=4.0, rim=rim, start=(0, 0, 0), goal=(1, 0, 0), check_points=False)
-    checker = ValidityChecker(world)
-    for p, q in queries:
-        assert checker.point_valid(p) == geometry.point_valid(world, p)
-        assert checker.motion_valid(p, q) == geometry.motion_valid(world, p, q)
+    for checker in (ValidityChecker(world), ValidityChecker(world, broad_phase="fcl")):
+        for p, q in queries:
+            assert checker.point_valid(p) == geometry.point_valid(world, p)
+            assert checker.motion_valid(p, q) == geometry.motion_valid(world, p, q)
 
 
 @given(center=point, radius=st.floats(0.2, 1.5), rim=rim, direction=point, sign=st.sampled_from([-1, 1]))

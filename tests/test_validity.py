@@ -21,11 +21,15 @@ def checker():
 
 
 def both_points(world, p):
-    return ValidityChecker(world).point_valid(p), geometry.point_valid(world, p)
+    grid, tree = ValidityChecker(world), ValidityChecker(world, broad_phase="fcl")
+    assert grid.point_valid(p) == tree.point_valid(p)
+    return grid.point_valid(p), geometry.point_valid(world, p)
 
 
 def both_motions(world, p, q):
-    return ValidityChecker(world).motion_valid(p, q), geometry.motion_valid(world, p, q)
+    grid, tree = ValidityChecker(world), ValidityChecker(world, broad_phase="fcl")
+    assert grid.motion_valid(p, q) == tree.motion_valid(p, q)
+    return grid.motion_valid(p, q), geometry.motion_valid(world, p, q)
 
 
 @pytest.mark.parametrize("point, expected", [
@@ -137,3 +141,32 @@ def test_check_path_reasons():
     assert "segment 0" in geometry.check_path(world, [(-5, 0, 0), (5, 0, 0)]).reason
     assert geometry.check_path(world, [(-5, 0, 0), (-5, 3, 0), (5, 3, 0), (5, 0, 0.0199)]).valid
     assert not geometry.check_path(world, [(-5, 0, 0), (-5, 3, 0), (5, 3, 0), (5, 0, 0.0201)]).valid
+
+
+@pytest.mark.parametrize("world_name", ["crowded", "wall", "cup", "pocket"])
+def test_fcl_and_grid_broad_phases_give_the_same_answers_and_counts(world_name):
+    from toolkit.world import load_world
+    from conftest import WORLDS
+    world = load_world(WORLDS / f"{world_name}.json")
+    grid, tree = ValidityChecker(world), ValidityChecker(world, broad_phase="fcl")
+    rng = np.random.default_rng(8)
+    points = rng.uniform(-10, 10, (1500, 3))
+    valid = grid.points_valid(points)
+    assert np.array_equal(valid, tree.points_valid(points)) and valid.any() and not valid.all()
+    for origin in points[np.flatnonzero(valid)[:5]]:
+        targets = origin + rng.uniform(-3, 3, (200, 3))
+        assert np.array_equal(grid.motions_valid_from(origin, targets), tree.motions_valid_from(origin, targets))
+        assert all(grid.motion_valid(origin, t) == tree.motion_valid(origin, t) for t in targets[:40])
+    assert grid.counts == tree.counts
+    assert tree.state_valid(points[0]) == grid.state_valid(points[0])
+    # FCL's candidates are exactly the grown spheres meeting the box (up to the hair-thin margin)
+    lo, hi = points[0] - 1.0, points[0] + 1.0
+    found = set(tree.fcl_candidates(lo, hi).tolist())
+    gap = np.linalg.norm(world.obstacle_centers - np.clip(world.obstacle_centers, lo, hi), axis=1)
+    grown = world.obstacle_radii + world.safety_rim
+    assert set(np.flatnonzero(gap <= grown).tolist()) <= found <= set(np.flatnonzero(gap <= grown + 1e-4).tolist())
+
+
+def test_unknown_broad_phase_is_refused():
+    with pytest.raises(ValueError, match="broad_phase"):
+        ValidityChecker(ONE, broad_phase="octree")

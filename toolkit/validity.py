@@ -37,6 +37,10 @@ except ImportError as error:  # pragma: no cover - an install without the compil
                       "Spherebench with `python -m pip install .` (it needs a C compiler)") from error
 
 
+# "grid": the compiled uniform grid (the default, fast); "fcl": FCL's dynamic AABB tree (the reference)
+BROAD_PHASES = ("grid", "fcl")
+
+
 def _triple(p):
     """``p`` itself when it is a flat sequence of three (read directly by the core), else reshaped."""
     if (type(p) is tuple or type(p) is list or (type(p) is np.ndarray and p.ndim == 1)) and len(p) == 3:
@@ -91,10 +95,13 @@ class ValidityChecker:
     (True, 4)
     """
 
-    def __init__(self, world: World):
+    def __init__(self, world: World, *, broad_phase: str = "grid"):
         # No numpy here: the core reads the Sphere objects itself.  A run in a freshly forked
         # process pays for every first touch of numpy's machinery, and set-up is on the clock.
+        if broad_phase not in BROAD_PHASES:
+            raise ValueError(f"broad_phase must be one of {', '.join(BROAD_PHASES)}, got {broad_phase!r}")
         self.world = world
+        self.broad_phase = broad_phase
         self._wall = world.boundary.radius - world.safety_rim
         self._margin = 1e-6 * max(1.0, world.boundary.radius)
         centre = world.boundary.center
@@ -107,7 +114,9 @@ class ValidityChecker:
         self.motion_valid_xyz = self._core.motion_valid_xyz
         self.state_valid = self._core.state_valid
         self.motion_valid_states = self._core.motion_valid_states
-        self._manager = None  # FCL's tree, for clearance only, built on first use
+        self._manager = None  # FCL's tree: built at once for broad_phase="fcl", else on first clearance
+        if broad_phase == "fcl":
+            self._use_fcl_broad_phase()
 
     @property
     def core(self):
@@ -124,6 +133,74 @@ class ValidityChecker:
         # keep the Python geometry objects alive while the tree refers to them
         self._geometries, self._objects = geometries, objects
 
+    # ------------------------------------------------------------------ FCL as the broad phase
+    def _use_fcl_broad_phase(self) -> None:
+        """Answer points and motions through FCL's AABB tree (numpy closed form on its candidates).
+
+        The reference broad phase: slower than the compiled grid, same answers (tested).
+        The per-call entry points become Python functions that count the same way.
+        """
+        if self.world.obstacles:
+            self._build_tree()
+            self._probe_request = fcl.CollisionRequest(num_max_contacts=len(self.world.obstacles) + 1,
+                                                       enable_contact=True)
+            self._index_of_geometry = {id(g): i for i, g in enumerate(self._geometries)}
+        self._centers = self.world.obstacle_centers
+        self._grown = self.world.obstacle_radii + self.world.safety_rim
+        self._centre = np.asarray(self.world.boundary.center, dtype=float)
+        self.point_valid_xyz = lambda x, y, z: self.point_valid((x, y, z))
+        self.motion_valid_xyz = lambda ax, ay, az, bx, by, bz: self.motion_valid((ax, ay, az), (bx, by, bz))
+        self.state_valid = lambda s: self.point_valid((s[0], s[1], s[2]))
+        self.motion_valid_states = lambda a, b, *last: self.motion_valid((a[0], a[1], a[2]), (b[0], b[1], b[2]))
+
+    def fcl_candidates(self, lo, hi) -> np.ndarray:
+        """Indices of obstacles whose grown sphere meets the box [lo, hi], by FCL's exact box-sphere test."""
+        if not self.world.obstacles:
+            return np.empty(0, dtype=np.intp)
+        if self._manager is None:
+            self._build_tree()
+        if not hasattr(self, "_index_of_geometry"):
+            self._index_of_geometry = {id(g): i for i, g in enumerate(self._geometries)}
+            self._probe_request = fcl.CollisionRequest(num_max_contacts=len(self.world.obstacles) + 1,
+                                                       enable_contact=True)
+        lo = np.asarray(lo, dtype=float).reshape(3)
+        hi = np.asarray(hi, dtype=float).reshape(3)
+        size = np.maximum(hi - lo, 0.0) + 2 * self._margin
+        probe = fcl.CollisionObject(fcl.Box(*size), fcl.Transform((lo + hi) / 2))
+        data = fcl.CollisionData(request=self._probe_request)
+        self._manager.collide(probe, data, fcl.defaultCollisionCallback)
+        found = {self._index_of_geometry.get(id(c.o1), self._index_of_geometry.get(id(c.o2)))
+                 for c in data.result.contacts}
+        found.discard(None)
+        return np.array(sorted(found), dtype=np.intp)
+
+    def _fcl_motions_valid_from(self, p: np.ndarray, targets: np.ndarray) -> np.ndarray:
+        ok = np.linalg.norm(targets - self._centre, axis=1) <= self._wall
+        ok &= np.linalg.norm(p - self._centre) <= self._wall
+        if not len(targets) or not self.world.obstacles:
+            return ok
+        near = self.fcl_candidates(np.minimum(targets.min(axis=0), p), np.maximum(targets.max(axis=0), p))
+        if not near.size:
+            return ok
+        centers, grown = self._centers[near], self._grown[near]
+        d = targets - p                                   # (n, 3)
+        dd = np.einsum("ij,ij->i", d, d)                  # (n,)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            t = np.where(dd[:, None] > 0, (d @ (centers - p).T) / dd[:, None], 0.0)   # (n, m)
+        closest = p + np.clip(t, 0.0, 1.0)[:, :, None] * d[:, None, :]              # (n, m, 3)
+        ok &= np.all(np.linalg.norm(closest - centers[None, :, :], axis=2) > grown[None, :], axis=1)
+        return ok
+
+    def _fcl_points_valid(self, points: np.ndarray) -> np.ndarray:
+        inside = np.linalg.norm(points - self._centre, axis=1) <= self._wall
+        if not len(points) or not self.world.obstacles:
+            return inside
+        near = self.fcl_candidates(points.min(axis=0), points.max(axis=0))
+        if near.size:
+            gaps = np.linalg.norm(points[:, None, :] - self._centers[near][None, :, :], axis=2)
+            inside &= np.all(gaps > self._grown[near][None, :], axis=1)
+        return inside
+
     # ------------------------------------------------------------------ candidates
     def candidates(self, lo, hi) -> np.ndarray:
         """Indices of obstacles whose rim-grown sphere may meet the box [lo, hi].
@@ -139,11 +216,16 @@ class ValidityChecker:
     # ------------------------------------------------------------------ points
     def point_valid(self, p) -> bool:
         """Is ``p`` (3,) a valid point?  Counts one point check."""
+        if self.broad_phase == "fcl":
+            return bool(self.points_valid(np.asarray(p, dtype=float).reshape(1, 3))[0])
         return self._core.state_valid(_triple(p))
 
     def points_valid(self, points) -> np.ndarray:
         """Validity of each row of ``points`` (n, 3): (n,) bool.  Counts n checks."""
         points = np.ascontiguousarray(points, dtype=float).reshape(-1, 3)
+        if self.broad_phase == "fcl":
+            self._core.points += len(points)
+            return self._fcl_points_valid(points)
         out = np.empty(len(points), dtype=bool)
         self._core.points_valid(points, out)
         return out
@@ -154,6 +236,10 @@ class ValidityChecker:
 
         Counts one motion check (its endpoint tests are part of it).
         """
+        if self.broad_phase == "fcl":
+            self._core.motions += 1
+            p = np.asarray(p, dtype=float).reshape(3)
+            return bool(self._fcl_motions_valid_from(p, np.asarray(q, dtype=float).reshape(1, 3))[0])
         return self._core.motion_valid_states(_triple(p), _triple(q))
 
     def motions_valid_from(self, p, targets, *, count_points: bool = True) -> np.ndarray:
@@ -167,6 +253,10 @@ class ValidityChecker:
         """
         p = np.ascontiguousarray(p, dtype=float).reshape(3)
         targets = np.ascontiguousarray(targets, dtype=float).reshape(-1, 3)
+        if self.broad_phase == "fcl":
+            self._core.motions += len(targets)
+            self._core.points += len(targets) if count_points else 0
+            return self._fcl_motions_valid_from(p, targets)
         out = np.empty(len(targets), dtype=bool)
         self._core.motions_valid_from(p, targets, out, count_points)
         return out
