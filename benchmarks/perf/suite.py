@@ -492,7 +492,7 @@ def main_with(args: argparse.Namespace) -> int:
     write_atomic(out / "perf.json", json.dumps(results, indent=1, default=float) + "\n")
     write_atomic(out / "perf.log", text)
     try:
-        from benchmarks.perf.plot import plot
+        from toolkit.plot import write_perf_plot as plot
 
         plot(results, out / "perf.png")
     except ImportError as error:  # pragma: no cover - matplotlib is a dependency
