@@ -27,12 +27,15 @@ and then resumed in slices that end on a fixed grid (every
 path meets, the best cost being sampled at each grid time (``cost_history``).
 Other planners stop at their first solution.
 
-Seeding.  ``plan()`` runs the planner in a fresh child process (see
-``toolkit.isolation``) where ``ou.RNG.setSeed`` is called before any planner
-exists.  Planners that stop at their first solution are then the same for the
-same seed whatever the load (``REPRODUCIBLE``); so is the first solution of
-the single-threaded anytime planners (``FIRST_SOLUTION_REPRODUCIBLE``), but
-what they find after it depends on how much work fits in the time limit.
+Seeding.  ``plan()`` runs the planner in a worker process (see
+``toolkit.isolation``) where ``ou.RNG.setSeed`` is called before the run's
+planner is made (it reseeds the generator of every new random generator, so
+earlier runs of the worker do not matter).  Planners that stop at their first
+solution are then the same for the same seed whatever the load
+(``REPRODUCIBLE``); so is the first solution of the single-threaded anytime
+planners (``FIRST_SOLUTION_REPRODUCIBLE``), and their whole path under an
+iteration budget (``Budget.iterations``); under the clock alone, what they find
+after the first solution depends on how much work fits in the time limit.
 PRM and PRM* check their growing roadmap from a second thread and grow it in
 timed phases: no promise at all.
 
@@ -75,6 +78,7 @@ child process, and what each required:
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -657,22 +661,33 @@ def _cost_function(world: World, objective_name: str):
 
 
 def _make_state_checker(ob, si, checker: ValidityChecker):
-    class SphereStateChecker(ob.StateValidityChecker):
-        """OMPL's view of the shared checker's point rule."""
-
-        # a C function of the checker, called by OMPL with the state: no Python frame per check
-        isValid = checker.state_valid
-
-        def __init__(self):
-            super().__init__(si)
-
-        def clearance(self, state) -> float:
-            return checker.clearance((state[0], state[1], state[2]))
-
-    return SphereStateChecker()
+    return _checker_classes(ob)[0](si, checker)
 
 
 def _make_motion_checker(ob, si, checker: ValidityChecker):
+    return _checker_classes(ob)[1](si, checker)
+
+
+@functools.cache
+def _checker_classes(ob):
+    """The two callback classes, made once per process (building a class costs ~25 us a run)."""
+
+    class SphereStateChecker(ob.StateValidityChecker):
+        """OMPL's view of the shared checker's point rule."""
+
+        def __init__(self, si, checker: ValidityChecker):
+            super().__init__(si)
+            # a C function of the checker, called by OMPL with the state: no Python frame per
+            # check (an instance attribute overrides the class's isValid for the bindings too)
+            self.isValid = checker.state_valid
+            self._checker = checker
+
+        def isValid(self, state) -> bool:  # replaced per instance in __init__
+            return self._checker.state_valid(state)
+
+        def clearance(self, state) -> float:
+            return self._checker.clearance((state[0], state[1], state[2]))
+
     class SphereMotionChecker(ob.MotionValidator):
         """The exact segment test: OMPL never samples a motion at a resolution here.
 
@@ -680,13 +695,16 @@ def _make_motion_checker(ob, si, checker: ValidityChecker):
         3-argument form (KPIECE's) with this one and leave lastValid untouched.
         """
 
-        # a C function of the checker taking (a, b) or (a, b, last_valid), the last left untouched
-        checkMotion = checker.motion_valid_states
-
-        def __init__(self):
+        def __init__(self, si, checker: ValidityChecker):
             super().__init__(si)
+            # a C function taking (a, b) or (a, b, last_valid), the last left untouched
+            self.checkMotion = checker.motion_valid_states
+            self._checker = checker
 
-    return SphereMotionChecker()
+        def checkMotion(self, a, b, *last_valid) -> bool:  # replaced per instance in __init__
+            return self._checker.motion_valid_states(a, b)
+
+    return SphereStateChecker, SphereMotionChecker
 
 
 # --------------------------------------------------------------------------- objectives

@@ -133,3 +133,19 @@ def test_every_returned_path_is_valid_on_crowded(name):
         if result.path is not None:
             assert check_path(world, result.path).valid
         assert result.status in (Status.EXACT, Status.TIMEOUT, Status.APPROXIMATE)
+
+
+@pytest.mark.parametrize("name", [n for n in ALL if reproducibility(n) != "no" and not n.startswith("astar")])
+def test_a_reused_worker_gives_the_path_a_fresh_one_gives(name):
+    # workers are reused across runs: a run's path must depend on its seed only
+    from toolkit import isolation
+    world = load_world(WORLDS / "multi.json")
+    planner = make_planner(name)
+    budget = Budget(20.0, iterations=200 if planner.anytime else None)
+    isolation.shutdown()                                   # the next run gets a fresh worker
+    fresh = planner.plan(Problem(world), budget, seed=5)
+    other = planner.plan(Problem(world), budget, seed=9)   # the same worker, another seed
+    again = planner.plan(Problem(world), budget, seed=5)   # the same worker again
+    assert_valid(world, fresh)
+    assert np.array_equal(fresh.path, again.path)
+    assert not np.array_equal(fresh.path, other.path)   # and the seed does matter

@@ -1,16 +1,24 @@
-"""Run one ``plan()`` call in a fresh child process, under a hard time limit.
+"""Run ``plan()`` calls in worker processes, under a hard time limit.
 
-Why a process per run:
+Why processes:
 
-* OMPL's ``RNG.setSeed`` only fully takes effect before the first planner of a
-  process exists, so a seeded run must be the first in its process;
 * ``solve()`` holds the GIL, so parallel runs need processes;
-* some OMPL planners can ignore their time limit; a child can be killed.
+* some OMPL planners can ignore their time limit, and a binding can crash: a
+  worker can be killed, or die, without taking the benchmark with it.
 
-Children come from a ``forkserver``: a clean server process that has imported
-numpy, fcl, OMPL and the planners but never built a planner, forked once per
-run (about 10 ms, against about a second to spawn and import afresh).  Only
-plain data crosses the pipe: the planner object (parameters only), the
+Workers come from a ``forkserver``: a clean server process that has imported
+numpy, fcl, OMPL and the planners (and made the OMPL callback classes) but
+never built a planner.  A worker is reused for up to ``RUNS_PER_WORKER`` runs:
+a fresh process pays about 0.7 ms of first touches (page faults, lazy binding)
+on the clock of its first plan, a reused one does not.
+
+Seeding.  Each run calls ``ou.RNG.setSeed(seed)`` before it makes its planner.
+OMPL then reseeds the generator that seeds every new random generator, so a
+run's path depends on its seed only, whichever runs the worker did before:
+tested against fresh processes (``tests/test_planner_contract.py``).  A worker
+that times out, dies or is interrupted is never reused.
+
+Only plain data crosses the pipe: the planner object (parameters only), the
 problem (a world dataclass), the budget, the seed, and back a ``PlanResult``.
 """
 
@@ -21,7 +29,7 @@ import os
 import signal
 import time
 import traceback
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from multiprocessing.connection import Connection
 from typing import TYPE_CHECKING
 
@@ -31,21 +39,25 @@ if TYPE_CHECKING:
     from toolkit.planner import Planner
 
 _PRELOAD = ["numpy", "fcl", "ompl.base", "ompl.geometric", "ompl.util",
-            "toolkit.validity", "planners.astar", "planners.ompl"]
+            "toolkit.validity", "planners.astar", "planners.ompl", "planners._preload"]
+# A run keeps its OMPL objects alive (destroying some of them crashes OMPL 2.0.1), so a
+# worker's memory grows with its runs: it is retired after this many.
+RUNS_PER_WORKER = 50
 _in_worker = False
 _context = None
+_idle: list["Worker"] = []
 
 
 def in_worker() -> bool:
-    """True inside a child started by this module (plan here, do not isolate again)."""
+    """True inside a worker started by this module (plan here, do not isolate again)."""
     return _in_worker
 
 
 def hard_limit_s(budget: Budget) -> float:
-    """How long a child may live before it is killed: the budget plus a margin.
+    """How long a run may take before its worker is killed: the budget plus a margin.
 
-    The margin covers process start, the checker's set-up and the planner's
-    own overrun; planners that respect their budget never come near it.
+    The margin covers the checker's set-up and the planner's own overrun; planners
+    that respect their budget never come near it.
     """
     return budget.time_limit_s + max(2.0, 0.5 * budget.time_limit_s)
 
@@ -59,37 +71,27 @@ def _get_context():
 
 
 @dataclass
-class RunningPlan:
-    """A child process working on one plan; poll it or wait for it."""
+class Worker:
+    """One worker process and the two-way pipe to it."""
 
     process: multiprocessing.process.BaseProcess
     connection: Connection
-    started: float
-    limit_s: float
+    runs: int = 0
 
-    def done(self) -> bool:
-        return self.connection.poll() or not self.process.is_alive() or self.overdue()
-
-    def overdue(self) -> bool:
-        return time.monotonic() - self.started > self.limit_s
-
-    def result(self) -> PlanResult:
-        """Wait (at most until the hard limit) and return the child's result."""
-        remaining = max(0.0, self.limit_s - (time.monotonic() - self.started))
+    @classmethod
+    def start(cls) -> "Worker":
+        context = _get_context()
+        ours, theirs = context.Pipe(duplex=True)
+        process = context.Process(target=_worker_main, args=(theirs,), daemon=True)
+        # A Ctrl-C in the middle of the hand-over to the fork server would leave it with half
+        # a message (and a traceback on the user's terminal): hold SIGINT until it is done.
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
         try:
-            if self.connection.poll(remaining):
-                result = self.connection.recv()
-                self.process.join(5)
-                self.connection.close()
-                return result
-        except (EOFError, OSError):
-            self.process.join(2)  # the pipe closed without an answer: the child is dying
-        if self.process.is_alive():
-            self.kill()
-            return PlanResult(Status.TIMEOUT, time_s=self.limit_s,
-                              message=f"killed at the hard limit of {self.limit_s:g} s: the planner did not stop itself")
-        self.kill()
-        return PlanResult(Status.ERROR, message=f"worker process died with exit code {self.process.exitcode}")
+            process.start()
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        theirs.close()
+        return cls(process, ours)
 
     def kill(self) -> None:
         if self.process.is_alive():
@@ -98,24 +100,100 @@ class RunningPlan:
         self.connection.close()
 
 
-def start_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: int | None) -> RunningPlan:
-    """Start ``planner.plan(problem, budget, seed=seed)`` in a fresh child."""
-    context = _get_context()
-    receiver, sender = context.Pipe(duplex=False)
-    process = context.Process(target=_worker_main, args=(sender, planner, problem, budget, seed), daemon=True)
-    # A Ctrl-C in the middle of the hand-over to the fork server would leave it with half
-    # a message (and a traceback on the user's terminal): hold SIGINT until it is done.
-    held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+def _take_worker() -> Worker:
+    while _idle:
+        worker = _idle.pop()
+        if worker.process.is_alive():
+            return worker
+        worker.kill()
+    return Worker.start()
+
+
+def _give_back(worker: Worker) -> None:
+    if worker.runs >= RUNS_PER_WORKER or not worker.process.is_alive():
+        _retire(worker)
+    else:
+        _idle.append(worker)
+
+
+def _retire(worker: Worker) -> None:
     try:
-        process.start()
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, held)
-    sender.close()
-    return RunningPlan(process, receiver, time.monotonic(), hard_limit_s(budget))
+        worker.connection.send(None)  # asks the worker to exit
+    except (OSError, ValueError):
+        pass
+    worker.process.join(1)
+    worker.kill()
+
+
+def shutdown() -> None:
+    """Stop the idle workers (they also stop by themselves when this process exits)."""
+    while _idle:
+        _retire(_idle.pop())
+
+
+@dataclass
+class RunningPlan:
+    """A worker busy with one plan; poll it or wait for it."""
+
+    worker: Worker
+    started: float
+    limit_s: float
+    _finished: bool = field(default=False, repr=False)
+
+    @property
+    def process(self):
+        return self.worker.process
+
+    @property
+    def connection(self) -> Connection:
+        return self.worker.connection
+
+    def done(self) -> bool:
+        return self.connection.poll() or not self.process.is_alive() or self.overdue()
+
+    def overdue(self) -> bool:
+        return time.monotonic() - self.started > self.limit_s
+
+    def result(self) -> PlanResult:
+        """Wait (at most until the hard limit) and return the worker's result."""
+        remaining = max(0.0, self.limit_s - (time.monotonic() - self.started))
+        try:
+            if self.connection.poll(remaining):
+                result = self.connection.recv()
+                self._finished = True
+                _give_back(self.worker)
+                return result
+        except (EOFError, OSError):
+            self.process.join(2)  # the pipe closed without an answer: the worker is dying
+        if self.process.is_alive():
+            self.kill()
+            return PlanResult(Status.TIMEOUT, time_s=self.limit_s,
+                              message=f"killed at the hard limit of {self.limit_s:g} s: the planner did not stop itself")
+        self.kill()
+        return PlanResult(Status.ERROR, message=f"worker process died with exit code {self.process.exitcode}")
+
+    def kill(self) -> None:
+        """Stop the run now; its worker is not reused."""
+        self._finished = True
+        self.worker.kill()
+
+
+def start_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: int | None) -> RunningPlan:
+    """Start ``planner.plan(problem, budget, seed=seed)`` in a worker."""
+    worker = _take_worker()
+    worker.runs += 1
+    try:
+        worker.connection.send((planner, problem, budget, seed))
+    except (OSError, ValueError):
+        worker.kill()  # it died while idle: start a fresh one
+        worker = Worker.start()
+        worker.runs = 1
+        worker.connection.send((planner, problem, budget, seed))
+    return RunningPlan(worker, time.monotonic(), hard_limit_s(budget))
 
 
 def run_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: int | None) -> PlanResult:
-    """``planner.plan`` in a fresh child; waits for it (killing it at the hard limit)."""
+    """``planner.plan`` in a worker; waits for it (killing it at the hard limit)."""
     running = start_isolated(planner, problem, budget, seed)
     try:
         return running.result()
@@ -124,21 +202,27 @@ def run_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: int
         raise
 
 
-def _worker_main(sender: Connection, planner: "Planner", problem: Problem, budget: Budget,
-                 seed: int | None) -> None:
+def _worker_main(connection: Connection) -> None:
     global _in_worker
     _in_worker = True
     # Ctrl-C reaches the whole process group; the parent decides what stops.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    try:
-        result = planner.plan(problem, budget, seed=seed)
-    except Exception as exc:  # a planner that raises is a result ("error"), not a crash
-        result = PlanResult(Status.ERROR, message=f"{type(exc).__name__}: {exc}",
-                            extras={"traceback": traceback.format_exc(limit=8)})
-    try:
-        sender.send(result)
-    finally:
-        sender.close()
-        # Skip interpreter teardown: OMPL objects are gone already, and exiting
-        # at once keeps nanobind's leak report and atexit hooks out of the way.
-        os._exit(0)
+    while True:
+        try:
+            job = connection.recv()
+        except (EOFError, OSError):
+            job = None
+        if job is None:
+            # Skip interpreter teardown: a run's OMPL objects are kept alive on purpose, and
+            # exiting at once keeps nanobind's leak report and atexit hooks out of the way.
+            os._exit(0)
+        planner, problem, budget, seed = job
+        try:
+            result = planner.plan(problem, budget, seed=seed)
+        except Exception as exc:  # a planner that raises is a result ("error"), not a crash
+            result = PlanResult(Status.ERROR, message=f"{type(exc).__name__}: {exc}",
+                                extras={"traceback": traceback.format_exc(limit=8)})
+        try:
+            connection.send(result)
+        except (OSError, ValueError):
+            os._exit(0)

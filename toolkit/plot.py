@@ -343,7 +343,7 @@ def _perf_end_to_end(axis, results):
 def _perf_ompl(axis, results):
     rows = results["ompl"]["worlds"]
     worlds = [r["world"] for r in rows]
-    series = [("python_isolated_s", "Python, fresh child"), ("python_warm_s", "Python, warm"),
+    series = [("python_isolated_s", "Python, as bench runs it"), ("python_warm_s", "Python, warm"),
               ("python_numpy_warm_s", "Python, numpy callbacks"), ("cpp_warm_s", "C++ warm"),
               ("cpp_cold_s", "C++ first run")]
     series = [(k, label) for k, label in series if any(r.get(k) for r in rows)]

@@ -1,7 +1,7 @@
 """Target 4: OMPL's RRTConnect from Python against the same in C++.
 
-Python side: the toolkit's ``rrtconnect`` planner as users run it (each run in
-a fresh forked child, ``first_solution_s`` from the result), and the same
+Python side: the toolkit's ``rrtconnect`` planner as users run it (in the
+isolation layer's reused worker processes, ``first_solution_s`` from the result), and the same
 adapter in one warm process (``ompl_warm``), plus the naive variant whose
 callbacks answer with numpy.  C++ side: ``ompl_rrtconnect.cpp`` over Debian's
 libompl-dev, with csrc/sphere_checker.c as its checker (the same code behind
@@ -98,7 +98,7 @@ def run_harness(binary: Path, world: World, runs: int, seed: int = 1) -> list[di
 
 
 def python_isolated(world: World, runs: int) -> list[float]:
-    """first_solution_s of the toolkit's rrtconnect, each run in its own forked child (seeds 1..runs)."""
+    """first_solution_s of the toolkit's rrtconnect as bench runs it: reused workers (seeds 1..runs)."""
     planner = make_planner("rrtconnect")
     times = []
     for seed in range(1, runs + 1):

@@ -398,8 +398,8 @@ def report(results: dict) -> str:
         lines.append("4. RRTConnect, time to first solution (median; set-up included on both sides)")
         if not section["cpp_harness"]:
             lines.append(f"C++ harness not run: {section['cpp_missing']}")
-        lines.append("| world | spheres | Python, fresh child per run | Python, warm process | Python, numpy callbacks (warm) | "
-                     "C++ warm | C++ first run of a process | fresh/C++ warm | warm/C++ warm | fresh/C++ first run |")
+        lines.append("| world | spheres | Python, as bench runs it | Python, warm process | Python, numpy callbacks (warm) | "
+                     "C++ warm | C++ first run of a process | bench/C++ warm | warm/C++ warm | bench/C++ first run |")
         lines.append("|---|---|---|---|---|---|---|---|---|---|")
         for r in section["worlds"]:
             ratio = lambda k: f"{r[k]:.1f}x" if r.get(k) else "-"  # noqa: E731
@@ -418,7 +418,7 @@ def report(results: dict) -> str:
         g = goals.get("4")
         if g:
             lines.append(f"Target 4 (within {TARGET_OMPL_RATIO:g}x of C++): warm process at most {g['max_warm_vs_cpp_warm']:.1f}x "
-                         f"({'met' if g['met_warm'] else 'NOT met'}); fresh child per run at most "
+                         f"({'met' if g['met_warm'] else 'NOT met'}); as bench runs it (reused workers) at most "
                          f"{g['max_isolated_vs_cpp_warm']:.1f}x of warm C++ ({'met' if g['met_isolated'] else 'NOT met'}), "
                          f"{g['isolated_vs_cpp_cold']:.1f}x of C++'s own first run (geometric mean); "
                          f"numpy callbacks: {g['numpy_warm_vs_cpp_warm']:.1f}x")
