@@ -255,3 +255,14 @@ def test_outputs_get_the_ordinary_file_mode(tmp_path):
     os.umask(mask)
     assert (target.stat().st_mode & 0o777) == (0o666 & ~mask)
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+
+
+def test_the_api_works_from_a_script_read_on_stdin():
+    # a worker must not try to re-run "<stdin>" as the main module's file
+    script = ("from toolkit.world import load_world\n"
+              "from toolkit.planner import Budget, Problem, make_planner\n"
+              f"world = load_world({str(WORLDS / 'single.json')!r})\n"
+              "print(make_planner('rrtconnect').plan(Problem(world), Budget(1.0), seed=1).status)\n")
+    done = subprocess.run([sys.executable, "-"], input=script, cwd=REPO, capture_output=True, text=True, timeout=120)
+    assert done.stdout.strip() == "exact", done.stderr
+    assert "Traceback" not in done.stderr

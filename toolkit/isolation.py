@@ -27,6 +27,7 @@ from __future__ import annotations
 import multiprocessing
 import os
 import signal
+import sys
 import time
 import traceback
 from dataclasses import dataclass, field
@@ -86,9 +87,18 @@ class Worker:
         # A Ctrl-C in the middle of the hand-over to the fork server would leave it with half
         # a message (and a traceback on the user's terminal): hold SIGINT until it is done.
         held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+        main = sys.modules.get("__main__")
+        fake_main = getattr(main, "__file__", None)
+        if fake_main is not None and getattr(main, "__spec__", None) is None and not os.path.isfile(fake_main):
+            # e.g. `python - < script`: the worker would try to re-run "<stdin>" as a file
+            del main.__file__
+        else:
+            fake_main = None
         try:
             process.start()
         finally:
+            if fake_main is not None:
+                main.__file__ = fake_main
             signal.pthread_sigmask(signal.SIG_SETMASK, held)
         theirs.close()
         return cls(process, ours)
