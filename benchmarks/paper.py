@@ -44,7 +44,7 @@ FIGURE_WORLDS = (
 )
 # The paper's two evaluation functions and the registered planners that implement them.
 EVALUATIONS = (("F", "astar-w1"), ("F*", "astar"))
-DEFAULT_REPEATS = 3
+DEFAULT_REPEATS = 25
 DEFAULT_TIME_LIMIT_S = 60.0
 SWEEP_WEIGHTS = (1.0, 1.5, 2.0, 3.0, 5.0)
 # The paper's worst case (Fig. 1-b: 21.719 / 19.8407) is +9.5%: "a few percent" is judged against it.
