@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-from planners.astar import _CLOCK_EVERY, _DIRECTION_LENGTHS, _OFFSET_KEYS, DIRECTIONS, pack, unpack
+from planners.astar import _CLOCK_EVERY, _OFFSET_KEYS, DIRECTIONS, _Search, pack, unpack
 from toolkit.planner import PlanResult, Problem, Status
 from toolkit.validity import ValidityChecker
 
@@ -47,24 +47,12 @@ def reference_plan(problem: Problem, *, step: float = 0.5, weight: float = 2.0, 
                       extras={"generated": search.generated, "convergence_steps": search.convergence_steps})
 
 
-class ReferenceSearch:
-    """One A* search in plain Python (the specification of the compiled core)."""
+class ReferenceSearch(_Search):
+    """One A* search in plain Python (the specification of the compiled core).
 
-    def __init__(self, problem: Problem, checker: ValidityChecker, params: dict, tolerance: float,
-                 deadline: float):
-        self.start = problem.start
-        self.goal = problem.goal
-        self.checker = checker
-        self.step = params["step"]
-        self.weight = params["weight"]
-        self.tolerance = tolerance
-        self.convergence = params["accurate_convergence"]
-        self.trigger = max(params["threshold"], self.step) if self.convergence else tolerance
-        self.deadline = deadline
-        self.expanded = 0
-        self.generated = 0
-        self.convergence_steps = 0
-        self.edge_costs = self.step * _DIRECTION_LENGTHS
+    It shares ``_Search``'s set-up (the same parameters and starting floats) and
+    replaces the compiled ``run`` with the original heapq loop.
+    """
 
     def point_of(self, index) -> np.ndarray:
         # Always start + step * index (never accumulated), so a node has one exact position.
