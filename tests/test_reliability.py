@@ -165,7 +165,7 @@ def _hostile(tmp_path, name):
     elif name == "two_element":
         base["goal"] = [7.0, 5.0]
     elif name == "enormous":
-        base["obstacles"] = [{"center": [0.0, 0.0, 0.0], "radius": 1.0 + i * 1e-6} for i in range(100_001)]
+        base["obstacles"] = [{"center": [0.0, 0.0, 0.0], "radius": 1.0 + i * 1e-6} for i in range(250_001)]
     elif name == "rim":
         base["safety_rim"] = 12.0
     elif name == "outside":
@@ -193,7 +193,7 @@ HOSTILE = {
     "infinity": "Infinity is not a number JSON allows",
     "string": "start[0]: must be a number, got string '-7'",
     "two_element": "goal: must be a list of 3 numbers [x, y, z], got a list of 2",
-    "enormous": "obstacles: has 100001 entries; at most 100000 are supported",
+    "enormous": "obstacles: has 250001 entries; at most 250000 are supported",
     "rim": "safety_rim: 12.0 leaves no free space",
     "outside": "start: [-12.0, 0.0, 0.0] is outside the boundary",
     "duplicate": "obstacles[1]: duplicates obstacles[0]",

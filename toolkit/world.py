@@ -36,7 +36,7 @@ DEFAULT_GOAL_TOLERANCE = 0.02
 DEFAULT_SAFETY_RIM = 0.0
 # Far more than any planner here can use; refusing sooner keeps a stray file
 # (or a hostile one) from exhausting memory while it is validated.
-MAX_OBSTACLES = 100_000
+MAX_OBSTACLES = 250_000
 
 TOP_LEVEL_KEYS = ("name", "description", "boundary", "safety_rim", "start", "goal",
                   "goal_tolerance", "obstacles", "planners")
