@@ -1,7 +1,7 @@
 """Run planners on worlds, repeatedly and seeded, and collect contract records.
 
 ``run_benchmark`` is the pure function behind ``bench run``: it takes loaded
-worlds and planner names, runs every (world, planner, run) in its own child
+worlds and planner names, runs every (world, planner, run) in a worker
 process (``toolkit.isolation``), re-proves every returned path with the
 closed-form rule (``toolkit.geometry.check_path``), computes the metrics and
 returns the records.  Nothing here prints or writes files.
@@ -67,7 +67,7 @@ class Simplified(Planner):
 
     def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
         if not in_worker():
-            return run_isolated(self, problem, budget, seed)  # OMPL is seeded once per process
+            return run_isolated(self, problem, budget, seed)  # plan and simplify in one worker
         from planners.ompl import simplify_path
 
         result = self.planner.plan(problem, budget, seed=seed)

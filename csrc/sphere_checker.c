@@ -30,6 +30,18 @@ static void cell_range(const sc_world *w, const double lo[3], const double hi[3]
     }
 }
 
+/* The cells (inclusive index ranges a..b) that obstacle k's grown box touches. */
+static void obstacle_cells(const sc_world *w, int k, int a[3], int b[3])
+{
+    const double *c = w->xyz + 3 * k;
+    double lo[3], hi[3];
+    for (int axis = 0; axis < 3; axis++) {
+        lo[axis] = c[axis] - w->grown[k];
+        hi[axis] = c[axis] + w->grown[k];
+    }
+    cell_range(w, lo, hi, a, b);
+}
+
 /* Can obstacle k matter at all?  Only points within the wall ball are ever tested against it. */
 static int obstacle_reachable(const sc_world *w, int k)
 {
@@ -57,14 +69,8 @@ static int build_grid(sc_world *w, double radius, int dims)
     for (int k = 0; k < w->n; k++) {
         if (!obstacle_reachable(w, k))
             continue;
-        const double *c = w->xyz + 3 * k;
-        double lo[3], hi[3];
         int a[3], b[3];
-        for (int axis = 0; axis < 3; axis++) {
-            lo[axis] = c[axis] - w->grown[k];
-            hi[axis] = c[axis] + w->grown[k];
-        }
-        cell_range(w, lo, hi, a, b);
+        obstacle_cells(w, k, a, b);
         for (int i = a[0]; i <= b[0]; i++)
             for (int j = a[1]; j <= b[1]; j++)
                 for (int l = a[2]; l <= b[2]; l++)
@@ -86,14 +92,8 @@ static int build_grid(sc_world *w, double radius, int dims)
     for (int k = 0; k < w->n; k++) {
         if (!obstacle_reachable(w, k))
             continue;
-        const double *c = w->xyz + 3 * k;
-        double lo[3], hi[3];
         int a[3], b[3];
-        for (int axis = 0; axis < 3; axis++) {
-            lo[axis] = c[axis] - w->grown[k];
-            hi[axis] = c[axis] + w->grown[k];
-        }
-        cell_range(w, lo, hi, a, b);
+        obstacle_cells(w, k, a, b);
         for (int i = a[0]; i <= b[0]; i++)
             for (int j = a[1]; j <= b[1]; j++)
                 for (int l = a[2]; l <= b[2]; l++)

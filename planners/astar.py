@@ -40,7 +40,7 @@ import numpy as np
 
 from toolkit import _core
 from toolkit.errors import ParameterError
-from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status
+from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, invalid_endpoint
 from toolkit.validity import ValidityChecker
 
 # Packed lattice keys: each of i, j, k is offset by _BIAS and given _BITS bits,
@@ -172,6 +172,7 @@ class _Search:
 
     def __init__(self, problem: Problem, checker: ValidityChecker, params: dict, tolerance: float,
                  deadline: float):
+        self.problem = problem
         self.start = problem.start
         self.goal = problem.goal
         self.checker = checker
@@ -189,10 +190,9 @@ class _Search:
 
     def run(self) -> tuple[Status, np.ndarray | None, str]:
         checker = self.checker
-        if not checker.point_valid(self.start):
-            return Status.INVALID_START, None, "start is outside the boundary or inside an obstacle grown by the rim"
-        if not checker.point_valid(self.goal):
-            return Status.INVALID_GOAL, None, "goal is outside the boundary or inside an obstacle grown by the rim"
+        invalid = invalid_endpoint(checker.point_valid, self.problem)
+        if invalid is not None:
+            return invalid[0], None, invalid[1]
         h_start = float(np.linalg.norm(self.goal - self.start))
         status, path, self.expanded, self.generated, self.convergence_steps = _core.lattice_astar(
             checker.core, self.start.tolist(), self.goal.tolist(), self.step, self.weight, self.trigger,

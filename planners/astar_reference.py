@@ -24,7 +24,7 @@ import time
 import numpy as np
 
 from planners.astar import _CLOCK_EVERY, _OFFSET_KEYS, DIRECTIONS, _Search, pack, unpack
-from toolkit.planner import PlanResult, Problem, Status
+from toolkit.planner import PlanResult, Problem, Status, invalid_endpoint
 from toolkit.validity import ValidityChecker
 
 
@@ -60,10 +60,9 @@ class ReferenceSearch(_Search):
 
     def run(self) -> tuple[Status, np.ndarray | None, str]:
         checker = self.checker
-        if not checker.point_valid(self.start):
-            return Status.INVALID_START, None, "start is outside the boundary or inside an obstacle grown by the rim"
-        if not checker.point_valid(self.goal):
-            return Status.INVALID_GOAL, None, "goal is outside the boundary or inside an obstacle grown by the rim"
+        invalid = invalid_endpoint(checker.point_valid, self.problem)
+        if invalid is not None:
+            return invalid[0], None, invalid[1]
 
         start_key = pack(0, 0, 0)
         h_start = float(np.linalg.norm(self.goal - self.start))

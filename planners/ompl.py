@@ -89,7 +89,7 @@ import numpy as np
 from toolkit.errors import ParameterError
 from toolkit.isolation import in_worker, run_isolated
 from toolkit.metrics import path_clearance, path_length
-from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, register
+from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, invalid_endpoint, register
 from toolkit.validity import ValidityChecker
 from toolkit.world import World
 
@@ -427,12 +427,9 @@ def _solve_here(info: OmplPlannerInfo, params: dict[str, Any], problem: Problem,
     clock_start = time.perf_counter()
     deadline = clock_start + budget.time_limit_s
     checker = ValidityChecker(problem.world)
-    if not checker.point_valid(problem.start):
-        return _unsolved(Status.INVALID_START, clock_start, checker, params,
-                         "start is outside the boundary or inside an obstacle grown by the rim")
-    if not checker.point_valid(problem.goal):
-        return _unsolved(Status.INVALID_GOAL, clock_start, checker, params,
-                         "goal is outside the boundary or inside an obstacle grown by the rim")
+    invalid = invalid_endpoint(checker.point_valid, problem)
+    if invalid is not None:
+        return _unsolved(invalid[0], clock_start, checker, params, invalid[1])
 
     objective_name = params.get("objective", "length")  # planners that do not optimize: length
     scene = _build_scene(problem, checker, objective_name)

@@ -30,7 +30,7 @@ import signal
 import sys
 import time
 import traceback
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from typing import TYPE_CHECKING
 
@@ -148,7 +148,6 @@ class RunningPlan:
     worker: Worker
     started: float
     limit_s: float
-    _finished: bool = field(default=False, repr=False)
 
     @property
     def process(self):
@@ -170,7 +169,6 @@ class RunningPlan:
         try:
             if self.connection.poll(remaining):
                 result = self.connection.recv()
-                self._finished = True
                 _give_back(self.worker)
                 return result
         except (EOFError, OSError):
@@ -184,7 +182,6 @@ class RunningPlan:
 
     def kill(self) -> None:
         """Stop the run now; its worker is not reused."""
-        self._finished = True
         self.worker.kill()
 
 

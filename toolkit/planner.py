@@ -90,6 +90,19 @@ class Problem:
         return self.world.goal_tolerance
 
 
+def invalid_endpoint(point_valid: Callable[[Any], bool], problem: "Problem") -> tuple[Status, str] | None:
+    """(status, message) if the problem's start or goal is not a valid point, else None.
+
+    The check every planner makes before it plans, so that all of them answer an
+    impossible problem with the same status and words.
+    """
+    if not point_valid(problem.start):
+        return Status.INVALID_START, "start is outside the boundary or inside an obstacle grown by the rim"
+    if not point_valid(problem.goal):
+        return Status.INVALID_GOAL, "goal is outside the boundary or inside an obstacle grown by the rim"
+    return None
+
+
 @dataclass
 class PlanResult:
     """What one ``plan()`` call produced.

@@ -130,8 +130,11 @@ class ValidityChecker:
         self._manager = fcl.DynamicAABBTreeCollisionManager()
         self._manager.registerObjects(objects)
         self._manager.setup()
-        # keep the Python geometry objects alive while the tree refers to them
+        # keep the Python geometry objects alive while the tree refers to them; contacts name
+        # geometries, so box queries map them back to obstacle indices
         self._geometries, self._objects = geometries, objects
+        self._index_of_geometry = {id(g): i for i, g in enumerate(geometries)}
+        self._probe_request = fcl.CollisionRequest(num_max_contacts=len(geometries) + 1, enable_contact=True)
 
     # ------------------------------------------------------------------ FCL as the broad phase
     def _use_fcl_broad_phase(self) -> None:
@@ -142,9 +145,6 @@ class ValidityChecker:
         """
         if self.world.obstacles:
             self._build_tree()
-            self._probe_request = fcl.CollisionRequest(num_max_contacts=len(self.world.obstacles) + 1,
-                                                       enable_contact=True)
-            self._index_of_geometry = {id(g): i for i, g in enumerate(self._geometries)}
         self._centers = self.world.obstacle_centers
         self._grown = self.world.obstacle_radii + self.world.safety_rim
         self._centre = np.asarray(self.world.boundary.center, dtype=float)
@@ -159,10 +159,6 @@ class ValidityChecker:
             return np.empty(0, dtype=np.intp)
         if self._manager is None:
             self._build_tree()
-        if not hasattr(self, "_index_of_geometry"):
-            self._index_of_geometry = {id(g): i for i, g in enumerate(self._geometries)}
-            self._probe_request = fcl.CollisionRequest(num_max_contacts=len(self.world.obstacles) + 1,
-                                                       enable_contact=True)
         lo = np.asarray(lo, dtype=float).reshape(3)
         hi = np.asarray(hi, dtype=float).reshape(3)
         size = np.maximum(hi - lo, 0.0) + 2 * self._margin
