@@ -2,6 +2,8 @@
 
 The C sources in csrc/ need only Python's headers and a C compiler.  No fused
 multiply-add contraction: the checker must round exactly like toolkit/geometry.py.
+The core is optional: without a working compiler the build warns and goes on,
+and Spherebench runs its pure-Python fallback (same answers, slower).
 """
 
 import sys
@@ -14,6 +16,7 @@ core = Extension(
     sources=["csrc/coremodule.c", "csrc/sphere_checker.c", "csrc/lattice_astar.c"],
     depends=["csrc/sphere_checker.h", "csrc/lattice_astar.h"],
     extra_compile_args=[] if sys.platform == "win32" else unix_flags,
+    optional=True,
 )
 
 setup(ext_modules=[core])

@@ -2,7 +2,8 @@
 
 Each subcommand lives in ``benchmarks/commands/<name>.py`` with two functions,
 ``add_parser(subparsers)`` and ``main(args) -> int``; this module only builds
-the parser and turns the toolkit's own errors into one line and exit status 2.
+the parser and turns the toolkit's own errors into one line: exit status 2 for bad input, 1 for a
+benchmark that cannot run (``WorkerStartError``).
 """
 
 from __future__ import annotations
@@ -11,10 +12,10 @@ import argparse
 import importlib
 import sys
 
-from toolkit.errors import SpherebenchError
+from toolkit.errors import SpherebenchError, WorkerStartError
 
 # subcommand modules, in the order ``bench --help`` lists them
-COMMANDS = ("run", "planners", "paper", "export", "plot", "perf")
+COMMANDS = ("run", "planners", "worlds", "paper", "export", "plot", "perf")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -41,10 +42,10 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return int(args.handler(args) or 0)
     except SpherebenchError as error:
-        # one line, whatever the message holds
+        # one line, whatever the message holds; bad input is 2, a benchmark that cannot run is 1
         text = str(error).replace("\r", "\\r").replace("\n", "\\n")
         sys.stderr.write(f"{type(error).__name__}: {text}\n")
-        return 2
+        return 1 if isinstance(error, WorkerStartError) else 2
     except BrokenPipeError:
         return 0  # e.g. `bench run ... | head`
     except KeyboardInterrupt:

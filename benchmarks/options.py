@@ -6,6 +6,7 @@ import argparse
 import json
 from typing import Any
 
+from benchmarks.bundled import resolve_world
 from benchmarks.runner import WorldEntry
 from toolkit.errors import ParameterError, UsageError
 from toolkit.planner import make_planner, planner_names
@@ -91,8 +92,11 @@ def check_planner_params(worlds: list[WorldEntry], planners: list[str],
 
 
 def load_worlds(paths: list[str]) -> list[WorldEntry]:
-    """Load every world file (WorldError on the first bad one); names must be unique."""
-    entries = [WorldEntry(load_world(path), path) for path in paths]
+    """Load every world file or bundled world (WorldError on the first bad one); names must be unique."""
+    entries = []
+    for argument in paths:
+        path = resolve_world(argument)
+        entries.append(WorldEntry(load_world(path), argument if str(path) == argument else str(path)))
     seen: dict[str, str] = {}
     for entry in entries:
         if entry.world.name in seen:

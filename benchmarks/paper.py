@@ -26,6 +26,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from benchmarks import bundled
 from benchmarks.runner import WorldEntry, planner_params
 from toolkit.errors import UsageError
 from toolkit.geometry import check_path
@@ -72,11 +73,8 @@ def load_paper_table() -> dict[str, dict[str, Any]]:
 
 
 def default_worlds_dir() -> Path:
-    """``./worlds`` when run from a checkout, else the ``worlds/`` beside the installed source (editable)."""
-    here = Path("worlds")
-    if (here / "single.json").is_file():
-        return here
-    return Path(__file__).resolve().parent.parent / "worlds"
+    """The bundled worlds (installed with the package), which hold every figure's world."""
+    return bundled.worlds_dir()
 
 
 def select_figures(text: str | None) -> list[str]:
@@ -97,8 +95,7 @@ def load_cases(worlds_dir: str | Path, figures: Sequence[str] | None = None) -> 
     """The world of each chosen figure, loaded from ``worlds_dir`` (WorldError for a bad file)."""
     folder = Path(worlds_dir)
     if not folder.is_dir():
-        raise UsageError(f"--worlds {folder}: no such folder; run bench paper from the repository root "
-                         "or pass --worlds DIR")
+        raise UsageError(f"--worlds {folder}: no such folder")
     wanted = set(figures) if figures is not None else None
     cases = []
     for figure, name in FIGURE_WORLDS:
@@ -376,11 +373,9 @@ def sweep_markdown(sweep: Sequence[dict[str, Any]]) -> str:
 def settings_line(rows: Sequence[dict[str, Any]], repeats: int, cpu: str) -> str:
     """What was run, in one sentence, for the top of the report."""
     params = rows[0]["F*"]["params"] if rows else {}
-    tolerance = params.get("tolerance")
     described = ", ".join(f"{k} {v:g}" for k, v in params.items() if isinstance(v, (int, float))
                           and not isinstance(v, bool) and k != "weight")
-    return (f"F = `astar-w1` (weight 1), F* = `astar` (weight 2); {described or 'default parameters'}, "
-            f"tolerance {'= the world goal_tolerance' if tolerance is None else format(tolerance, 'g')}. "
+    return (f"F = `astar-w1` (weight 1), F* = `astar` (weight 2); {described or 'default parameters'}. "
             f"Time: median of {repeats} in-process runs on {cpu}; the paper: Matlab on an i7-3517U. "
             f"Each cell: here / paper.")
 

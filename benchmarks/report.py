@@ -148,10 +148,25 @@ def comparison_table(records: list[dict[str, Any]]) -> str:
         lines.append((row["world"], row["planner"], solved, _ms(row["time_s"]), _ms(row["first_solution_s"]),
                       _fmt(row["length_median"]), _fmt(row["length_best"]), _fmt(row["clearance_median"]),
                       "-" if work is None else f"{work:.0f}", f"{row['collision_checks']:.0f}"))
-    widths = [max(len(str(line[i])) for line in lines) for i in range(len(header))]
+    return columns(lines, left=3)
+
+
+def columns(rows: list[tuple], *, left: int | None = None) -> str:
+    """Rows as aligned text columns, the first row a header underlined with dashes.
+
+    The first ``left`` columns are left-aligned (all of them when None), the
+    rest right-aligned, as numbers read best.
+
+    >>> print(columns([("name", "n"), ("a", 10)], left=1))
+    name   n
+    ----  --
+    a     10
+    """
+    left = len(rows[0]) if left is None else left
+    widths = [max(len(str(row[i])) for row in rows) for i in range(len(rows[0]))]
     out = []
-    for n, line in enumerate(lines):
-        cells = [str(c).ljust(w) if i < 3 else str(c).rjust(w) for i, (c, w) in enumerate(zip(line, widths))]
+    for n, row in enumerate(rows):
+        cells = [str(c).ljust(w) if i < left else str(c).rjust(w) for i, (c, w) in enumerate(zip(row, widths))]
         out.append("  ".join(cells).rstrip())
         if n == 0:
             out.append("  ".join("-" * w for w in widths))
@@ -164,13 +179,25 @@ def write_stdout(text: str) -> None:
 
 
 def unsolved_notes(records: list[dict[str, Any]]) -> list[str]:
-    """Plain sentences for every planner that solved nothing on a world, and for errors."""
+    """Plain sentences for every planner that solved nothing on a world (errors have ``error_lines``)."""
     notes = []
     for row in summarize(records):
         statuses = ", ".join(f"{n} {k}" for k, n in sorted(row["statuses"].items()))
-        if row["solved"] == 0:
+        if row["solved"] == 0 and not row["statuses"].get("error"):
             notes.append(f"note: {row['planner']} found no path on {row['world']} in {row['runs']} runs ({statuses})")
-        elif row["statuses"].get("error"):
-            notes.append(f"note: {row['planner']} on {row['world']}: {row['statuses']['error']} runs ended in error "
-                         "(see the message field of the results)")
     return notes
+
+
+def error_lines(records: list[dict[str, Any]]) -> list[str]:
+    """One line per planner with runs that ended in ``error``: how many, and the first message."""
+    by_planner: dict[str, list[dict[str, Any]]] = {}
+    for record in records:
+        by_planner.setdefault(record["planner"], []).append(record)
+    lines = []
+    for planner, group in by_planner.items():
+        errors = [r for r in group if r["status"] == "error"]
+        if errors:
+            first = (errors[0].get("message") or "no message").replace("\r", "\\r").replace("\n", "\\n")
+            lines.append(f"error: {planner}: {len(errors)} of {len(group)} runs ended in error; "
+                         f"first ({errors[0]['world']}, run {errors[0]['run']}): {first}")
+    return lines

@@ -29,7 +29,9 @@ What the search does, in the paper's terms (section 4):
 Speed: the loop runs in C (``csrc/lattice_astar.c``, built as ``toolkit._core``
 by ``pip install``), a port of the plain-Python specification kept in
 ``planners/astar_reference.py``; nodes exist only once reached (a hash table of
-packed keys), so work grows with the search, not with the arena.
+packed keys), so work grows with the search, not with the arena.  Without the
+compiled core the planner runs that specification itself: the same paths and
+counts, slower.
 """
 
 from __future__ import annotations
@@ -38,10 +40,12 @@ import time
 
 import numpy as np
 
-from toolkit import _core
 from toolkit.errors import ParameterError
 from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, invalid_endpoint
-from toolkit.validity import ValidityChecker
+from toolkit.validity import COMPILED, ValidityChecker
+
+if COMPILED:
+    from toolkit import _core
 
 # Packed lattice keys: each of i, j, k is offset by _BIAS and given _BITS bits,
 # so neighbour keys are the node key plus a constant (see _OFFSET_KEYS).
@@ -147,14 +151,19 @@ class ModifiedAStar(Planner):
             raise ParameterError(f"{self.name}: step {params['step']:g} is too small for a boundary of radius "
                                  f"{world.boundary.radius:g} (at most {_BIAS - 2} lattice steps per axis)")
         checker = ValidityChecker(world)
-        search = _Search(problem, checker, params, tolerance, clock_start + budget.time_limit_s)
+        if COMPILED:
+            search_type = _Search
+        else:
+            from planners.astar_reference import ReferenceSearch as search_type
+        search = search_type(problem, checker, params, tolerance, clock_start + budget.time_limit_s)
         status, path, message = search.run()
         elapsed = time.perf_counter() - clock_start
         solved = status is Status.EXACT
         return PlanResult(status=status, path=path, time_s=elapsed,
                           first_solution_s=elapsed if solved else None,
                           expanded=search.expanded, graph_states=None,
-                          collision_checks=checker.counts.total, params=params, message=message,
+                          collision_checks=checker.counts.total, params={**params, "tolerance": tolerance},
+                          message=message,
                           extras={"generated": search.generated, "convergence_steps": search.convergence_steps})
 
 
@@ -201,9 +210,16 @@ class _Search:
         if status == "exact":
             return Status.EXACT, np.frombuffer(path, dtype=float).reshape(-1, 3), ""
         if status == "timeout":
-            return Status.TIMEOUT, None, f"time limit reached after {self.expanded} expansions"
-        return Status.INFEASIBLE, None, (f"no path: all {self.expanded} reachable lattice nodes expanded "
-                                         f"(step {self.step:g})")
+            return Status.TIMEOUT, None, self.timeout_message()
+        return Status.INFEASIBLE, None, self.infeasible_message()
+
+    def timeout_message(self) -> str:
+        return f"time limit reached after {self.expanded} expansions"
+
+    def infeasible_message(self) -> str:
+        """What an exhausted search proves: no path on this lattice, not that no path exists."""
+        return (f"no lattice path at step {self.step:g}: all {self.expanded} reachable nodes expanded; "
+                "a smaller step may find one")
 
 
 class OriginalAStar(ModifiedAStar):

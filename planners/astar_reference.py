@@ -74,7 +74,7 @@ class ReferenceSearch(_Search):
         directions = DIRECTIONS
         while open_heap:
             if self.expanded % _CLOCK_EVERY == 0 and time.perf_counter() > self.deadline:
-                return Status.TIMEOUT, None, f"time limit reached after {self.expanded} expansions"
+                return Status.TIMEOUT, None, self.timeout_message()
             _, h, _, key = heapq.heappop(open_heap)
             if key in closed:
                 continue  # a stale entry: this node was already expanded with a better g
@@ -106,8 +106,7 @@ class ReferenceSearch(_Search):
                     self.generated += 1
                     hn = float(h_next[slot])
                     heapq.heappush(open_heap, (g_next + self.weight * hn, hn, counter, next_key))
-        return Status.INFEASIBLE, None, (f"no path: all {self.expanded} reachable lattice nodes expanded "
-                                         f"(step {self.step:g})")
+        return Status.INFEASIBLE, None, self.infeasible_message()
 
     def converge(self, point: np.ndarray, distance: float) -> list[np.ndarray] | None:
         """The accurate-convergence tail from ``point``, or None if it is blocked.

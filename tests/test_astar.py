@@ -110,7 +110,7 @@ def test_sealed_goal_is_infeasible_after_exhausting_the_lattice():
                        start=(1.0, 0.0, 0.0), goal=world.goal)
     result = solve(ModifiedAStar(step=1.0), small)
     assert result.status is Status.INFEASIBLE
-    assert "no path" in result.message
+    assert result.message.startswith("no lattice path at step 1: all ") and "a smaller step may find one" in result.message
 
 
 def test_time_limit_gives_timeout():

@@ -74,7 +74,7 @@ def test_results_file_has_the_contract_fields(crowded_run):
             assert record["path"] is None and record["path_length"] is None
     astar = [r for r in runs if r["planner"] == "astar"]
     assert all(r["solved"] and r["expanded"] > 0 and r["graph_states"] is None for r in astar)
-    assert astar[0]["params"] == {"step": 0.5, "weight": 2.0, "threshold": 1.0, "tolerance": None,
+    assert astar[0]["params"] == {"step": 0.5, "weight": 2.0, "threshold": 1.0, "tolerance": 0.02,
                                   "accurate_convergence": True}
     assert all(r["graph_states"] > 0 and r["expanded"] is None for r in runs if r["planner"] == "rrtstar")
 

@@ -21,3 +21,7 @@ class ParameterError(SpherebenchError):
 
 class UsageError(SpherebenchError):
     """A command-line option or API argument is wrong."""
+
+
+class WorkerStartError(SpherebenchError):
+    """A worker process could not start or import what it needs: the benchmark cannot run (exit 1)."""

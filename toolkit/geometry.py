@@ -23,32 +23,47 @@ import numpy as np
 from toolkit.world import World
 
 
+def norms(vectors) -> np.ndarray:
+    """Euclidean norm of each row of ``vectors`` (n, 3): (n,) float.
+
+    Computed as sqrt((x*x + y*y) + z*z), elementwise, in exactly the order of
+    the compiled checker (``csrc/sphere_checker.c``): numpy's ``norm`` and
+    ``@`` may hand the sums to BLAS, whose order (and fused multiply-adds)
+    differ at the last bit, and near-tangent motions sit exactly there.
+    """
+    v = np.asarray(vectors, dtype=float).reshape(-1, 3)
+    x, y, z = v[:, 0], v[:, 1], v[:, 2]
+    return np.sqrt((x * x + y * y) + z * z)
+
+
 def segment_point_distances(p, q, centers) -> np.ndarray:
     """Exact distance from segment p->q to each of ``centers``.
 
     p, q : (3,) float; centers : (k, 3) float.  Returns (k,) float.
-    A zero-length segment is the point p.
+    A zero-length segment is the point p.  The same operations, in the same
+    order, as the compiled checker's segment test.
     """
-    p = np.asarray(p, dtype=float)
-    q = np.asarray(q, dtype=float)
+    p = np.asarray(p, dtype=float).reshape(3)
+    q = np.asarray(q, dtype=float).reshape(3)
     centers = np.asarray(centers, dtype=float).reshape(-1, 3)
     d = q - p
-    dd = float(d @ d)
+    dd = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]
     if dd == 0.0:
-        return np.linalg.norm(centers - p, axis=1)
-    t = np.clip((centers - p) @ d / dd, 0.0, 1.0)
+        return norms(centers - p)
+    r = centers - p
+    t = np.clip(((r[:, 0] * d[0] + r[:, 1] * d[1]) + r[:, 2] * d[2]) / dd, 0.0, 1.0)
     closest = p + t[:, None] * d
-    return np.linalg.norm(centers - closest, axis=1)
+    return norms(centers - closest)
 
 
 def point_valid(world: World, p) -> bool:
     """The contract's point rule, evaluated directly over every obstacle."""
-    p = np.asarray(p, dtype=float)
-    if not np.linalg.norm(p - np.asarray(world.boundary.center)) <= world.boundary.radius - world.safety_rim:
+    p = np.asarray(p, dtype=float).reshape(3)
+    if not norms(p - np.asarray(world.boundary.center, dtype=float))[0] <= world.boundary.radius - world.safety_rim:
         return False
     if not world.obstacles:
         return True
-    gaps = np.linalg.norm(world.obstacle_centers - p, axis=1)
+    gaps = norms(world.obstacle_centers - p)
     return bool(np.all(gaps > world.obstacle_radii + world.safety_rim))
 
 

@@ -18,13 +18,26 @@ run's path depends on its seed only, whichever runs the worker did before:
 tested against fresh processes (``tests/test_planner_contract.py``).  A worker
 that times out, dies or is interrupted is never reused.
 
+Imports.  CPython's fork server runs ``python -c`` with the current directory
+first on its path and ignores the parent's ``sys.path``, so a folder named
+``toolkit`` where the user stands would shadow the installed package.  The
+server is started with ``PYTHONSAFEPATH`` and the parent's own leading path
+entries instead, and every new worker reports the files of the modules it
+imported: a worker that imports something else, or cannot import at all,
+raises ``WorkerStartError`` in the parent before any run is handed to it.
+Workers never re-import the user's ``__main__``, so a script without an
+``if __name__ == "__main__":`` guard works; a planner class defined in that
+script cannot be sent to a worker (define it in a module).
+
 Only plain data crosses the pipe: the planner object (parameters only), the
 problem (a world dataclass), the budget, the seed, and back a ``PlanResult``.
 """
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
+import multiprocessing.forkserver
 import os
 import signal
 import sys
@@ -34,6 +47,7 @@ from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from typing import TYPE_CHECKING
 
+from toolkit.errors import UsageError, WorkerStartError
 from toolkit.planner import Budget, PlanResult, Problem, Status
 
 if TYPE_CHECKING:
@@ -44,6 +58,8 @@ _PRELOAD = ["numpy", "fcl", "ompl.base", "ompl.geometric", "ompl.util",
 # A run keeps its OMPL objects alive (destroying some of them crashes OMPL 2.0.1), so a
 # worker's memory grows with its runs: it is retired after this many.
 RUNS_PER_WORKER = 50
+# how long a new worker may take to import everything and say it is ready
+READY_TIMEOUT_S = 120.0
 _in_worker = False
 _context = None
 _idle: list["Worker"] = []
@@ -66,9 +82,71 @@ def hard_limit_s(budget: Budget) -> float:
 def _get_context():
     global _context
     if _context is None:
-        _context = multiprocessing.get_context("forkserver")
-        _context.set_forkserver_preload(_PRELOAD)
+        context = multiprocessing.get_context("forkserver")
+        context.set_forkserver_preload(_PRELOAD)
+        with _parent_import_path():
+            multiprocessing.forkserver.ensure_running()
+        _context = context
     return _context
+
+
+def _leading_path() -> list[str]:
+    """This process's ``sys.path`` entries before the standard library, as absolute paths.
+
+    These are what a new interpreter would not find by itself (the script's
+    folder, PYTHONPATH, entries a script inserted); site-packages and ``.pth``
+    entries come after the standard library and a new interpreter rebuilds them.
+    """
+    stdlib = os.path.dirname(os.__file__)
+    stdlib_zip = os.path.join(os.path.dirname(stdlib), f"python{sys.version_info[0]}{sys.version_info[1]}.zip")
+    leading = []
+    for entry in sys.path:
+        if entry in (stdlib, stdlib_zip):
+            break
+        leading.append(os.path.abspath(entry or os.curdir))
+    return leading
+
+
+@contextlib.contextmanager
+def _parent_import_path():
+    """While the fork server starts: no current directory on its path, this process's entries instead."""
+    saved = {name: os.environ.get(name) for name in ("PYTHONSAFEPATH", "PYTHONPATH")}
+    os.environ["PYTHONSAFEPATH"] = "1"
+    os.environ["PYTHONPATH"] = os.pathsep.join(_leading_path())
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            if value is None:
+                os.environ.pop(name, None)
+            else:
+                os.environ[name] = value
+
+
+def _imported_files() -> dict[str, str | None]:
+    """Where each preloaded module that this process has imported came from, and whether the core is compiled."""
+    files = {name: getattr(sys.modules[name], "__file__", None) for name in _PRELOAD if name in sys.modules}
+    validity = sys.modules.get("toolkit.validity")
+    if validity is not None:
+        files["compiled core"] = str(validity.COMPILED)
+    return files
+
+
+@contextlib.contextmanager
+def _main_module_hidden():
+    """Hide ``__main__``'s file and spec, so a new worker never re-imports the user's script."""
+    main = sys.modules.get("__main__")
+    saved = {name: main.__dict__[name] for name in ("__file__", "__spec__") if main is not None and name in main.__dict__}
+    for name in saved:
+        if name == "__file__":
+            del main.__file__
+        else:
+            main.__spec__ = None
+    try:
+        yield
+    finally:
+        for name, value in saved.items():
+            setattr(main, name, value)
 
 
 @dataclass
@@ -81,27 +159,49 @@ class Worker:
 
     @classmethod
     def start(cls) -> "Worker":
+        """A new worker, ready to plan: raises WorkerStartError if it cannot import what it needs."""
         context = _get_context()
         ours, theirs = context.Pipe(duplex=True)
-        process = context.Process(target=_worker_main, args=(theirs,), daemon=True)
+        # the modules to import travel with the process: the fork server's own list may be older
+        process = context.Process(target=_worker_main, args=(theirs, list(_PRELOAD)), daemon=True)
         # A Ctrl-C in the middle of the hand-over to the fork server would leave it with half
         # a message (and a traceback on the user's terminal): hold SIGINT until it is done.
         held = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-        main = sys.modules.get("__main__")
-        fake_main = getattr(main, "__file__", None)
-        if fake_main is not None and getattr(main, "__spec__", None) is None and not os.path.isfile(fake_main):
-            # e.g. `python - < script`: the worker would try to re-run "<stdin>" as a file
-            del main.__file__
-        else:
-            fake_main = None
         try:
-            process.start()
+            with _main_module_hidden():
+                process.start()
         finally:
-            if fake_main is not None:
-                main.__file__ = fake_main
             signal.pthread_sigmask(signal.SIG_SETMASK, held)
         theirs.close()
-        return cls(process, ours)
+        worker = cls(process, ours)
+        try:
+            worker._wait_until_ready()
+        except BaseException:
+            worker.kill()
+            raise
+        return worker
+
+    def _wait_until_ready(self) -> None:
+        """The worker's first message: the files it imported, or why it could not import."""
+        deadline = time.monotonic() + READY_TIMEOUT_S
+        while not self.connection.poll(0.05):
+            if not self.process.is_alive():
+                raise WorkerStartError(f"a worker process exited with code {self.process.exitcode} before it "
+                                       "could plan (see the lines above for why)")
+            if time.monotonic() > deadline:
+                raise WorkerStartError(f"a worker process was not ready after {READY_TIMEOUT_S:g} s")
+        try:
+            kind, detail = self.connection.recv()
+        except (EOFError, OSError):
+            raise WorkerStartError("a worker process closed its pipe before it could plan "
+                                   "(see the lines above for why)") from None
+        if kind == "failed":
+            raise WorkerStartError(f"a worker process cannot import the planners: {detail}")
+        for name, ours in _imported_files().items():
+            theirs = detail.get(name)
+            if theirs != ours:
+                raise WorkerStartError(f"a worker process has {name} = {theirs}, this process {ours}: "
+                                       "workers must import what this process imports")
 
     def kill(self) -> None:
         if self.process.is_alive():
@@ -187,6 +287,7 @@ class RunningPlan:
 
 def start_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: int | None) -> RunningPlan:
     """Start ``planner.plan(problem, budget, seed=seed)`` in a worker."""
+    _check_sendable(planner)
     worker = _take_worker()
     worker.runs += 1
     try:
@@ -199,6 +300,14 @@ def start_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: i
     return RunningPlan(worker, time.monotonic(), hard_limit_s(budget))
 
 
+def _check_sendable(planner: "Planner") -> None:
+    """Refuse a planner whose class a worker could not import (workers never run the user's script)."""
+    for obj in (planner, getattr(planner, "planner", None)):
+        if obj is not None and type(obj).__module__ == "__main__":
+            raise UsageError(f"planner class {type(obj).__name__} is defined in the script being run (__main__); "
+                             "worker processes do not import it: define the class in a module and import it")
+
+
 def run_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: int | None) -> PlanResult:
     """``planner.plan`` in a worker; waits for it (killing it at the hard limit)."""
     running = start_isolated(planner, problem, budget, seed)
@@ -209,16 +318,27 @@ def run_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: int
         raise
 
 
-def _worker_main(connection: Connection) -> None:
+def _worker_main(connection: Connection, modules: list[str]) -> None:
     global _in_worker
     _in_worker = True
     # Ctrl-C reaches the whole process group; the parent decides what stops.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        for name in modules:
+            __import__(name)
+    except Exception as exc:  # reported to the parent, which stops the benchmark
+        connection.send(("failed", f"{type(exc).__name__}: {exc}"))
+        os._exit(1)
+    connection.send(("ready", _imported_files()))
     while True:
         try:
             job = connection.recv()
         except (EOFError, OSError):
             job = None
+        except Exception as exc:  # a job that cannot be unpickled here (e.g. a class this process lacks)
+            connection.send(PlanResult(Status.ERROR, message=f"the worker could not read the run: "
+                                                             f"{type(exc).__name__}: {exc}"))
+            continue
         if job is None:
             # Skip interpreter teardown: a run's OMPL objects are kept alive on purpose, and
             # exiting at once keeps nanobind's leak report and atexit hooks out of the way.

@@ -21,6 +21,12 @@ y, z)``, ``motion_valid_xyz(ax, ay, az, bx, by, bz)``, ``state_valid(state)`` an
 ``motion_valid_states(a, b)`` (any object indexable by 0, 1, 2) are C functions:
 no numpy, no Python frame per call.  They count exactly like ``point_valid`` and
 ``motion_valid``.
+
+Without the compiled core (an install without a C compiler, or
+``SPHEREBENCH_PURE_PYTHON=1``) the same class answers through FCL's AABB tree
+and the numpy closed form of ``toolkit.geometry`` (the same operations in the
+same order as the C code, so the same answers), and the entry points are
+Python functions: everything works, slower.
 """
 
 from __future__ import annotations
@@ -28,17 +34,36 @@ from __future__ import annotations
 import fcl
 import numpy as np
 
+import os
+
+from toolkit.geometry import norms
 from toolkit.world import World
 
-try:
-    from toolkit import _core
-except ImportError as error:  # pragma: no cover - an install without the compiled core
-    raise ImportError("toolkit._core (the compiled validity checker and A* core) is missing: reinstall "
-                      "Spherebench with `python -m pip install .` (it needs a C compiler)") from error
+if os.environ.get("SPHEREBENCH_PURE_PYTHON", "") not in ("", "0"):
+    _core = None
+else:
+    try:
+        from toolkit import _core
+    except ImportError:  # an install without a C compiler: the pure-Python fallback
+        _core = None
 
+COMPILED = _core is not None
+"""Whether the compiled core (``toolkit._core``) is in use."""
+MISSING_CORE_NOTE = ("note: the compiled core (toolkit._core) is not installed, so the checker runs on FCL's broad "
+                     "phase with numpy and the A* in plain Python: the same answers, much slower (about 100x for "
+                     "the A*); install with a C compiler to get it")
 
 # "grid": the compiled uniform grid (the default, fast); "fcl": FCL's dynamic AABB tree (the reference)
 BROAD_PHASES = ("grid", "fcl")
+
+
+class _Counters:
+    """The check counters, where there is no compiled checker to hold them."""
+
+    __slots__ = ("points", "motions", "clearances")
+
+    def __init__(self):
+        self.points = self.motions = self.clearances = 0
 
 
 def _triple(p):
@@ -95,33 +120,41 @@ class ValidityChecker:
     (True, 4)
     """
 
-    def __init__(self, world: World, *, broad_phase: str = "grid"):
+    def __init__(self, world: World, *, broad_phase: str | None = None):
         # No numpy here: the core reads the Sphere objects itself.  A run in a freshly forked
         # process pays for every first touch of numpy's machinery, and set-up is on the clock.
+        if broad_phase is None:
+            broad_phase = "grid" if COMPILED else "fcl"
         if broad_phase not in BROAD_PHASES:
             raise ValueError(f"broad_phase must be one of {', '.join(BROAD_PHASES)}, got {broad_phase!r}")
+        if broad_phase == "grid" and not COMPILED:
+            raise ValueError("broad_phase 'grid' needs the compiled core (toolkit._core), which is not installed")
         self.world = world
         self.broad_phase = broad_phase
         self._wall = world.boundary.radius - world.safety_rim
         self._margin = 1e-6 * max(1.0, world.boundary.radius)
         centre = world.boundary.center
-        self._core = _core.Checker(world.obstacles, float(world.safety_rim),
-                                   (float(centre[0]), float(centre[1]), float(centre[2])),
-                                   float(world.boundary.radius), float(self._wall), self._margin)
+        if COMPILED:
+            self._core = _core.Checker(world.obstacles, float(world.safety_rim),
+                                       (float(centre[0]), float(centre[1]), float(centre[2])),
+                                       float(world.boundary.radius), float(self._wall), self._margin)
+        else:
+            self._core = _Counters()
         self.counts = CheckCounts(self._core)
-        # the per-call entry points: bound C methods (see the module docstring)
-        self.point_valid_xyz = self._core.point_valid_xyz
-        self.motion_valid_xyz = self._core.motion_valid_xyz
-        self.state_valid = self._core.state_valid
-        self.motion_valid_states = self._core.motion_valid_states
         self._manager = None  # FCL's tree: built at once for broad_phase="fcl", else on first clearance
         if broad_phase == "fcl":
             self._use_fcl_broad_phase()
+        else:
+            # the per-call entry points: bound C methods (see the module docstring)
+            self.point_valid_xyz = self._core.point_valid_xyz
+            self.motion_valid_xyz = self._core.motion_valid_xyz
+            self.state_valid = self._core.state_valid
+            self.motion_valid_states = self._core.motion_valid_states
 
     @property
     def core(self):
-        """The compiled checker (``toolkit._core.Checker``): what the A* core searches with."""
-        return self._core
+        """The compiled checker (``toolkit._core.Checker``) the A* core searches with; None without it."""
+        return self._core if COMPILED else None
 
     def _build_tree(self) -> None:
         grown = self.world.obstacle_radii + self.world.safety_rim
@@ -171,30 +204,37 @@ class ValidityChecker:
         return np.array(sorted(found), dtype=np.intp)
 
     def _fcl_motions_valid_from(self, p: np.ndarray, targets: np.ndarray) -> np.ndarray:
-        ok = np.linalg.norm(targets - self._centre, axis=1) <= self._wall
-        ok &= np.linalg.norm(p - self._centre) <= self._wall
+        # The compiled checker's tests, term for term (see toolkit.geometry.norms): both
+        # endpoints inside the wall and clear of every candidate, and the exact segment clear.
+        ok = norms(targets - self._centre) <= self._wall
+        ok &= norms(p - self._centre)[0] <= self._wall
         if not len(targets) or not self.world.obstacles:
             return ok
         near = self.fcl_candidates(np.minimum(targets.min(axis=0), p), np.maximum(targets.max(axis=0), p))
         if not near.size:
             return ok
-        centers, grown = self._centers[near], self._grown[near]
-        d = targets - p                                   # (n, 3)
-        dd = np.einsum("ij,ij->i", d, d)                  # (n,)
+        centers, grown = self._centers[near], self._grown[near]             # (m, 3), (m,)
+        ok &= bool(np.all(norms(centers - p) > grown))
+        d = targets - p                                                     # (n, 3)
+        dd = (d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]) + d[:, 2] * d[:, 2]    # (n,)
+        r = centers - p                                                     # (m, 3)
+        dot = ((d[:, None, 0] * r[None, :, 0] + d[:, None, 1] * r[None, :, 1])
+               + d[:, None, 2] * r[None, :, 2])                             # (n, m)
         with np.errstate(invalid="ignore", divide="ignore"):
-            t = np.where(dd[:, None] > 0, (d @ (centers - p).T) / dd[:, None], 0.0)   # (n, m)
-        closest = p + np.clip(t, 0.0, 1.0)[:, :, None] * d[:, None, :]              # (n, m, 3)
-        ok &= np.all(np.linalg.norm(closest - centers[None, :, :], axis=2) > grown[None, :], axis=1)
+            t = np.clip(np.where(dd[:, None] != 0.0, dot / dd[:, None], 0.0), 0.0, 1.0)
+        closest = p + t[:, :, None] * d[:, None, :]                          # (n, m, 3)
+        shape = (len(targets), len(near))
+        ok &= np.all(norms(centers[None, :, :] - targets[:, None, :]).reshape(shape) > grown, axis=1)
+        ok &= np.all(norms(centers[None, :, :] - closest).reshape(shape) > grown, axis=1)
         return ok
 
     def _fcl_points_valid(self, points: np.ndarray) -> np.ndarray:
-        inside = np.linalg.norm(points - self._centre, axis=1) <= self._wall
+        inside = norms(points - self._centre) <= self._wall
         if not len(points) or not self.world.obstacles:
             return inside
         near = self.fcl_candidates(points.min(axis=0), points.max(axis=0))
-        if near.size:
-            gaps = np.linalg.norm(points[:, None, :] - self._centers[near][None, :, :], axis=2)
-            inside &= np.all(gaps > self._grown[near][None, :], axis=1)
+        for k in near:
+            inside &= norms(self._centers[k] - points) > self._grown[k]
         return inside
 
     # ------------------------------------------------------------------ candidates
@@ -206,6 +246,8 @@ class ValidityChecker:
         """
         lo = np.asarray(lo, dtype=float).reshape(3)
         hi = np.asarray(hi, dtype=float).reshape(3)
+        if not COMPILED:
+            return self.fcl_candidates(lo, hi)
         found = self._core.candidates(*lo.tolist(), *hi.tolist())
         return np.array(sorted(found), dtype=np.intp)
 

@@ -1,8 +1,8 @@
 """Sphere worlds: the data model, loading from JSON, and validation.
 
 A world is a ball-shaped configuration space (the *boundary*) holding ball
-obstacles, a start, a goal, a goal tolerance and a safety rim, exactly as
-``shared/CONTRACTS.md`` section 1 defines it.
+obstacles, a start, a goal, a goal tolerance and a safety rim, as
+``docs/world-format.md`` defines it.
 
 Two ways in:
 

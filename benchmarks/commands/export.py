@@ -16,6 +16,7 @@ import argparse
 from pathlib import Path
 
 from benchmarks import ompl_log, options
+from benchmarks.bundled import resolve_world
 from benchmarks.results import load_results
 from toolkit.errors import UsageError
 from toolkit.files import check_writable
@@ -32,7 +33,7 @@ def add_parser(subparsers) -> None:
         description="Write WORLD (and, with --results, the paths its runs found) in the format --out's "
                     "extension names: " + ", ".join(MESH_FORMATS) + " (3D scene), "
                     + ", ".join(PICTURE_FORMATS) + " (picture), .log (OMPL benchmark log, needs --results).")
-    parser.add_argument("world", metavar="WORLD", help="world file (JSON, see CONTRACTS.md)")
+    parser.add_argument("world", metavar="WORLD", help="world file (JSON, see docs/world-format.md) or a bundled world's name")
     parser.add_argument("--results", metavar="FILE", help="results file from bench run --json: draw its paths")
     parser.add_argument("--out", metavar="FILE", required=True, help="file to write; its extension picks the format")
     parser.add_argument("--rim-shells", action="store_true",
@@ -49,7 +50,7 @@ def main(args: argparse.Namespace) -> int:
         raise UsageError(f"--out {args.out}: unknown format {suffix or '(no extension)'!r}; use one of {', '.join(known)}")
     if suffix in LOG_FORMATS and not args.results:
         raise UsageError(f"--out {args.out}: an OMPL log is made of runs; give them with --results FILE")
-    world = load_world(args.world)
+    world = load_world(resolve_world(args.world))
     check_writable(args.out, "--out")
     records: list[dict] = []
     results = None

@@ -31,7 +31,8 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--figures", default=None, metavar="LIST",
                         help="only these figures, e.g. 1-a,2-c (default: all six)")
     parser.add_argument("--worlds", default=None, metavar="DIR",
-                        help="folder holding single, multi, crowded, cup, wall and pocket.json (default: ./worlds)")
+                        help="folder holding single, multi, crowded, cup, wall and pocket.json "
+                             "(default: the bundled worlds)")
     parser.add_argument("--time-limit", type=options.positive_float, default=paper.DEFAULT_TIME_LIMIT_S,
                         metavar="SECONDS", help=f"time limit of each run (default {paper.DEFAULT_TIME_LIMIT_S:g})")
     parser.set_defaults(handler=main)
@@ -59,9 +60,6 @@ def main(args: argparse.Namespace) -> int:
         if path:
             check_writable(path, flag)
     worlds_dir = args.worlds or paper.default_worlds_dir()
-    if args.worlds is None and not worlds_dir.is_dir():
-        raise UsageError("no worlds/ folder in the current directory; run bench paper from the repository root "
-                         "or pass --worlds DIR")
     cases = paper.load_cases(worlds_dir, figures)
     planners = [planner for _, planner in paper.EVALUATIONS]
     for line in safety_warnings([case.entry for case in cases], planners):

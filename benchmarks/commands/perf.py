@@ -9,7 +9,7 @@ def add_parser(subparsers) -> None:
     from benchmarks.perf.suite import add_arguments
 
     parser = subparsers.add_parser(
-        "perf", help="measure speed and scale against the alternatives (issue 7's targets)",
+        "perf", help="measure speed and scale against the alternatives (run from a checkout)",
         description="Time the A* end to end and per expansion, its scaling, and OMPL from Python against C++; "
                     "print the ratios and write perf.json, perf.png and perf.log.")
     add_arguments(parser)

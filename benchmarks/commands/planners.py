@@ -44,7 +44,7 @@ def planner_table(descriptions: list[dict[str, Any]]) -> str:
     for d in descriptions:
         rows.append((d["name"], d["implementation"], _yes(d["asymptotically_optimal"]), _yes(d["anytime"]),
                      d["reproducible"]))
-    return _columns(rows)
+    return report.columns(rows)
 
 
 def parameter_table(description: dict[str, Any]) -> str:
@@ -53,7 +53,7 @@ def parameter_table(description: dict[str, Any]) -> str:
     for p in description["params"]:
         default = "auto" if p["default"] is None else json.dumps(p["default"])
         rows.append((p["name"], p["type"], default, p["range"], p["doc"]))
-    return _columns(rows)
+    return report.columns(rows)
 
 
 def main(args: argparse.Namespace) -> int:
@@ -75,13 +75,3 @@ def main(args: argparse.Namespace) -> int:
 
 def _yes(flag: bool) -> str:
     return "yes" if flag else "no"
-
-
-def _columns(rows: list[tuple]) -> str:
-    widths = [max(len(str(row[i])) for row in rows) for i in range(len(rows[0]))]
-    lines = []
-    for n, row in enumerate(rows):
-        lines.append("  ".join(str(c).ljust(w) for c, w in zip(row, widths)).rstrip())
-        if n == 0:
-            lines.append("  ".join("-" * w for w in widths))
-    return "\n".join(lines)

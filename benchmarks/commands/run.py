@@ -16,13 +16,14 @@ from planners.astar import ModifiedAStar, safety_condition_violations
 from toolkit.errors import UsageError
 from toolkit.files import check_writable, write_atomic
 from toolkit.planner import make_planner
+from toolkit.validity import COMPILED, MISSING_CORE_NOTE
 
 
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
         "run", help="benchmark planners on world files",
         description="Run each planner --runs times on each world and print a comparison table.")
-    parser.add_argument("worlds", nargs="+", metavar="WORLD", help="world files (JSON, see CONTRACTS.md)")
+    parser.add_argument("worlds", nargs="+", metavar="WORLD", help="world files (JSON, see docs/world-format.md), or bundled worlds' names (bench worlds)")
     parser.add_argument("--planners", default=None,
                         help=f"comma-separated planner names, or 'all' (default: {','.join(DEFAULT_PLANNERS)})")
     parser.add_argument("--runs", type=options.positive_int, default=10, help="runs per planner and world (default 10)")
@@ -79,6 +80,8 @@ def main(args: argparse.Namespace) -> int:
         raise UsageError("--resume needs --json FILE: the results file (or its journal) to continue")
     for line in safety_warnings(worlds, planners, overrides):
         sys.stderr.write(line + "\n")
+    if not COMPILED:
+        sys.stderr.write(MISSING_CORE_NOTE + "\n")
     settings = {"runs": args.runs, "time_limit_s": args.time_limit, "seed": args.seed, "planners": planners,
                 "jobs": args.jobs, "iterations": args.iterations, "overrides": overrides,
                 "objective": args.objective or "length",
@@ -128,6 +131,9 @@ def main(args: argparse.Namespace) -> int:
         report.write_stdout("\n" + simplification_table(records))
     for note in report.unsolved_notes(records):
         sys.stderr.write(note + "\n")
+    errors = report.error_lines(records)
+    for line in errors:
+        sys.stderr.write(line + "\n")
     if previous:
         sys.stderr.write(f"resumed: {len(previous)} runs reused from {args.json}, {len(result.records)} run now\n")
     if result.interrupted:
@@ -135,7 +141,7 @@ def main(args: argparse.Namespace) -> int:
         sys.stderr.write(f"interrupted: {len(records)} runs finished{kept}; {result.not_run} not run"
                          f"{' (rerun with --resume to finish)' if args.json else ''}\n")
         return 130
-    return 0
+    return 1 if errors else 0
 
 
 def _in_plan_order(records: list[dict], worlds, planners: list[str]) -> list[dict]:
@@ -196,11 +202,4 @@ def simplification_table(records: list[dict]) -> str:
                       median(r["simplified_path_length"] for r in done), median(r["min_clearance"] for r in group),
                       median(r["simplified_min_clearance"] for r in done),
                       median((r["simplify_time_s"] or 0) * 1000 for r in done)))
-    widths = [max(len(str(line[i])) for line in lines) for i in range(len(lines[0]))]
-    out = []
-    for n, line in enumerate(lines):
-        out.append("  ".join(str(c).ljust(w) if i < 2 else str(c).rjust(w)
-                             for i, (c, w) in enumerate(zip(line, widths))).rstrip())
-        if n == 0:
-            out.append("  ".join("-" * w for w in widths))
-    return "\n".join(out)
+    return report.columns(lines, left=2)

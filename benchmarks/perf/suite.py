@@ -1,4 +1,4 @@
-"""The speed suites of issue 7, side by side in one run.
+"""The speed suites, side by side in one run.
 
 ``python -m benchmarks.perf`` (or ``bench perf``) measures, on this machine,
 in one process run:

@@ -1,0 +1,31 @@
+"""``bench worlds``: the worlds installed with the package, usable by name in ``bench run``."""
+
+from __future__ import annotations
+
+import argparse
+
+from benchmarks import report
+from benchmarks.bundled import bundled_worlds, worlds_dir
+from toolkit.world import load_world
+
+
+def add_parser(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "worlds", help="list the bundled worlds (bench run NAME runs one)",
+        description="List the worlds installed with Spherebench: bench run NAME uses one when no file NAME exists.")
+    parser.set_defaults(handler=main)
+
+
+def world_table() -> str:
+    """One row per bundled world (name, description, obstacles, safety rim), then their folder."""
+    rows = [("name", "description", "obstacles", "rim")]
+    for name, path in bundled_worlds().items():
+        world = load_world(path)
+        text = world.description if len(world.description) <= 72 else world.description[:71] + "…"
+        rows.append((name, text, len(world.obstacles), f"{world.safety_rim:g}"))
+    return report.columns(rows, left=2) + f"\n\nfiles in {worlds_dir()}"
+
+
+def main(args: argparse.Namespace) -> int:
+    report.write_stdout(world_table())
+    return 0
