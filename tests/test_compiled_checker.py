@@ -218,3 +218,50 @@ def test_ompl_callbacks_answer_through_the_compiled_checker():
     assert result.collision_checks > 2  # start and goal, then OMPL's own state and motion checks
     verdict = geometry.check_path(world, result.path)
     assert verdict.valid, verdict.reason
+
+
+# ------------------------------------------------------------------ rounding-level agreement
+
+def near_tangent_cases(seed: int, count: int):
+    """Segments that pass within rounding of a grown sphere, and points on grown spheres and on the wall.
+
+    Returns (world, motions (n, 2, 3), points (m, 3)).  Built so that the exact
+    answer depends on the last bits of the distances: where two evaluation
+    orders round differently, they disagree here.
+    """
+    rng = np.random.default_rng(seed)
+    centres = rng.uniform(-6, 6, (12, 3))
+    radii = rng.uniform(0.3, 2.0, 12)
+    rim = 0.25
+    world = make_world([{"center": c.tolist(), "radius": float(r)} for c, r in zip(centres, radii)], rim=rim)
+    k = rng.integers(0, len(centres), count)
+    grown = radii[k] + rim
+    normal = rng.normal(size=(count, 3))
+    normal /= np.linalg.norm(normal, axis=1)[:, None]
+    along = np.cross(normal, rng.normal(size=(count, 3)))
+    along /= np.linalg.norm(along, axis=1)[:, None]
+    # the segment's closest point to the centre sits at the grown radius, give or take a few ulps
+    closest = centres[k] + normal * (grown * (1 + rng.integers(-4, 5, count) * 2.0 ** -52))[:, None]
+    half = rng.uniform(0.2, 3.0, (count, 1))
+    shift = rng.uniform(-0.9, 0.9, (count, 1)) * half
+    motions = np.stack([closest - along * (half + shift), closest + along * (half - shift)], axis=1)
+    on_spheres = centres[k] + normal * grown[:, None]
+    on_wall = normal * (world.boundary.radius - rim)
+    return world, motions, np.concatenate([on_spheres, on_wall])
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_checker_and_re_check_agree_exactly_near_tangency(seed):
+    world, motions, points = near_tangent_cases(seed, 20000)
+    grid, tree = ValidityChecker(world, broad_phase="grid"), ValidityChecker(world, broad_phase="fcl")
+    reference = [geometry.motion_valid(world, p, q) for p, q in motions]
+    assert 0.1 < np.mean(reference) < 0.9           # both answers occur: the cases sit on the boundary
+    for checker in (grid, tree):
+        answers = [checker.motion_valid(p, q) for p, q in motions]
+        disagreements = sum(a != b for a, b in zip(answers, reference))
+        assert disagreements == 0, f"{checker.broad_phase}: {disagreements} of {len(motions)} motions disagree"
+        batch = np.concatenate([checker.motions_valid_from(p, q[None, :]) for p, q in motions[:2000]])
+        assert batch.tolist() == reference[:2000]
+        point_reference = [geometry.point_valid(world, p) for p in points]
+        assert checker.points_valid(points).tolist() == point_reference
+        assert [checker.point_valid(p) for p in points[:2000]] == point_reference[:2000]

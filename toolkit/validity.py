@@ -50,8 +50,8 @@ else:
 COMPILED = _core is not None
 """Whether the compiled core (``toolkit._core``) is in use."""
 MISSING_CORE_NOTE = ("note: the compiled core (toolkit._core) is not installed, so the checker runs on FCL's broad "
-                     "phase with numpy and the A* in plain Python: the same answers, much slower (about 100x for "
-                     "the A*); install with a C compiler to get it")
+                     "phase with numpy and the A* in plain Python: the same answers, slower (the A* 35-95x, "
+                     "OMPL's planners 4-13x); install with a C compiler to get it")
 
 # "grid": the compiled uniform grid (the default, fast); "fcl": FCL's dynamic AABB tree (the reference)
 BROAD_PHASES = ("grid", "fcl")
