@@ -9,7 +9,7 @@ from typing import Any
 from benchmarks.bundled import resolve_world
 from benchmarks.runner import WorldEntry
 from toolkit.errors import ParameterError, UsageError
-from toolkit.planner import make_planner, planner_names
+from toolkit.planner import Problem, make_planner, planner_names
 from toolkit.world import load_world
 
 
@@ -76,6 +76,10 @@ def check_planner_params(worlds: list[WorldEntry], planners: list[str],
     for name in overrides:
         if name not in planner_names():
             raise UsageError(f"--param: unknown planner {name!r}; known planners: {', '.join(planner_names())}")
+        try:
+            make_planner(name, **overrides[name]).get_params()  # checked even for a planner not run
+        except ParameterError as error:
+            raise UsageError(f"--param: {error}") from None
     for entry in worlds:
         for name in entry.world.planners:
             if name not in planner_names():
@@ -85,7 +89,7 @@ def check_planner_params(worlds: list[WorldEntry], planners: list[str],
             params = dict(entry.world.planners.get(name, {}))
             params.update(overrides.get(name, {}))
             try:
-                make_planner(name, **params).get_params()
+                make_planner(name, **params).check_problem(Problem(entry.world))
             except ParameterError as error:
                 source = entry.file if name in entry.world.planners else "--param"
                 raise UsageError(f"{source}: {error}") from None

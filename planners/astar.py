@@ -37,6 +37,7 @@ counts, slower.
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import numpy as np
 
@@ -138,18 +139,26 @@ class ModifiedAStar(Planner):
     asymptotically_optimal = False
     anytime = False
 
+    def check_problem(self, problem: Problem) -> dict[str, Any]:
+        """The parameters with ``tolerance`` resolved; ParameterError if they cannot serve ``problem``."""
+        params = self.get_params()
+        if params["tolerance"] is None:
+            params["tolerance"] = problem.goal_tolerance
+        if params["tolerance"] > problem.goal_tolerance:
+            raise ParameterError(f"{self.name}: tolerance {params['tolerance']:g} exceeds the world's goal_tolerance "
+                                 f"{problem.goal_tolerance:g}; its paths would not count as reaching the goal")
+        radius = problem.world.boundary.radius
+        if 2 * radius / params["step"] >= _BIAS - 2:
+            raise ParameterError(f"{self.name}: step {params['step']:g} is too small for a boundary of radius "
+                                 f"{radius:g} (at most {_BIAS - 2} lattice steps per axis)")
+        return params
+
     def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
         """Search; ``seed`` is accepted for the interface and unused (A* is deterministic)."""
         clock_start = time.perf_counter()
-        params = self.get_params()
-        tolerance = problem.goal_tolerance if params["tolerance"] is None else params["tolerance"]
-        if tolerance > problem.goal_tolerance:
-            raise ParameterError(f"{self.name}: tolerance {tolerance:g} exceeds the world's goal_tolerance "
-                                 f"{problem.goal_tolerance:g}; its paths would not count as reaching the goal")
+        params = self.check_problem(problem)
+        tolerance = params["tolerance"]
         world = problem.world
-        if 2 * world.boundary.radius / params["step"] >= _BIAS - 2:
-            raise ParameterError(f"{self.name}: step {params['step']:g} is too small for a boundary of radius "
-                                 f"{world.boundary.radius:g} (at most {_BIAS - 2} lattice steps per axis)")
         checker = ValidityChecker(world)
         if COMPILED:
             search_type = _Search
@@ -162,8 +171,7 @@ class ModifiedAStar(Planner):
         return PlanResult(status=status, path=path, time_s=elapsed,
                           first_solution_s=elapsed if solved else None,
                           expanded=search.expanded, graph_states=None,
-                          collision_checks=checker.counts.total, params={**params, "tolerance": tolerance},
-                          message=message,
+                          collision_checks=checker.counts.total, params=params, message=message,
                           extras={"generated": search.generated, "convergence_steps": search.convergence_steps})
 
 

@@ -174,6 +174,10 @@ def test_bad_world_one_line_exit_2_nothing_written(tmp_path, name):
     (["--param", "astar.stride=1"], "unknown parameter 'stride'"),
     (["--param", "astar"], "expected PLANNER.NAME=VALUE"),
     (["--json", "/nonexistent-folder/r.json"], "does not exist"),
+    # parameters that cannot serve this world, and parameters of a planner that is not run
+    (["--param", "astar.tolerance=0.5"], "tolerance 0.5 exceeds the world's goal_tolerance 0.02"),
+    (["--param", "astar.step=1e-9"], "step 1e-09 is too small for a boundary of radius 10"),
+    (["--planners", "astar", "--param", "rrt.range=-1"], "rrt: parameter range must be >= 0.0"),
 ])
 def test_bad_options_one_line_exit_2(tmp_path, args, expected):
     done = bench("run", CROWDED, *args)
@@ -184,7 +188,7 @@ def test_bad_options_one_line_exit_2(tmp_path, args, expected):
 
 def test_missing_world_file(tmp_path):
     done = bench("run", str(tmp_path / "nope.json"))
-    assert done.returncode == 2 and "nope.json: no such file" in done.stderr
+    assert done.returncode == 2 and "nope.json: no such file, and no bundled world of that name" in done.stderr
 
 
 def test_iterations_make_anytime_planners_reproducible_end_to_end(tmp_path):

@@ -189,7 +189,9 @@ class Planner:
     """Base class of every registered planner.
 
     Subclasses set ``name``, ``PARAMS`` (a tuple of ``ParamSpec``) and the
-    capability flags, and implement ``_plan``.
+    capability flags, and implement ``plan``; a planner whose parameters can
+    be wrong for one problem only (a tolerance above the world's) also
+    overrides ``check_problem``, so a benchmark refuses them before any run.
     """
 
     name: ClassVar[str] = "planner"
@@ -208,6 +210,10 @@ class Planner:
                 allowed = ", ".join(known) or "none"
                 raise ParameterError(f"{self.name}: unknown parameter {key!r}; its parameters are {allowed}")
         return {spec.name: spec.check(self.params.get(spec.name, spec.default), self.name) for spec in self.PARAMS}
+
+    def check_problem(self, problem: Problem) -> dict[str, Any]:
+        """The parameters for ``problem``, or ``ParameterError`` if they cannot serve it."""
+        return self.get_params()
 
     def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
         raise NotImplementedError
