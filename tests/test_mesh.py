@@ -271,3 +271,32 @@ def test_khronos_validator_catches_a_broken_file(tmp_path, world, records):
     target = tmp_path / "broken.glb"
     target.write_bytes(broken)
     assert validate(target)["numErrors"] > 0
+
+
+# --------------------------------------------------------------------------- the same colours as the plot
+
+def test_every_planner_has_its_plot_colour_in_the_glb(world, records):
+    from toolkit import plot
+    from toolkit.planner import planner_names
+    over, under = records[0]["path"], records[2]["path"]
+    names = planner_names()
+    runs = [{"world": world.name, "planner": name, "run": run, "solved": True, "time_s": 0.01 * (k + 1),
+             "path_length": 15.0, "min_clearance": 0.5, "path": over if (k + run) % 2 else under}
+            for k, name in enumerate(names) for run in range(2)]
+    view = plot.benchmark_figure([world], runs, dpi=30).axes[0]
+    in_plot = {}
+    assert len(view.lines) == len(runs)  # one line per solved run, in the records' order
+    for line, run in zip(view.lines, runs):
+        assert np.allclose(line.get_xdata(), np.asarray(run["path"])[:, 0])
+        in_plot.setdefault(run["planner"], set()).add(tuple(line.get_color()[:3]))
+    scene = mesh.load_scene(mesh.scene_bytes(world, runs, file_format=".glb"), ".glb")
+    in_mesh = {}
+    for name in names:
+        for run in range(2):
+            rgba = np.asarray(scene.geometry[f"path {name} run {run}"].visual.material.baseColorFactor) / 255
+            in_mesh.setdefault(name, set()).add(tuple(np.round(rgba[:3], 6)))
+    assert set(in_plot) == set(in_mesh) == set(names)
+    for name in names:
+        assert len(in_plot[name]) == len(in_mesh[name]) == 1  # one colour per planner in each
+        assert np.allclose(next(iter(in_mesh[name])), next(iter(in_plot[name])), atol=0.5 / 255), name
+    assert len({next(iter(c)) for c in in_mesh.values()}) == len(names)  # and no two planners share one

@@ -14,7 +14,8 @@ import pytest
 from toolkit import plot
 from toolkit.errors import UsageError
 from toolkit.geometry import check_path
-from toolkit.palette import GOAL_COLOR, START_COLOR, planner_colors
+from toolkit.palette import GOAL_COLOR, OBSTACLE_COLOR, PLANNER_PALETTE, START_COLOR, planner_colors
+from toolkit.planner import planner_names
 from toolkit.world import world_from_dict
 
 REPO = Path(__file__).resolve().parents[1]
@@ -74,7 +75,8 @@ def test_one_colour_per_planner_and_every_solved_path_drawn(world, records):
         assert np.allclose(line.get_xdata(), np.asarray(record["path"])[:, 0])
         by_color.setdefault(record["planner"], set()).add(tuple(np.round(line.get_color(), 6)))
     assert by_color == {p: {tuple(np.round(c, 6))} for p, c in colors.items()}
-    assert [t.get_text() for t in axes.get_legend().get_texts()] == ["astar", "rrtstar", "start", "goal"]
+    assert axes.get_legend() is None  # the legend is the figure's, outside the view
+    assert [t.get_text() for t in axes.figure.legends[0].get_texts()] == ["astar", "rrtstar", "start", "goal"]
 
 
 def test_a_planner_keeps_its_colour_in_pictures_and_meshes_even_when_it_solved_nothing(world, records):
@@ -111,6 +113,7 @@ def test_benchmark_figure_box_plots_hold_the_records(world, records):
     steps = [l for l in cost_axes.lines if len(l.get_xdata()) > 1]
     assert [list(l.get_xdata()) for l in steps] == [[0.1, 0.3, 0.5], [0.2, 0.5]]
     assert sum(len(c.get_offsets()) for c in cost_axes.collections) == 2
+    assert cost_axes.get_xscale() == "log"  # 2 ms first solutions next to 0.5 s histories
 
 
 def test_without_anytime_runs_there_is_no_cost_panel_and_rows_follow_worlds(world, records):
@@ -153,3 +156,171 @@ def test_renders_headless_without_pyplot(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "w.png").read_bytes().startswith(b"\x89PNG")
+
+
+# --------------------------------------------------------------------------- telling planners apart
+
+# Two planner colours closer than this (CIEDE2000) count as the same.  The 9-colour
+# palette this replaced failed it twice over: two of its colours were 13.7 apart, and
+# with 16 planners it gave seven pairs one colour.
+MIN_PLANNER_DELTA_E = 15.0
+MIN_MARKER_DELTA_E = 20.0  # a path never takes the start, goal or obstacle colour
+OLD_PALETTE = ("#0072B2", "#E69F00", "#CC79A7", "#56B4E9", "#333333", "#8C564B", "#17BECF", "#BCBD22", "#7F3C8D")
+
+
+def srgb_to_lab(rgb) -> np.ndarray:
+    """CIELAB (D65) of sRGB colours in [0, 1], shape (..., 3 or 4); alpha is ignored."""
+    rgb = np.asarray(rgb, dtype=float)[..., :3]
+    linear = np.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
+    xyz = linear @ np.array([[0.4124564, 0.3575761, 0.1804375], [0.2126729, 0.7151522, 0.0721750],
+                             [0.0193339, 0.1191920, 0.9503041]]).T / [0.95047, 1.0, 1.08883]
+    f = np.where(xyz > (6 / 29) ** 3, np.cbrt(xyz), xyz / (3 * (6 / 29) ** 2) + 4 / 29)
+    return np.stack([116 * f[..., 1] - 16, 500 * (f[..., 0] - f[..., 1]), 200 * (f[..., 1] - f[..., 2])], axis=-1)
+
+
+def delta_e_2000(lab1, lab2) -> float:
+    """CIEDE2000 colour difference (Sharma, Wu & Dalal 2005) of two CIELAB colours."""
+    (l1, a1, b1), (l2, a2, b2) = lab1, lab2
+    c_mean = (np.hypot(a1, b1) + np.hypot(a2, b2)) / 2
+    g = 0.5 * (1 - np.sqrt(c_mean ** 7 / (c_mean ** 7 + 25 ** 7)))
+    a1, a2 = (1 + g) * a1, (1 + g) * a2
+    c1, c2 = np.hypot(a1, b1), np.hypot(a2, b2)
+    h1, h2 = np.degrees(np.arctan2(b1, a1)) % 360, np.degrees(np.arctan2(b2, a2)) % 360
+    dh = 0.0 if c1 * c2 == 0 else (h2 - h1 + 180) % 360 - 180
+    dl, dc, dh_big = l2 - l1, c2 - c1, 2 * np.sqrt(c1 * c2) * np.sin(np.radians(dh / 2))
+    l_mean, c_mean = (l1 + l2) / 2, (c1 + c2) / 2
+    if c1 * c2 == 0:
+        h_mean = h1 + h2
+    elif abs(h1 - h2) <= 180:
+        h_mean = (h1 + h2) / 2
+    else:
+        h_mean = (h1 + h2 + 360) / 2 if h1 + h2 < 360 else (h1 + h2 - 360) / 2
+    t = (1 - 0.17 * np.cos(np.radians(h_mean - 30)) + 0.24 * np.cos(np.radians(2 * h_mean))
+         + 0.32 * np.cos(np.radians(3 * h_mean + 6)) - 0.20 * np.cos(np.radians(4 * h_mean - 63)))
+    s_l = 1 + 0.015 * (l_mean - 50) ** 2 / np.sqrt(20 + (l_mean - 50) ** 2)
+    s_c, s_h = 1 + 0.045 * c_mean, 1 + 0.015 * c_mean * t
+    r_t = (-np.sin(np.radians(60 * np.exp(-(((h_mean - 275) / 25) ** 2))))
+           * 2 * np.sqrt(c_mean ** 7 / (c_mean ** 7 + 25 ** 7)))
+    return float(np.sqrt((dl / s_l) ** 2 + (dc / s_c) ** 2 + (dh_big / s_h) ** 2
+                         + r_t * (dc / s_c) * (dh_big / s_h)))
+
+
+def closest_pair(colors: dict) -> tuple[float, str, str]:
+    """The smallest CIEDE2000 difference between two of ``colors`` (name -> RGB(A)) and their names."""
+    labs = {name: srgb_to_lab(c) for name, c in colors.items()}
+    names = list(labs)
+    return min((delta_e_2000(labs[p], labs[q]), p, q) for i, p in enumerate(names) for q in names[i + 1:])
+
+
+def _hex_rgb(code: str) -> tuple[float, float, float]:
+    return tuple(int(code[i:i + 2], 16) / 255 for i in (1, 3, 5))
+
+
+def test_the_colour_difference_is_ciede2000():
+    # pairs 1, 7, 17, 25 and 12 of Sharma, Wu & Dalal's CIEDE2000 test data, and sRGB red's CIELAB
+    for lab1, lab2, expected in (((50, 2.6772, -79.7751), (50, 0, -82.7485), 2.0425),
+                                 ((50, 0, 0), (50, -1, 2), 2.3669),
+                                 ((50, 2.5, 0), (73, 25, -18), 27.1492),
+                                 ((60.2574, -34.0099, 36.2677), (60.4626, -34.1751, 39.4387), 1.2644),
+                                 ((50, 2.5, 0), (50, 0, -2.5), 4.3065)):
+        assert delta_e_2000(lab1, lab2) == pytest.approx(expected, abs=1e-4)
+    assert np.allclose(srgb_to_lab([1, 0, 0]), [53.2408, 80.0925, 67.2032], atol=1e-3)
+
+
+def test_every_registered_planner_gets_a_clearly_different_colour():
+    names = planner_names()
+    assert len(names) <= len(PLANNER_PALETTE), "more planners than colours: grow toolkit.palette"
+    colors = planner_colors(names)
+    assert list(colors) == names
+    distance, first, second = closest_pair(colors)
+    assert distance >= MIN_PLANNER_DELTA_E, f"{first} and {second} are only {distance:.1f} apart"
+    # the check bites: the old palette fails it with 9 planners already, and repeats colours with 16
+    old = {name: _hex_rgb(code) for name, code in zip(names, OLD_PALETTE * 2)}
+    assert closest_pair(dict(list(old.items())[:9]))[0] < MIN_PLANNER_DELTA_E
+    assert closest_pair(old)[0] == 0
+
+
+def test_planner_colours_are_not_the_markers_or_obstacles_and_show_on_white():
+    for color in PLANNER_PALETTE:
+        for other in (START_COLOR, GOAL_COLOR, OBSTACLE_COLOR):
+            assert delta_e_2000(srgb_to_lab(color), srgb_to_lab(other)) >= MIN_MARKER_DELTA_E, (color, other)
+        assert srgb_to_lab(color)[0] <= 75  # CIELAB lightness: a thin line stays visible on white
+
+
+# --------------------------------------------------------------------------- 16 planners: labels and legends
+
+def _every_planner(world) -> list[dict]:
+    """Three solved runs of every registered planner, times spread over three decades."""
+    over = [[-5, 2, 3], [1, 6, 3], [7, 2, 3]]
+    under = [[-5, 2, 3], [1, -2, 3], [7, 2, 3]]
+    return [_record(world, name, run, over if (k + run) % 2 else under, time_s=0.001 * 10 ** (3 * k / 15) * (1 + run),
+                    history=[[0.1, 15.0], [0.4, 13.0]] if k % 3 == 0 else None)
+            for k, name in enumerate(planner_names()) for run in range(3)]
+
+
+def _drawn(figure):
+    figure.canvas.draw()
+    return figure.canvas.get_renderer()
+
+
+def _overlapping(boxes) -> list[tuple[int, int]]:
+    return [(i, j) for i in range(len(boxes)) for j in range(i + 1, len(boxes)) if boxes[i].overlaps(boxes[j])]
+
+
+DEFAULT_PLANNERS = ["astar", "astar-w1", "rrtstar", "prm", "rrtconnect"]
+LONG_NAMES = ["informedrrtstar", "sorrtstar", "lbkpiece1", "bkpiece1", "rrtconnect"]
+
+
+@pytest.mark.parametrize("planners, upright", [(["astar", "astar-w1", "rrt"], False), (DEFAULT_PLANNERS, False),
+                                               (LONG_NAMES, True), (None, True)])
+def test_planner_names_under_the_charts_never_overlap(world, planners, upright):
+    planners = planners or planner_names()  # None: all 16
+    records = [r for r in _every_planner(world) if r["planner"] in planners]
+    figure = plot.benchmark_figure([world], records, dpi=100)
+    renderer = _drawn(figure)
+    charts = [a for a in figure.axes if a.name != "3d" and a.get_title() != "best cost over time"]
+    assert len(charts) == 3
+    for axes in charts:
+        labels = axes.get_xticklabels()
+        assert len(labels) == len(planners)
+        boxes = [label.get_window_extent(renderer) for label in labels]
+        assert _overlapping(boxes) == [], (axes.get_title(), [labels[i].get_text() for i, _ in _overlapping(boxes)])
+        assert all(figure.bbox.containsx(b.x0) and figure.bbox.containsx(b.x1) for b in boxes)
+        # side by side while they fit (two lines: name above count), else upright on one line
+        assert {label.get_rotation() for label in labels} == {90.0 if upright else 0.0}
+        assert all(("\n" in label.get_text()) != upright for label in labels)
+
+
+def _legend_clear_of_every_axes(figure) -> list[str]:
+    """One figure legend, inside the figure, meeting no axes (its frame or anything drawn for it)."""
+    renderer = _drawn(figure)
+    assert len(figure.legends) == 1 and all(a.get_legend() is None for a in figure.axes)
+    legend = figure.legends[0].get_window_extent(renderer)
+    assert figure.bbox.containsx(legend.x0) and figure.bbox.containsx(legend.x1)
+    assert figure.bbox.containsy(legend.y0) and figure.bbox.containsy(legend.y1)
+    for axes in figure.axes:
+        for extent in (axes.get_window_extent(renderer), axes.get_tightbbox(renderer)):
+            assert not legend.overlaps(extent), axes.get_title()
+        for artist in axes.get_children():
+            if artist.get_visible() and artist.get_in_layout():
+                extent = artist.get_window_extent(renderer)
+                assert not (extent.width > 0 and legend.overlaps(extent)), (axes.get_title(), artist)
+    return [t.get_text() for t in figure.legends[0].get_texts()]
+
+
+def test_the_legend_covers_no_data_with_every_planner(world):
+    records = _every_planner(world)
+    names = planner_names()
+    figure = plot.benchmark_figure([world], records, dpi=100)
+    assert _legend_clear_of_every_axes(figure) == names + ["start", "goal"]
+    colors = planner_colors(names)
+    for handle, name in zip(figure.legends[0].legend_handles, names):
+        assert np.allclose(handle.get_color(), colors[name])
+    assert _legend_clear_of_every_axes(plot.world_figure(world, records, size_in=5)) == names + ["start", "goal"]
+
+
+def test_a_few_planners_keep_their_legend_outside_too(world, records):
+    assert _legend_clear_of_every_axes(plot.benchmark_figure([world], records)) == [
+        "astar", "rrtstar", "prm", "start", "goal"]
+    assert _legend_clear_of_every_axes(plot.world_figure(world, records, size_in=3)) == [
+        "astar", "rrtstar", "start", "goal"]

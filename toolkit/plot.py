@@ -10,7 +10,11 @@ toolkit) and does not disturb a notebook that uses pyplot itself.
   solved run's path, one colour per planner (``toolkit.palette``).
 * ``benchmark_figure``: per world, that 3D view beside box plots of time,
   path length and clearance per planner (as Planner Arena draws them) and,
-  when any run carries a ``cost_history``, the best cost over time.
+  when any run carries a ``cost_history``, the best cost over time.  The
+  charts widen with the number of planners, and the planners' names under
+  them stand upright on one line each when side by side they would overlap.
+* Legends sit outside every axes (right of the world view, below the
+  benchmark figure), so they cover no data.
 * ``write_figure`` / ``write_world_picture`` / ``write_benchmark_plot``: the
   format comes from the extension (``FORMATS``); files are written atomically.
 
@@ -31,6 +35,8 @@ import numpy as np
 from matplotlib import rc_context
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.font_manager import FontProperties
+from matplotlib.lines import Line2D
 from matplotlib.ticker import NullFormatter
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" projection)
 
@@ -47,7 +53,13 @@ _METADATA = {"png": {"Software": None}, "svg": {"Date": None}, "pdf": {"Creation
 # milliseconds next to anytime planners using their whole second).
 LOG_TIME_RATIO = 50.0
 SPHERE_GRID = (18, 10)  # longitude x latitude lines of each drawn sphere
-VIEW_WIDTH = 2.0        # the benchmark figure's 3D view, in chart widths
+VIEW_WIDTH = 2.0        # the benchmark figure's 3D view, in panel widths
+CHART_IN_PER_PLANNER = 0.3  # a chart is at least this wide per planner (inches)
+CHART_MARGIN_IN = 0.5   # of a chart's width, what its y axis takes
+TICK_FONT = 7
+LEGEND_FONT = 7
+# Constrained layout leaves a 3D axes' x/y/z labels out: this much room (inches) around it keeps them clear.
+AXIS_LABEL_ROOM_IN = 0.15
 
 
 # --------------------------------------------------------------------------- formats and files
@@ -91,8 +103,12 @@ def _sphere_grid(center, radius: float) -> tuple[np.ndarray, np.ndarray, np.ndar
 
 
 def draw_world(axes, world: World, records: Iterable[dict[str, Any]] = (), *,
-               colors: dict[str, tuple] | None = None, legend: bool = True) -> None:
-    """Draw ``world`` and the paths of its solved ``records`` into 3D ``axes``."""
+               colors: dict[str, tuple] | None = None) -> list[str]:
+    """Draw ``world`` and the paths of its solved ``records`` into 3D ``axes``.
+
+    Returns the planners whose paths were drawn, in order, for the legend the
+    caller places outside the axes (``_outside_legend``).
+    """
     for obstacle in world.obstacles:
         axes.plot_surface(*_sphere_grid(obstacle.center, obstacle.radius), color=OBSTACLE_COLOR[:3],
                           alpha=0.3, linewidth=0, edgecolor="none", shade=True)
@@ -123,17 +139,36 @@ def draw_world(axes, world: World, records: Iterable[dict[str, Any]] = (), *,
     axes.set_ylabel("y")
     axes.set_zlabel("z")
     axes.tick_params(labelsize=7)
-    if legend:
-        axes.legend(loc="upper left", fontsize=7, frameon=False)
+    return list(dict.fromkeys(r["planner"] for r in solved))
+
+
+def _legend_entries(planners: Iterable[str], colors: dict[str, tuple]) -> tuple[list, list[str]]:
+    """Handles and labels: a line per planner in its colour, then the start and goal markers."""
+    planners = list(planners)
+    handles = [Line2D([], [], color=colors[p], linewidth=2.5) for p in planners]
+    for color, marker in ((START_COLOR, "o"), (GOAL_COLOR, "*")):
+        handles.append(Line2D([], [], color=color, marker=marker, markersize=7, linestyle="none",
+                              markeredgecolor="black", markeredgewidth=0.5))
+    return handles, planners + ["start", "goal"]
+
+
+def _outside_legend(figure: Figure, planners: Iterable[str], colors: dict[str, tuple], loc: str, ncols: int = 1):
+    """A figure legend outside all axes (``loc`` is one of constrained layout's "outside ..." places)."""
+    handles, labels = _legend_entries(planners, colors)
+    return figure.legend(handles, labels, loc=loc, ncols=ncols, fontsize=LEGEND_FONT, frameon=False)
 
 
 def world_figure(world: World, records: Iterable[dict[str, Any]] = (), *, size_in: float = 6.0,
                  dpi: float = 100, title: str | None = None) -> Figure:
     """One world in 3D with the paths of its solved ``records`` (if any)."""
-    figure = _new_figure(size_in, size_in, dpi)
+    records = list(records)
+    figure = _new_figure(size_in, size_in, dpi, layout="constrained")
+    figure.get_layout_engine().set(w_pad=AXIS_LABEL_ROOM_IN, h_pad=AXIS_LABEL_ROOM_IN)
     axes = figure.add_subplot(projection="3d")
-    draw_world(axes, world, records)
+    colors = planner_colors(r["planner"] for r in records if r.get("world", world.name) == world.name)
+    drawn = draw_world(axes, world, records, colors=colors)
     axes.set_title(world.name if title is None else title, fontsize=10)
+    _outside_legend(figure, drawn, colors, "outside right upper")
     return figure
 
 
@@ -151,7 +186,7 @@ def _planner_order(records: list[dict[str, Any]]) -> list[str]:
 
 
 def _box_panel(axes, planners: list[str], values: dict[str, list[float]], colors: dict[str, tuple],
-               *, ylabel: str, tick_labels: list[str]) -> None:
+               *, ylabel: str, tick_labels: list[str], upright: bool) -> None:
     positions = np.arange(1, len(planners) + 1)
     present = [i for i, p in enumerate(planners) if values[p]]
     if present:
@@ -167,82 +202,114 @@ def _box_panel(axes, planners: list[str], values: dict[str, list[float]], colors
             axes.scatter(positions[i] + offsets, points, s=8, color=colors[planners[i]][:3],
                          edgecolors="black", linewidths=0.3, zorder=3)
     axes.set_xticks(positions)
-    crowded = len(planners) > 5  # more names than fit side by side: slant them
-    axes.set_xticklabels(tick_labels, fontsize=7, rotation=30 if crowded else 0, ha="right" if crowded else "center")
+    axes.set_xticklabels(tick_labels, fontsize=TICK_FONT, rotation=90 if upright else 0)
     axes.set_xlim(0.4, len(planners) + 0.6)
     axes.set_ylabel(ylabel, fontsize=8)
     axes.tick_params(axis="y", labelsize=7)
     axes.grid(axis="y", alpha=0.3)
 
 
-def _time_panel(axes, planners, runs, colors) -> None:
+def _upright(figure: Figure, planners: list[str], notes: list[str], chart_in: float) -> bool:
+    """Whether the tick labels must stand: side by side, two neighbours would meet.
+
+    Upright, a one-line label is one line wide, and each planner has at least
+    ``CHART_IN_PER_PLANNER``, so upright labels never meet.
+    """
+    renderer, font = figure.canvas.get_renderer(), FontProperties(size=TICK_FONT)
+    widths = [max(renderer.get_text_width_height_descent(text, font, ismath=False)[0] for text in (p, n))
+              / figure.dpi for p, n in zip(planners, notes)]
+    slot = (chart_in - CHART_MARGIN_IN) / max(len(planners), 1)
+    return any((a + b) / 2 > slot for a, b in zip(widths, widths[1:]))
+
+
+def _tick_labels(planners: list[str], notes: list[str], upright: bool) -> list[str]:
+    """Name above note, or on one line when upright."""
+    return [f"{p}  {n}" if upright else f"{p}\n{n}" for p, n in zip(planners, notes)]
+
+
+def _run_counts(planners, runs) -> list[str]:
+    counts = [sum(1 for r in runs if r["planner"] == p) for p in planners]
+    return [f"{c} run{'' if c == 1 else 's'}" for c in counts]
+
+
+def _solved_counts(planners, runs) -> list[str]:
+    return [f"{sum(1 for r in runs if r['planner'] == p and r.get('solved'))}/"
+            f"{sum(1 for r in runs if r['planner'] == p)}" for p in planners]
+
+
+def _time_panel(axes, planners, runs, colors, upright: bool) -> None:
     values = {p: [r["time_s"] for r in runs if r["planner"] == p and r.get("time_s") is not None] for p in planners}
-    counts = {p: sum(1 for r in runs if r["planner"] == p) for p in planners}
-    labels = [f"{p}\n{counts[p]} run{'' if counts[p] == 1 else 's'}" for p in planners]
-    _box_panel(axes, planners, values, colors, ylabel="time (s), all runs", tick_labels=labels)
+    _box_panel(axes, planners, values, colors, ylabel="time (s), all runs",
+               tick_labels=_tick_labels(planners, _run_counts(planners, runs), upright), upright=upright)
     every = [v for vs in values.values() for v in vs if v > 0]
     if every and max(every) / min(every) > LOG_TIME_RATIO:
         axes.set_yscale("log")
     axes.set_title("time", fontsize=9)
 
 
-def _solved_panel(axes, planners, runs, colors, field: str, ylabel: str, title: str) -> None:
+def _solved_panel(axes, planners, runs, colors, field: str, ylabel: str, title: str, upright: bool) -> None:
     values = {p: [r[field] for r in runs if r["planner"] == p and r.get("solved") and r.get(field) is not None]
               for p in planners}
-    labels = []
-    for p in planners:
-        total = sum(1 for r in runs if r["planner"] == p)
-        labels.append(f"{p}\n{sum(1 for r in runs if r['planner'] == p and r.get('solved'))}/{total}")
-    _box_panel(axes, planners, values, colors, ylabel=ylabel, tick_labels=labels)
+    _box_panel(axes, planners, values, colors, ylabel=ylabel,
+               tick_labels=_tick_labels(planners, _solved_counts(planners, runs), upright), upright=upright)
     axes.set_xlabel("planner, solved/runs", fontsize=7)
     axes.set_title(title, fontsize=9)
 
 
 def _cost_panel(axes, planners, runs, colors) -> None:
-    """Best path length over time: a step line per anytime run, a dot per one-shot solution."""
-    labelled: set[str] = set()
+    """Best path length over time: a step line per anytime run, a dot per one-shot solution.
+
+    The planners' colours are named by the figure's legend.  Times spanning more
+    than ``LOG_TIME_RATIO`` go on a log axis, so one-shot solutions do not pile up at 0.
+    """
+    every: list[float] = []
     for record in runs:
         planner = record["planner"]
-        label = None if planner in labelled else planner
         history = record.get("cost_history")
         if history:
             times, costs = np.asarray(history, dtype=float).reshape(-1, 2).T
             finite = np.isfinite(costs)
             axes.step(times[finite], costs[finite], where="post", color=colors[planner], linewidth=1.0,
-                      alpha=0.8, label=label)
+                      alpha=0.8)
+            every.extend(times[finite])
         elif record.get("solved") and record.get("path_length") is not None:
             when = record.get("first_solution_s") or record.get("time_s")
             axes.scatter([when], [record["path_length"]], color=colors[planner], s=14, edgecolors="black",
-                         linewidths=0.3, label=label, zorder=3)
-        else:
-            continue
-        labelled.add(planner)
+                         linewidths=0.3, zorder=3)
+            if when is not None:
+                every.append(float(when))
+    if every and min(every) > 0 and max(every) / min(every) > LOG_TIME_RATIO:
+        axes.set_xscale("log")
     axes.set_xlabel("time (s)", fontsize=8)
     axes.set_ylabel("best path length", fontsize=8)
     axes.tick_params(labelsize=7)
     axes.grid(alpha=0.3)
     axes.set_title("best cost over time", fontsize=9)
-    if labelled:
-        axes.legend(fontsize=6, frameon=False)
 
 
 def benchmark_figure(worlds: list[World], records: list[dict[str, Any]], *, dpi: float = 100,
                      panel_in: float = 3.2) -> Figure:
     """Per world: the 3D view (left, two panels tall), then time and path length above,
-    clearance and the best cost over time (when runs carry ``cost_history``) below.
+    clearance and the best cost over time (when runs carry ``cost_history``) below;
+    one legend of every planner below it all.
 
     records : contract run records; colours follow the planners' first-seen
     order over all records, so a planner has one colour in every row.
+    panel_in : the 3D view is ``VIEW_WIDTH`` x 2 panels; each chart is a panel
+    wide, or ``CHART_IN_PER_PLANNER`` per planner if that is wider.
     """
     if not worlds:
         raise UsageError("nothing to plot: no worlds")
     colors = planner_colors(r["planner"] for r in records)
     with_costs = any(r.get("cost_history") for r in records)
-    # constrained layout: keeps tick labels of the upper charts off the titles of the lower ones
-    figure = _new_figure(panel_in * (VIEW_WIDTH + 2), panel_in * 2 * len(worlds), dpi, layout="constrained")
+    most = max((len(_planner_order([r for r in records if r.get("world") == w.name])) for w in worlds), default=0)
+    chart_in = max(panel_in, CHART_IN_PER_PLANNER * most)
+    # constrained layout: keeps tick labels of the upper charts off the titles of the lower ones,
+    # and makes room for the legend outside the axes
+    figure = _new_figure(panel_in * VIEW_WIDTH + 2 * chart_in, panel_in * 2 * len(worlds), dpi, layout="constrained")
     rows = figure.add_gridspec(len(worlds), 1)
     for row, world in enumerate(worlds):
-        grid = rows[row].subgridspec(2, 3, width_ratios=[VIEW_WIDTH, 1, 1])
+        grid = rows[row].subgridspec(2, 3, width_ratios=[panel_in * VIEW_WIDTH, chart_in, chart_in])
         runs = [r for r in records if r.get("world") == world.name]
         planners = _planner_order(runs)
         view = figure.add_subplot(grid[:, 0], projection="3d")
@@ -251,18 +318,23 @@ def benchmark_figure(worlds: list[World], records: list[dict[str, Any]], *, dpi:
                        wrap=True)
         if not runs:
             continue
-        _time_panel(figure.add_subplot(grid[0, 1]), planners, runs, colors)
+        # one orientation for the row's three charts: the widest notes decide
+        notes = [max(pair, key=len) for pair in zip(_run_counts(planners, runs), _solved_counts(planners, runs))]
+        upright = _upright(figure, planners, notes, chart_in)
+        _time_panel(figure.add_subplot(grid[0, 1]), planners, runs, colors, upright)
         _solved_panel(figure.add_subplot(grid[0, 2]), planners, runs, colors,
-                      "path_length", "path length, solved runs", "path length")
+                      "path_length", "path length, solved runs", "path length", upright)
         clearance = figure.add_subplot(grid[1, 1])
         _solved_panel(clearance, planners, runs, colors, "min_clearance", "min clearance, solved runs",
-                      "clearance")
+                      "clearance", upright)
         if world.safety_rim > 0:
             clearance.axhline(world.safety_rim, color="black", linestyle="--", linewidth=0.8)
             clearance.annotate("safety rim", (0.02, world.safety_rim), xycoords=("axes fraction", "data"),
                                fontsize=6, va="bottom")
         if with_costs:
             _cost_panel(figure.add_subplot(grid[1, 2]), planners, runs, colors)
+    if colors:
+        _outside_legend(figure, colors, colors, "outside lower center", ncols=min(len(colors) + 2, 9))
     return figure
 
 
