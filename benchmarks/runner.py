@@ -28,7 +28,7 @@ from toolkit.errors import UsageError
 from toolkit.geometry import check_path
 from toolkit.isolation import RunningPlan, in_worker, run_isolated, start_isolated
 from toolkit.metrics import goal_distance, path_clearance, path_length
-from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, make_planner
+from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Simplification, Status, make_planner
 from toolkit.world import World
 
 DEFAULT_PLANNERS = ("astar", "astar-w1", "rrtstar", "prm", "rrtconnect")
@@ -45,8 +45,7 @@ class Simplified(Planner):
     """A planner whose path is then simplified by OMPL's PathSimplifier, in the same process.
 
     ``plan`` returns the inner planner's result untouched (its path, times and
-    counts are the planner's own) with the simplification in
-    ``extras["simplified"]``: path (n, 3), time_s, collision_checks, rounds.
+    counts are the planner's own) with the simplification in ``simplified``.
     The simplifier is seeded with the run's seed and has no time limit, so its
     outcome depends on the path and the seed only.  The runner re-proves the
     simplified path before recording it.
@@ -72,10 +71,8 @@ class Simplified(Planner):
 
         result = self.planner.plan(problem, budget, seed=seed)
         if result.status is Status.EXACT and result.path is not None:
-            done = simplify_path(problem, result.path, objective=self.objective, smooth=self.smooth, seed=seed)
-            result.extras["simplified"] = {"path": done.path, "time_s": done.time_s,
-                                           "collision_checks": done.collision_checks, "rounds": done.rounds,
-                                           "smooth": self.smooth, "objective": self.objective}
+            result.simplified = simplify_path(problem, result.path, objective=self.objective, smooth=self.smooth,
+                                              seed=seed)
         return result
 
 
@@ -239,19 +236,18 @@ def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
         if not verdict.valid:
             status, message, path = Status.ERROR, f"returned path failed the exact re-check: {verdict.reason}", None
     solved = status is Status.EXACT
-    extras = plan.extras or {}
     record = {
         "world": world.name,
         "planner": spec.planner,
         "params": _plain(plan.params or spec.params),
-        "objective": extras.get("objective", (plan.params or spec.params).get("objective")),
+        "objective": plan.objective if plan.objective is not None else (plan.params or spec.params).get("objective"),
         "run": spec.run,
         "seed": spec.seed,
         "status": status.value,
         "solved": solved,
         "time_s": plan.time_s,
         "first_solution_s": plan.first_solution_s if solved else None,
-        "first_solution_cost": _finite(extras.get("first_solution_cost")) if solved else None,
+        "first_solution_cost": _finite(plan.first_solution_cost) if solved else None,
         "path_length": path_length(path) if solved else None,
         "min_clearance": path_clearance(world, path) if solved else None,
         "goal_distance": goal_distance(world, path) if solved else None,
@@ -260,28 +256,28 @@ def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
         "collision_checks": plan.collision_checks,
         "waypoints": len(path) if solved else None,
         "message": message or None,
-        "cost_interval_s": extras.get("cost_interval_s") if solved else None,
-        "cost_interval_iterations": extras.get("cost_interval_iterations") if solved else None,
-        "stopped_by": extras.get("stopped_by") if solved else None,
+        "cost_interval_s": plan.cost_interval_s if solved else None,
+        "cost_interval_iterations": plan.cost_interval_iterations if solved else None,
+        "stopped_by": plan.stopped_by if solved else None,
         "cost_history": ([[float(t), _finite(c)] for t, c in plan.cost_history]
                          if solved and plan.cost_history else None),
         "path": path.tolist() if solved else None,
     }
     if spec.simplify is not None:
-        record.update(_simplified_fields(world, extras.get("simplified") if solved else None))
+        record.update(_simplified_fields(world, plan.simplified if solved else None))
     return record
 
 
-def _simplified_fields(world: World, simplified: dict[str, Any] | None) -> dict[str, Any]:
+def _simplified_fields(world: World, simplified: Simplification | None) -> dict[str, Any]:
     """The record's ``simplified_*`` fields: the simplified path re-proven, then measured."""
     fields: dict[str, Any] = {"simplified_path_length": None, "simplified_min_clearance": None,
                               "simplified_waypoints": None, "simplify_time_s": None, "simplify_checks": None,
                               "simplify_message": None, "simplified_path": None}
     if simplified is None:
         return fields
-    points = simplified["path"]
-    fields["simplify_time_s"] = simplified["time_s"]
-    fields["simplify_checks"] = simplified["collision_checks"]
+    points = simplified.path
+    fields["simplify_time_s"] = simplified.time_s
+    fields["simplify_checks"] = simplified.collision_checks
     verdict = check_path(world, points)
     if not verdict.valid:
         fields["simplify_message"] = f"simplified path failed the exact re-check: {verdict.reason}"

@@ -172,7 +172,7 @@ class ModifiedAStar(Planner):
                           first_solution_s=elapsed if solved else None,
                           expanded=search.expanded, graph_states=None,
                           collision_checks=checker.counts.total, params=params, message=message,
-                          extras={"generated": search.generated, "convergence_steps": search.convergence_steps})
+                          generated=search.generated, convergence_steps=search.convergence_steps)
 
 
 class _Search:

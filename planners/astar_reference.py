@@ -44,7 +44,7 @@ def reference_plan(problem: Problem, *, step: float = 0.5, weight: float = 2.0, 
                       first_solution_s=elapsed if status is Status.EXACT else None,
                       expanded=search.expanded, graph_states=None, collision_checks=checker.counts.total,
                       params=params, message=message,
-                      extras={"generated": search.generated, "convergence_steps": search.convergence_steps})
+                      generated=search.generated, convergence_steps=search.convergence_steps)
 
 
 class ReferenceSearch(_Search):

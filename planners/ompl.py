@@ -89,7 +89,8 @@ import numpy as np
 from toolkit.errors import ParameterError
 from toolkit.isolation import in_worker, run_isolated
 from toolkit.metrics import path_clearance, path_length
-from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, invalid_endpoint, register
+from toolkit.planner import (Budget, ParamSpec, Planner, PlanResult, Problem, Simplification, Status,
+                             invalid_endpoint, register)
 from toolkit.validity import ValidityChecker
 from toolkit.world import World
 
@@ -500,18 +501,17 @@ def _solve_here(info: OmplPlannerInfo, params: dict[str, Any], problem: Problem,
     planner.getPlannerData(planner_data)
     graph_states = int(planner_data.numVertices()) if info.reports_graph else None
     # objective: None for planners that do not optimize (they stop at their first path)
-    extras: dict[str, Any] = {"objective": params.get("objective")}
-    if info.anytime:
-        extras["first_solution_cost"] = first_cost
-        counted = budget.iterations is not None and info.name not in THREADED
-        extras["cost_interval_s"] = PROGRESS_INTERVAL_S if history is not None and not counted else None
-        extras["cost_interval_iterations"] = (-(-budget.iterations // ITERATION_SLICES)
-                                              if counted and info.resumable else None)
-        extras["stopped_by"] = stopped_by if first_solution_s is not None else "time"
+    counted = budget.iterations is not None and info.name not in THREADED
     result = PlanResult(status=status, path=path if status is Status.EXACT else None, time_s=elapsed,
                         first_solution_s=first_solution_s, expanded=None, graph_states=graph_states,
                         collision_checks=checker.counts.total, params=used, message=message,
-                        cost_history=history, extras=extras)
+                        cost_history=history, objective=params.get("objective"))
+    if info.anytime:
+        result.first_solution_cost = first_cost
+        result.cost_interval_s = PROGRESS_INTERVAL_S if history is not None and not counted else None
+        result.cost_interval_iterations = (-(-budget.iterations // ITERATION_SLICES)
+                                           if counted and info.resumable else None)
+        result.stopped_by = stopped_by if first_solution_s is not None else "time"
     # Never destroyed: FMT and BFMT crash in their destructor with a Python objective, and
     # the run's process exits without tearing anything down (see toolkit.isolation).
     _ALIVE.extend((planner, planner_data, scene))
@@ -625,7 +625,7 @@ def _improve_once(planner, pdef, ob, path: np.ndarray, cost, objective_name: str
 def _unsolved(status: Status, clock_start: float, checker: ValidityChecker, params: dict, message: str) -> PlanResult:
     return PlanResult(status=status, time_s=time.perf_counter() - clock_start,
                       collision_checks=checker.counts.total, params=params, message=message,
-                      extras={"objective": params.get("objective")})
+                      objective=params.get("objective"))
 
 
 def _status(ob, planner_status) -> Status:
@@ -756,27 +756,12 @@ def _make_clearance_objective(ob, si, world: World):
 
 # --------------------------------------------------------------------------- simplification
 
-@dataclass
-class SimplifiedPath:
-    """What ``simplify_path`` produced.
-
-    path : (n, 3) float, the simplified path (the input when nothing changed).
-    time_s : seconds spent simplifying (set-up included).
-    collision_checks : point plus motion checks the simplifier asked.
-    """
-
-    path: np.ndarray
-    time_s: float
-    collision_checks: int
-    rounds: int
-
-
 # how often the deterministic shortcut / vertex-reduction pass is repeated at most
 SIMPLIFY_ROUNDS = 5
 
 
 def simplify_path(problem: Problem, path, *, objective: str = "length", smooth: bool = False,
-                  seed: int | None = None) -> SimplifiedPath:
+                  seed: int | None = None) -> Simplification:
     """Run OMPL's PathSimplifier on ``path`` (n, 3) of any planner.
 
     Rounds of vertex reduction, shortcutting (between points anywhere along
@@ -813,7 +798,7 @@ def simplify_path(problem: Problem, path, *, objective: str = "length", smooth: 
     simplified = _path_array(ompl_path)
     elapsed = time.perf_counter() - clock_start
     _ALIVE.extend((simplifier, ompl_path, scene))  # as in _solve_here: never destroyed
-    return SimplifiedPath(simplified, elapsed, checker.counts.total, rounds)
+    return Simplification(simplified, elapsed, checker.counts.total, rounds, smooth=smooth, objective=objective)
 
 
 def ompl_getter_defaults(name: str) -> dict[str, Any]:

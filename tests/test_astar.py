@@ -77,7 +77,7 @@ def test_accurate_convergence_lands_within_tolerance():
     assert result.status is Status.EXACT
     final = np.linalg.norm(result.path[-1] - world.goal)
     assert final <= 0.02
-    steps = result.extras["convergence_steps"]
+    steps = result.convergence_steps
     assert steps >= 2
     # each convergence move is one of the 26 directions scaled by half the distance before it
     tail = result.path[-steps - 1:]

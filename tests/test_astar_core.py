@@ -48,7 +48,7 @@ def same_search(world, **params):
     assert core.status is reference.status, (core.message, reference.message)
     assert core.expanded == reference.expanded
     assert core.collision_checks == reference.collision_checks
-    assert core.extras == reference.extras  # generated nodes and convergence steps
+    assert (core.generated, core.convergence_steps) == (reference.generated, reference.convergence_steps)
     if reference.path is None:
         assert core.path is None
     else:

@@ -18,7 +18,7 @@ from planners.ompl import FIRST_SOLUTION_REPRODUCIBLE, REPRODUCIBLE
 from toolkit.errors import UsageError
 from toolkit.geometry import check_path
 from toolkit.metrics import path_clearance, path_length
-from toolkit.planner import PlanResult, Status, planner_names
+from toolkit.planner import PlanResult, Simplification, Status, planner_names
 from toolkit.world import load_world
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -83,8 +83,8 @@ def test_a_simplified_path_that_fails_the_recheck_is_left_out():
     through = np.array([world.start, world.goal], dtype=float)  # straight through the sphere
     assert check_path(world, good).valid and not check_path(world, through).valid
     spec = plan_runs([SINGLE], ["rrt"], runs=1, seed=1, simplify=SimplifyOptions())[0]
-    result = PlanResult(Status.EXACT, path=good, extras={"simplified": {
-        "path": through, "time_s": 0.01, "collision_checks": 3, "rounds": 1}})
+    result = PlanResult(Status.EXACT, path=good, simplified=Simplification(through, time_s=0.01, collision_checks=3,
+                                                                            rounds=1))
     record = make_record(spec, result)
     assert record["solved"] and record["path_length"] == pytest.approx(path_length(good))
     assert record["simplified_path"] is None and record["simplified_path_length"] is None

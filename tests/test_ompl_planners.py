@@ -122,7 +122,7 @@ def test_same_seed_same_path(name):
 def test_same_seed_same_first_solution_for_anytime_planners(name):
     first, second = plan(name, world=CROWDED, limit=0.3, seed=11), plan(name, world=CROWDED, limit=0.3, seed=11)
     assert first.solved and second.solved
-    assert first.extras["first_solution_cost"] == second.extras["first_solution_cost"]
+    assert first.first_solution_cost == second.first_solution_cost
 
 
 def test_invalid_start_is_reported_not_raised():
@@ -171,14 +171,14 @@ def test_cost_history_is_sampled_on_the_grid_and_ends_at_the_returned_path(objec
     assert costs[-1] == pytest.approx(measure(result.path))
     steps = np.diff(costs)
     assert np.all(steps <= 1e-12) if objective == "length" else np.all(steps >= -1e-12)  # never worse
-    first = result.extras["first_solution_cost"]
+    first = result.first_solution_cost
     assert (costs[-1] <= first + 1e-12) if objective == "length" else (costs[-1] >= first - 1e-12)
-    assert result.extras["objective"] == objective
+    assert result.objective == objective
 
 
 def test_planners_that_stop_at_the_first_path_have_no_history():
     result = plan("rrtconnect")
-    assert result.cost_history is None and result.extras["objective"] is None
+    assert result.cost_history is None and result.objective is None
 
 
 # --------------------------------------------------------------------------- OMPL objects themselves
@@ -271,12 +271,12 @@ def test_simplifier_shortens_any_planners_path_and_keeps_it_valid():
     for name in ("astar", "rrt"):
         result = Simplified(make_planner(name)).plan(Problem(CROWDED), Budget(1.0), seed=4)
         assert result.solved
-        simplified = result.extras["simplified"]
-        assert check_path(CROWDED, simplified["path"]).valid
-        assert np.array_equal(simplified["path"][0], CROWDED.start)
-        assert path_length(simplified["path"]) <= path_length(result.path) + 1e-9
-        assert len(simplified["path"]) <= len(result.path)
-        assert simplified["time_s"] > 0 and simplified["collision_checks"] > 0
+        simplified = result.simplified
+        assert check_path(CROWDED, simplified.path).valid
+        assert np.array_equal(simplified.path[0], CROWDED.start)
+        assert path_length(simplified.path) <= path_length(result.path) + 1e-9
+        assert len(simplified.path) <= len(result.path)
+        assert simplified.time_s > 0 and simplified.collision_checks > 0
 
 
 def test_simplifier_is_deterministic_for_a_seed_and_smoothing_stays_valid():
@@ -285,6 +285,6 @@ def test_simplifier_is_deterministic_for_a_seed_and_smoothing_stays_valid():
     astar = make_planner("astar")
     runs = [Simplified(astar, smooth=smooth).plan(Problem(CROWDED), Budget(1.0), seed=4)
             for smooth in (False, False, True)]
-    assert np.array_equal(runs[0].extras["simplified"]["path"], runs[1].extras["simplified"]["path"])
-    assert check_path(CROWDED, runs[2].extras["simplified"]["path"]).valid
-    assert runs[2].extras["simplified"]["smooth"] is True
+    assert np.array_equal(runs[0].simplified.path, runs[1].simplified.path)
+    assert check_path(CROWDED, runs[2].simplified.path).valid
+    assert runs[2].simplified.smooth is True

@@ -109,7 +109,7 @@ def test_same_seed_same_path_under_an_iteration_budget(name):
     budget = Budget(20.0, iterations=300)
     first, second = (planner.plan(Problem(world), budget, seed=11) for _ in range(2))
     assert_valid(world, first)
-    assert first.extras["stopped_by"] == "iterations"
+    assert first.stopped_by == "iterations"
     assert np.array_equal(first.path, second.path)
     assert first.cost_history == [] or [c for _, c in first.cost_history] == [c for _, c in second.cost_history]
 

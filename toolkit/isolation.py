@@ -348,7 +348,7 @@ def _worker_main(connection: Connection, modules: list[str]) -> None:
             result = planner.plan(problem, budget, seed=seed)
         except Exception as exc:  # a planner that raises is a result ("error"), not a crash
             result = PlanResult(Status.ERROR, message=f"{type(exc).__name__}: {exc}",
-                                extras={"traceback": traceback.format_exc(limit=8)})
+                                traceback=traceback.format_exc(limit=8))
         try:
             connection.send(result)
         except (OSError, ValueError):

@@ -104,6 +104,25 @@ def invalid_endpoint(point_valid: Callable[[Any], bool], problem: "Problem") -> 
 
 
 @dataclass
+class Simplification:
+    """A path after OMPL's PathSimplifier.
+
+    path : (n, 3) float (the input when nothing changed).
+    time_s : seconds spent simplifying (set-up included).
+    collision_checks : point plus motion checks the simplifier asked.
+    rounds : simplification rounds run.
+    smooth, objective : how it was asked for (B-spline smoothing; what it kept low).
+    """
+
+    path: np.ndarray
+    time_s: float
+    collision_checks: int
+    rounds: int
+    smooth: bool = False
+    objective: str = "length"
+
+
+@dataclass
 class PlanResult:
     """What one ``plan()`` call produced.
 
@@ -117,6 +136,15 @@ class PlanResult:
     graph_states : vertices in the planner's graph or tree (OMPL) or None.
     collision_checks : point plus motion checks the shared checker answered.
     cost_history : [(seconds, best cost)] for anytime planners, else None.
+    objective : what the planner optimized ("length", "clearance"), None if nothing.
+    first_solution_cost : the first solution's cost under ``objective`` (anytime planners).
+    cost_interval_s, cost_interval_iterations : how ``cost_history`` was sampled
+        (every so many seconds, or every so many iterations under an iteration budget).
+    stopped_by : what ended an anytime planner's improvement: "time" or "iterations".
+    generated, convergence_steps : lattice nodes pushed, and accurate-convergence
+        moves taken (the A*).
+    simplified : the path after OMPL's PathSimplifier, when the run asked for it.
+    traceback : where a planner that raised was (``error`` results).
     """
 
     status: Status
@@ -129,7 +157,15 @@ class PlanResult:
     params: dict[str, Any] = field(default_factory=dict)
     message: str = ""
     cost_history: list[tuple[float, float]] | None = None
-    extras: dict[str, Any] = field(default_factory=dict)
+    objective: str | None = None
+    first_solution_cost: float | None = None
+    cost_interval_s: float | None = None
+    cost_interval_iterations: int | None = None
+    stopped_by: str | None = None
+    generated: int | None = None
+    convergence_steps: int | None = None
+    simplified: Simplification | None = None
+    traceback: str | None = None
 
     @property
     def solved(self) -> bool:

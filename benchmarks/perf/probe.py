@@ -61,7 +61,7 @@ def probe(spec: dict) -> dict:
     first = planner.plan(Problem(world), budget)
     after = peak_rss_mb()
     times = [first.time_s] + [planner.plan(Problem(world), budget).time_s for _ in range(spec.get("repeats", 3) - 1)]
-    return {"status": first.status.value, "expanded": first.expanded, "generated": first.extras.get("generated"),
+    return {"status": first.status.value, "expanded": first.expanded, "generated": first.generated,
             "collision_checks": first.collision_checks, "time_s": statistics.median(times),
             "memory_mb": max(0.0, after - before), "process_peak_mb": max(process_peak, after),
             "obstacles": len(world.obstacles)}
