@@ -14,7 +14,7 @@ tolerance (the world's), one checker type and one count of collision checks
 (each planner builds its own ``ValidityChecker``), the same objective where a
 planner optimizes one (``objective``), and, with ``simplify``, the same
 OMPL PathSimplifier pass on every planner's path, the A*'s included, run in
-the run's own process (``Simplified``) and re-proven like the raw path.
+the run's own process (``SimplifyingPlanner``) and re-proven like the raw path.
 """
 
 from __future__ import annotations
@@ -41,7 +41,7 @@ class SimplifyOptions:
     smooth: bool = False
 
 
-class Simplified(Planner):
+class SimplifyingPlanner(Planner):
     """A planner whose path is then simplified by OMPL's PathSimplifier, in the same process.
 
     ``plan`` returns the inner planner's result untouched (its path, times and
@@ -122,7 +122,7 @@ class RunSpec:
         planner = make_planner(self.planner, **self.params)
         if self.simplify is None:
             return planner
-        return Simplified(planner, objective=self.objective or self.params.get("objective", "length"),
+        return SimplifyingPlanner(planner, objective=self.objective or self.params.get("objective", "length"),
                           smooth=self.simplify.smooth)
 
     @property

@@ -399,13 +399,13 @@ static int read_vector(PyObject *obj, double *out, Py_ssize_t n, const char *wha
 
 static PyObject *lattice_astar(PyObject *module, PyObject *args, PyObject *kwargs)
 {
-    static char *keywords[] = {"checker", "start", "goal", "step", "weight", "trigger", "tolerance",
+    static char *keywords[] = {"checker", "start", "goal", "step", "weight", "convergence_radius", "tolerance",
                                "convergence", "h_start", "edge_costs", "time_left_s", NULL};
     CheckerObject *checker;
     PyObject *start, *goal, *edge_costs;
     la_params params;
     if (!PyArg_ParseTupleAndKeywords(args, kwargs, "O!OOddddpdOd", keywords, &CheckerType, &checker,
-                                     &start, &goal, &params.step, &params.weight, &params.trigger,
+                                     &start, &goal, &params.step, &params.weight, &params.convergence_radius,
                                      &params.tolerance, &params.convergence, &params.h_start, &edge_costs,
                                      &params.time_left_s))
         return NULL;
@@ -441,7 +441,7 @@ static PyObject *lattice_astar(PyObject *module, PyObject *args, PyObject *kwarg
 
 static PyMethodDef module_methods[] = {
     {"lattice_astar", (PyCFunction)(void (*)(void))lattice_astar, METH_VARARGS | METH_KEYWORDS,
-     "lattice_astar(checker, start, goal, step, weight, trigger, tolerance, convergence, h_start, edge_costs, "
+     "lattice_astar(checker, start, goal, step, weight, convergence_radius, tolerance, convergence, h_start, edge_costs, "
      "time_left_s) -> (status, path bytes or None, expanded, generated, convergence_steps)."},
     {NULL}
 };

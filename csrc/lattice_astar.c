@@ -448,7 +448,7 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
         index_of(key, &i, &j, &k);
         double point[3];
         point_of(params, i, j, k, point);
-        if (top.h <= params->trigger) {
+        if (top.h <= params->convergence_radius) {
             int outcome = converge(&s, point, top.h);
             if (outcome < 0)
                 break;

@@ -23,7 +23,7 @@ enum { LA_EXACT = 0, LA_TIMEOUT = 1, LA_INFEASIBLE = 2, LA_NO_MEMORY = -1, LA_IN
 typedef struct {
     double start[3], goal[3];
     double step, weight;
-    double trigger;          /* h at or below which convergence is tried */
+    double convergence_radius;  /* h at or below which convergence is tried */
     double tolerance;        /* final goal distance */
     int convergence;         /* accurate-convergence phase on/off */
     double h_start;          /* |goal - start| as the caller computed it */

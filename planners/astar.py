@@ -130,11 +130,12 @@ class ModifiedAStar(Planner):
 
     name = "astar"
     PARAMS = (
-        ParamSpec("step", 0.5, float, 0.0, None, False, "lattice spacing (world units)"),
-        ParamSpec("weight", 2.0, float, 1.0, None, True, "f = g + weight*h; 2 is the paper's F*"),
-        ParamSpec("threshold", 1.0, float, 0.0, None, True, "goal distance that starts accurate convergence"),
-        ParamSpec("tolerance", None, float, 0.0, None, False, "final goal distance; default: the world's goal_tolerance"),
-        ParamSpec("accurate_convergence", True, bool, None, None, True, "the paper's convergence phase on/off"),
+        ParamSpec("step", 0.5, low=0.0, low_inclusive=False, doc="lattice spacing (world units)"),
+        ParamSpec("weight", 2.0, low=1.0, doc="f = g + weight*h; 2 is the paper's F*"),
+        ParamSpec("threshold", 1.0, low=0.0, doc="goal distance that starts accurate convergence"),
+        ParamSpec("tolerance", None, low=0.0, low_inclusive=False,
+                  doc="final goal distance; default: the world's goal_tolerance"),
+        ParamSpec("accurate_convergence", True, kind=bool, doc="the paper's convergence phase on/off"),
     )
     asymptotically_optimal = False
     anytime = False
@@ -197,7 +198,7 @@ class _Search:
         self.weight = params["weight"]
         self.tolerance = tolerance
         self.convergence = params["accurate_convergence"]
-        self.trigger = max(params["threshold"], self.step) if self.convergence else tolerance
+        self.convergence_radius = max(params["threshold"], self.step) if self.convergence else tolerance
         self.deadline = deadline
         self.expanded = 0
         self.generated = 0
@@ -212,7 +213,7 @@ class _Search:
             return invalid[0], None, invalid[1]
         h_start = float(np.linalg.norm(self.goal - self.start))
         status, path, self.expanded, self.generated, self.convergence_steps = _core.lattice_astar(
-            checker.core, self.start.tolist(), self.goal.tolist(), self.step, self.weight, self.trigger,
+            checker.core, self.start.tolist(), self.goal.tolist(), self.step, self.weight, self.convergence_radius,
             self.tolerance, self.convergence, h_start, self.edge_costs.tolist(),
             self.deadline - time.perf_counter())
         if status == "exact":
@@ -234,5 +235,5 @@ class OriginalAStar(ModifiedAStar):
     """The same planner with the original evaluation F = g + h (weight 1)."""
 
     name = "astar-w1"
-    PARAMS = tuple(ParamSpec("weight", 1.0, float, 1.0, None, True, "f = g + weight*h; 1 is the original F")
+    PARAMS = tuple(ParamSpec("weight", 1.0, low=1.0, doc="f = g + weight*h; 1 is the original F")
                    if spec.name == "weight" else spec for spec in ModifiedAStar.PARAMS)

@@ -81,7 +81,7 @@ class ReferenceSearch(_Search):
             closed.add(key)
             index = np.array(unpack(key), dtype=np.int64)
             point = self.point_of(index)
-            if h <= self.trigger:
+            if h <= self.convergence_radius:
                 tail = self.converge(point, h)
                 if tail is not None:
                     return Status.EXACT, self.reconstruct(parent, key, tail), ""

@@ -142,12 +142,12 @@ class OmplPlannerInfo:
 # (checked against the getters by tests/test_ompl_planners.py); ranges follow
 # OMPL's declared ranges where it gives one.
 
-_OBJECTIVE = ChoiceSpec("objective", "length", str, doc="what the planner optimizes: path length "
+_OBJECTIVE = ChoiceSpec("objective", "length", kind=str, doc="what the planner optimizes: path length "
                         "(shorter is better) or minimum clearance (larger is better)", choices=OBJECTIVES)
 
 
 def _length_only(why: str) -> ChoiceSpec:
-    return ChoiceSpec("objective", "length", str, doc=f"what the planner optimizes: path length only ({why})",
+    return ChoiceSpec("objective", "length", kind=str, doc=f"what the planner optimizes: path length only ({why})",
                       choices=("length",))
 
 
@@ -158,15 +158,15 @@ _AORRTC_LENGTH = _length_only("AORRTC measures its paths by length internally an
 
 
 def _float(name, default, low=None, high=None, doc="", low_inclusive=True):
-    return ParamSpec(name, default, float, low, high, low_inclusive, doc)
+    return ParamSpec(name, default, kind=float, low=low, high=high, low_inclusive=low_inclusive, doc=doc)
 
 
 def _int(name, default, low=None, high=None, doc=""):
-    return ParamSpec(name, default, int, low, high, True, doc)
+    return ParamSpec(name, default, kind=int, low=low, high=high, doc=doc)
 
 
 def _bool(name, default, doc=""):
-    return ParamSpec(name, default, bool, None, None, True, doc)
+    return ParamSpec(name, default, kind=bool, doc=doc)
 
 
 _RANGE = _float("range", 0.0, 0.0, None, "longest motion one extension makes; 0 = OMPL's automatic choice "

@@ -266,10 +266,10 @@ def test_kpiece_trees_hold_only_states_and_motions_the_checker_accepted():
 # --------------------------------------------------------------------------- simplification
 
 def test_simplifier_shortens_any_planners_path_and_keeps_it_valid():
-    from benchmarks.runner import Simplified
+    from benchmarks.runner import SimplifyingPlanner
 
     for name in ("astar", "rrt"):
-        result = Simplified(make_planner(name)).plan(Problem(CROWDED), Budget(1.0), seed=4)
+        result = SimplifyingPlanner(make_planner(name)).plan(Problem(CROWDED), Budget(1.0), seed=4)
         assert result.solved
         simplified = result.simplified
         assert check_path(CROWDED, simplified.path).valid
@@ -280,10 +280,10 @@ def test_simplifier_shortens_any_planners_path_and_keeps_it_valid():
 
 
 def test_simplifier_is_deterministic_for_a_seed_and_smoothing_stays_valid():
-    from benchmarks.runner import Simplified
+    from benchmarks.runner import SimplifyingPlanner
 
     astar = make_planner("astar")
-    runs = [Simplified(astar, smooth=smooth).plan(Problem(CROWDED), Budget(1.0), seed=4)
+    runs = [SimplifyingPlanner(astar, smooth=smooth).plan(Problem(CROWDED), Budget(1.0), seed=4)
             for smooth in (False, False, True)]
     assert np.array_equal(runs[0].simplified.path, runs[1].simplified.path)
     assert check_path(CROWDED, runs[2].simplified.path).valid

@@ -23,7 +23,7 @@ True
 from __future__ import annotations
 
 import enum
-from dataclasses import dataclass, field
+from dataclasses import KW_ONLY, dataclass, field
 from typing import Any, Callable, ClassVar
 
 import numpy as np
@@ -174,10 +174,11 @@ class PlanResult:
 
 @dataclass(frozen=True)
 class ParamSpec:
-    """A declared planner parameter: name, default, accepted range, meaning."""
+    """A declared planner parameter: name, default, accepted range, meaning (all but the first two by keyword)."""
 
     name: str
     default: Any
+    _: KW_ONLY
     kind: type = float
     low: float | None = None
     high: float | None = None
