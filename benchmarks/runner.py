@@ -24,6 +24,7 @@ from dataclasses import dataclass, field
 from multiprocessing.connection import wait
 from typing import Any, Callable, Iterable
 
+import planners  # noqa: F401  (registers the planners Spherebench ships)
 from toolkit.errors import UsageError
 from toolkit.geometry import check_path
 from toolkit.isolation import RunningPlan, in_worker, run_isolated, start_isolated
@@ -172,9 +173,10 @@ def run_benchmark(worlds: list[WorldEntry], planners: Iterable[str], *, runs: in
                   on_record: Callable[[dict[str, Any], int, int], None] | None = None) -> BenchmarkResult:
     """Run the benchmark and return its records.
 
-    ``jobs`` child processes run at once (each run is its own process either
-    way, so results do not depend on ``jobs`` beyond what the load changes:
-    times, and what anytime planners reach within the limit).  ``skip`` holds (world,
+    ``jobs`` worker processes run at once (every run happens in a worker
+    either way, seeded before its planner exists, so results do not depend on
+    ``jobs`` beyond what the load changes: times, and what anytime planners
+    reach within the limit).  ``skip`` holds (world,
     planner, run) keys already done (for resuming).  ``on_record(record,
     done, total)`` is called as each run finishes.  A KeyboardInterrupt stops
     the children and returns what finished, with ``interrupted`` set.

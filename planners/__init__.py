@@ -10,9 +10,14 @@
 """
 
 from planners.astar import ModifiedAStar, OriginalAStar
+from toolkit.isolation import preload
 from toolkit.planner import register
 
 register(ModifiedAStar.name, ModifiedAStar)
 register(OriginalAStar.name, OriginalAStar)
 
 from planners import ompl as _ompl  # noqa: E402,F401  (registers OMPL's planners)
+
+# what each worker should hold before its first run: OMPL and these modules, and the OMPL
+# callback classes (planners._preload makes them once, in the fork server)
+preload("ompl.base", "ompl.geometric", "ompl.util", "planners.astar", "planners.ompl", "planners._preload")

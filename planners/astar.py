@@ -154,6 +154,10 @@ class ModifiedAStar(Planner):
                                  f"{radius:g} (at most {_BIAS - 2} lattice steps per axis)")
         return params
 
+    def warnings(self, problem: Problem) -> list[str]:
+        """The obstacles that break the paper's safety condition at this step."""
+        return safety_condition_violations(problem.world, self.get_params()["step"])
+
     def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
         """Search; ``seed`` is accepted for the interface and unused (A* is deterministic)."""
         clock_start = time.perf_counter()

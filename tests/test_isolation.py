@@ -57,7 +57,7 @@ def test_a_worker_that_cannot_import_stops_the_benchmark_with_one_line_and_exit_
     done = run_python(f"""
         import sys
         from toolkit import isolation
-        isolation._PRELOAD.append("spherebench_no_such_module")
+        isolation.preload("spherebench_no_such_module")
         from benchmarks.cli import main
         sys.exit(main(["run", {CROWDED!r}, "--planners", "astar", "--runs", "3", "--json", {str(out)!r}, "--quiet"]))
     """, tmp_path)

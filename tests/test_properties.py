@@ -1,7 +1,7 @@
 """Property-based tests (hypothesis) on random small worlds.
 
 The reference for every property is the closed-form rule in toolkit.geometry,
-which shares no code with the FCL checker or the A*.
+which shares no code with the shared checker or the A*.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The FCL checker and the closed-form reference against hand-computed geometry."""
+"""The shared checker (both broad phases) and the closed-form reference against hand-computed geometry."""
 
 from __future__ import annotations
 

@@ -1,8 +1,10 @@
 """The contract's validity rule and distances, in closed form with numpy.
 
-This module is the reference: it never uses FCL, so the FCL-based checker in
-``toolkit.validity`` and these functions check each other, and every path a
-planner returns is re-proven here before it is recorded.
+This module is the reference: it shares no broad phase with the checker in
+``toolkit.validity`` (the compiled grid or FCL's tree), so the two check each
+other, and every path a planner returns is re-proven here before it is
+recorded.  Its arithmetic is the checker's, operation for operation (see
+``norms``), so they agree to the last bit.
 
 With boundary centre C, radius R, rim rho and obstacles (c_k, r_k):
 

@@ -7,8 +7,9 @@ Why processes:
   worker can be killed, or die, without taking the benchmark with it.
 
 Workers come from a ``forkserver``: a clean server process that has imported
-numpy, fcl, OMPL and the planners (and made the OMPL callback classes) but
-never built a planner.  A worker is reused for up to ``RUNS_PER_WORKER`` runs:
+what the callers asked for with ``preload`` (numpy, fcl and the checker here;
+OMPL and the planners, whose package asks when it is imported) but never
+built a planner.  A worker is reused for up to ``RUNS_PER_WORKER`` runs:
 a fresh process pays about 0.7 ms of first touches (page faults, lazy binding)
 on the clock of its first plan, a reused one does not.
 
@@ -53,8 +54,8 @@ from toolkit.planner import Budget, PlanResult, Problem, Status
 if TYPE_CHECKING:
     from toolkit.planner import Planner
 
-_PRELOAD = ["numpy", "fcl", "ompl.base", "ompl.geometric", "ompl.util",
-            "toolkit.validity", "planners.astar", "planners.ompl", "planners._preload"]
+# what the fork server imports before it forks (callers add theirs with ``preload``)
+_PRELOAD = ["numpy", "fcl", "toolkit.validity"]
 # A run keeps its OMPL objects alive (destroying some of them crashes OMPL 2.0.1), so a
 # worker's memory grows with its runs: it is retired after this many.
 RUNS_PER_WORKER = 50
@@ -63,6 +64,17 @@ READY_TIMEOUT_S = 120.0
 _in_worker = False
 _context = None
 _idle: list["Worker"] = []
+
+
+def preload(*modules: str) -> None:
+    """Have every worker import ``modules`` before it plans (the fork server too, if not yet started).
+
+    A planner package calls this when it is imported, so that its imports
+    (and any set-up they do) are paid once, not on a run's clock.
+    """
+    for name in modules:
+        if name not in _PRELOAD:
+            _PRELOAD.append(name)
 
 
 def in_worker() -> bool:

@@ -233,8 +233,14 @@ class Planner:
 
     name: ClassVar[str] = "planner"
     PARAMS: ClassVar[tuple[ParamSpec, ...]] = ()
+    # capability flags, read by benchmarks and ``bench planners`` instead of planner names
     asymptotically_optimal: ClassVar[bool] = False
     anytime: ClassVar[bool] = False
+    # does the same seed give the same path: "yes", "first solution" (anytime planners: the whole
+    # path too under an iteration budget) or "no"
+    reproducible: ClassVar[str] = "yes"
+    # plans in more than one thread, so an iteration budget cannot make it reproducible
+    threaded: ClassVar[bool] = False
 
     def __init__(self, **params: Any):
         self.params = dict(params)
@@ -252,6 +258,10 @@ class Planner:
         """The parameters for ``problem``, or ``ParameterError`` if they cannot serve it."""
         return self.get_params()
 
+    def warnings(self, problem: Problem) -> list[str]:
+        """What the user should know about these parameters on ``problem`` (it still plans)."""
+        return []
+
     def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
         raise NotImplementedError
 
@@ -262,7 +272,12 @@ class Planner:
 
 # --------------------------------------------------------------------------- registry
 
+# The registry is filled from above: a package of planners calls ``register`` when it is
+# imported, and names itself under the entry-point group ``spherebench.planners`` so that
+# the registry can import it on first use (the toolkit never imports a planner package by name).
+ENTRY_POINT_GROUP = "spherebench.planners"
 _REGISTRY: dict[str, Callable[..., Planner]] = {}
+_entry_points_loaded = False
 
 
 def register(name: str, factory: Callable[..., Planner]) -> None:
@@ -270,20 +285,27 @@ def register(name: str, factory: Callable[..., Planner]) -> None:
     _REGISTRY[name] = factory
 
 
-def _load_builtin_planners() -> None:
-    # planners/ registers itself on import; imported lazily so toolkit stays importable alone
-    import planners  # noqa: F401
+def _load_entry_points() -> None:
+    """Import every installed planner package (entry-point group ``spherebench.planners``) once."""
+    global _entry_points_loaded
+    if _entry_points_loaded:
+        return
+    _entry_points_loaded = True
+    from importlib.metadata import entry_points
+
+    for entry in entry_points(group=ENTRY_POINT_GROUP):
+        entry.load()
 
 
 def planner_names() -> list[str]:
-    """Registered planner names, A* first then OMPL's in registration order."""
-    _load_builtin_planners()
+    """Registered planner names, in registration order (the A* first, then OMPL's)."""
+    _load_entry_points()
     return list(_REGISTRY)
 
 
 def make_planner(name: str, **params: Any) -> Planner:
     """Build the registered planner ``name`` with ``params``; unknown names raise ParameterError."""
-    _load_builtin_planners()
+    _load_entry_points()
     if name not in _REGISTRY:
         raise ParameterError(f"unknown planner {name!r}; known planners: {', '.join(_REGISTRY)}")
     return _REGISTRY[name](**params)

@@ -32,7 +32,7 @@ def describe(name: str) -> dict[str, Any]:
         "summary": info.summary if info is not None else (type(planner).__doc__ or "").strip().splitlines()[0],
         "asymptotically_optimal": bool(planner.asymptotically_optimal),
         "anytime": bool(planner.anytime),
-        "reproducible": getattr(planner, "reproducible", "yes"),
+        "reproducible": planner.reproducible,
         "params": [{"name": spec.name, "type": spec.kind.__name__, "default": spec.default,
                     "range": spec.describe_range(), "doc": spec.doc} for spec in planner.PARAMS],
     }

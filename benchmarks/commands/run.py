@@ -5,17 +5,18 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from dataclasses import dataclass
 from datetime import datetime
+from typing import Any
 
 from benchmarks import journal, options, report
 from benchmarks import outputs as extra_outputs
 from benchmarks.progress import ProgressBar, wanted
 from benchmarks.runner import (DEFAULT_PLANNERS, SimplifyOptions, WorldEntry, objective_spec, plan_runs,
                                planner_params, run_benchmark)
-from planners.astar import ModifiedAStar, safety_condition_violations
 from toolkit.errors import UsageError
 from toolkit.files import check_writable, write_atomic
-from toolkit.planner import make_planner
+from toolkit.planner import Problem, make_planner
 from toolkit.validity import COMPILED, MISSING_CORE_NOTE
 
 
@@ -35,7 +36,7 @@ def add_parser(subparsers) -> None:
                         help="anytime planners stop improving after N more iterations (or at the time limit): "
                              "makes their paths reproducible for a seed; PRM and PRM* are multi-threaded and "
                              "keep using the time limit")
-    parser.add_argument("--jobs", type=options.positive_int, default=1, help="runs at once, each in its own process (default 1)")
+    parser.add_argument("--jobs", type=options.positive_int, default=1, help="runs at once, in that many worker processes (default 1)")
     parser.add_argument("--param", action="append", metavar="PLANNER.NAME=VALUE",
                         help="set a planner parameter, e.g. astar.step=0.25 (repeatable; overrides the world file)")
     parser.add_argument("--objective", choices=("length", "clearance"), default=None,
@@ -55,93 +56,151 @@ def add_parser(subparsers) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    # Everything that can be refused is refused before the first run.
+    request = build_request(args)  # everything that can be refused is refused here, before any run
+    for line in notices(request):
+        sys.stderr.write(line + "\n")
+    outcome = execute(request, show_progress=wanted(sys.stderr, quiet=args.quiet))
+    for line in summary(request, outcome):
+        sys.stderr.write(line + "\n")
+    if outcome.interrupted:
+        return 130
+    return 1 if report.error_lines(outcome.records) else 0
+
+
+@dataclass(frozen=True)
+class RunRequest:
+    """A validated ``bench run``: what to run, with which settings, and where the results go."""
+
+    worlds: list[WorldEntry]
+    planners: list[str]
+    overrides: dict[str, dict[str, Any]]
+    runs: int
+    time_limit_s: float
+    seed: int
+    jobs: int
+    iterations: int | None
+    objective: str | None
+    simplify: SimplifyOptions | None
+    json_path: str | None
+    csv_path: str | None
+    extra: extra_outputs.OutputPlan
+    resume: bool
+    quiet: bool
+
+    @property
+    def settings(self) -> dict[str, Any]:
+        """The settings recorded in the results file and journal (and compared by --resume)."""
+        return {"runs": self.runs, "time_limit_s": self.time_limit_s, "seed": self.seed, "planners": self.planners,
+                "jobs": self.jobs, "iterations": self.iterations, "overrides": self.overrides,
+                "objective": self.objective or "length",
+                "simplify": None if self.simplify is None else {"smooth": self.simplify.smooth}}
+
+
+@dataclass
+class RunOutcome:
+    """What ``execute`` did: every record (reused ones included), and what was cut short."""
+
+    records: list[dict[str, Any]]
+    reused: int
+    ran: int
+    interrupted: bool
+    not_run: int
+
+
+def build_request(args: argparse.Namespace) -> RunRequest:
+    """Parse and check every option and world (one ``SpherebenchError`` for the first problem)."""
     worlds = options.load_worlds(args.worlds)
     planners = options.parse_planner_list(args.planners, DEFAULT_PLANNERS)
     overrides = options.parse_param_overrides(args.param)
     options.check_planner_params(worlds, planners, overrides)
     if args.smooth and not args.simplify:
         raise UsageError("--smooth: only with --simplify")
-    simplify = SimplifyOptions(smooth=args.smooth) if args.simplify else None
-    if args.objective is not None:
-        _note_objective(planners, args.objective)
-    threaded = [name for name in planners if name in ("prm", "prmstar")]
-    if args.iterations is not None and threaded:
-        sys.stderr.write(f"--iterations: {', '.join(threaded)} grow their roadmap in a second thread and keep "
-                         "using the time limit; their paths are not reproducible\n")
-    outputs = {"--json": args.json, "--csv": args.csv}
-    for flag, path in outputs.items():
+    for flag, path in {"--json": args.json, "--csv": args.csv}.items():
         if path:
             check_writable(path, flag)
     extra = extra_outputs.plan_outputs(mesh=args.mesh, picture=args.plot, log=args.ompl_log,
-                                 world_names=[e.world.name for e in worlds])
-
+                                       world_names=[e.world.name for e in worlds])
     if args.resume and not args.json:
         raise UsageError("--resume needs --json FILE: the results file (or its journal) to continue")
-    for line in safety_warnings(worlds, planners, overrides):
-        sys.stderr.write(line + "\n")
+    return RunRequest(worlds=worlds, planners=planners, overrides=overrides, runs=args.runs,
+                      time_limit_s=args.time_limit, seed=args.seed, jobs=args.jobs, iterations=args.iterations,
+                      objective=args.objective, simplify=SimplifyOptions(smooth=args.smooth) if args.simplify else None,
+                      json_path=args.json, csv_path=args.csv, extra=extra, resume=args.resume, quiet=args.quiet)
+
+
+def notices(request: RunRequest) -> list[str]:
+    """What the user should know before the runs start: warnings and notes, one line each."""
+    lines = []
+    if request.objective is not None:
+        lines += objective_notes(request.planners, request.objective)
+    threaded = [name for name in request.planners if make_planner(name).threaded]
+    if request.iterations is not None and threaded:
+        lines.append(f"--iterations: {', '.join(threaded)} grow their roadmap in a second thread and keep "
+                     "using the time limit; their paths are not reproducible")
+    lines += safety_warnings(request.worlds, request.planners, request.overrides)
     if not COMPILED:
-        sys.stderr.write(MISSING_CORE_NOTE + "\n")
-    settings = {"runs": args.runs, "time_limit_s": args.time_limit, "seed": args.seed, "planners": planners,
-                "jobs": args.jobs, "iterations": args.iterations, "overrides": overrides,
-                "objective": args.objective or "length",
-                "simplify": None if simplify is None else {"smooth": simplify.smooth}}
-    previous = journal.finished_runs(args.json, settings) if args.resume else []
+        lines.append(MISSING_CORE_NOTE)
+    return lines
+
+
+def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
+    """Run the benchmark (journaled when it has a results file) and write every output file."""
+    settings = request.settings
+    previous = journal.finished_runs(request.json_path, settings) if request.resume else []
     skip = {journal.run_key(r) for r in previous}
-    log = None
-    if args.json:
-        log = journal.Journal(journal.journal_path(args.json), settings,
-                              [{"name": e.world.name, "file": e.file} for e in worlds], previous)
-
-    def on_record(record, done, total):
-        if log is not None:
-            log.append(record)
-        progress.update(record, done, total)
-
+    run_journal = None
+    if request.json_path:
+        run_journal = journal.Journal(journal.journal_path(request.json_path), settings,
+                                      [{"name": e.world.name, "file": e.file} for e in request.worlds], previous)
     order = [(s.world.world.name, s.planner)
-             for s in plan_runs(worlds, planners, runs=args.runs, seed=args.seed) if s.key not in skip]
+             for s in plan_runs(request.worlds, request.planners, runs=request.runs, seed=request.seed)
+             if s.key not in skip]
     saved = False
     try:
         started, clock = datetime.now(), time.monotonic()
-        with ProgressBar(order, enabled=wanted(sys.stderr, quiet=args.quiet)) as progress:
-            result = run_benchmark(worlds, planners, runs=args.runs, time_limit_s=args.time_limit, seed=args.seed,
-                                   jobs=args.jobs, overrides=overrides, objective=args.objective,
-                                   simplify=simplify, iterations=args.iterations, skip=skip,
+        with ProgressBar(order, enabled=show_progress) as progress:
+            def on_record(record, done, total):
+                if run_journal is not None:
+                    run_journal.append(record)
+                progress.update(record, done, total)
+
+            result = run_benchmark(request.worlds, request.planners, runs=request.runs,
+                                   time_limit_s=request.time_limit_s, seed=request.seed, jobs=request.jobs,
+                                   overrides=request.overrides, objective=request.objective,
+                                   simplify=request.simplify, iterations=request.iterations, skip=skip,
                                    on_record=on_record)
-        total_time_s = time.monotonic() - clock
-        records = _in_plan_order(previous + result.records, worlds, planners)
-        document = report.results_document(records, worlds, settings,
+        records = _in_plan_order(previous + result.records, request.worlds, request.planners)
+        document = report.results_document(records, request.worlds, settings,
                                            interrupted=result.interrupted, not_run=result.not_run)
-        if args.json:
-            write_atomic(args.json, report.results_json(document))
+        if request.json_path:
+            write_atomic(request.json_path, report.results_json(document))
             saved = True
-        if args.csv:
-            write_atomic(args.csv, report.results_csv(records))
-        extra_outputs.write_outputs(extra, document, [e.world for e in worlds], started=started,
-                                    total_time_s=total_time_s)
+        if request.csv_path:
+            write_atomic(request.csv_path, report.results_csv(records))
+        extra_outputs.write_outputs(request.extra, document, [e.world for e in request.worlds], started=started,
+                                    total_time_s=time.monotonic() - clock)
     finally:
-        if log is not None:
+        if run_journal is not None:
             # the results file now holds every finished run; the journal is only needed after a crash
-            log.close(remove=saved)
-    if not args.quiet:
-        for path in extra.derived():
-            sys.stderr.write(f"wrote {path}\n")
-    report.write_stdout(report.comparison_table(records))
-    if simplify is not None:
-        report.write_stdout("\n" + simplification_table(records))
-    for note in report.unsolved_notes(records):
-        sys.stderr.write(note + "\n")
-    errors = report.error_lines(records)
-    for line in errors:
-        sys.stderr.write(line + "\n")
-    if previous:
-        sys.stderr.write(f"resumed: {len(previous)} runs reused from {args.json}, {len(result.records)} run now\n")
-    if result.interrupted:
-        kept = f" and kept in {args.json}" if args.json else ""
-        sys.stderr.write(f"interrupted: {len(records)} runs finished{kept}; {result.not_run} not run"
-                         f"{' (rerun with --resume to finish)' if args.json else ''}\n")
-        return 130
-    return 1 if errors else 0
+            run_journal.close(remove=saved)
+    return RunOutcome(records, reused=len(previous), ran=len(result.records), interrupted=result.interrupted,
+                      not_run=result.not_run)
+
+
+def summary(request: RunRequest, outcome: RunOutcome) -> list[str]:
+    """Print the tables on stdout; return the lines for stderr (files written, notes, errors)."""
+    report.write_stdout(report.comparison_table(outcome.records))
+    if request.simplify is not None:
+        report.write_stdout("\n" + simplification_table(outcome.records))
+    lines = [] if request.quiet else [f"wrote {path}" for path in request.extra.derived()]
+    lines += report.unsolved_notes(outcome.records) + report.error_lines(outcome.records)
+    if outcome.reused:
+        lines.append(f"resumed: {outcome.reused} runs reused from {request.json_path}, {outcome.ran} run now")
+    if outcome.interrupted:
+        kept = f" and kept in {request.json_path}" if request.json_path else ""
+        rerun = " (rerun with --resume to finish)" if request.json_path else ""
+        lines.append(f"interrupted: {len(outcome.records)} runs finished{kept}; {outcome.not_run} not run{rerun}")
+    return lines
 
 
 def _in_plan_order(records: list[dict], worlds, planners: list[str]) -> list[dict]:
@@ -152,34 +211,35 @@ def _in_plan_order(records: list[dict], worlds, planners: list[str]) -> list[dic
 
 
 def safety_warnings(worlds: list[WorldEntry], planners: list[str], overrides=None) -> list[str]:
-    """One ``warning:`` line per world, A* step and obstacle with radius + rim < step (the paper's condition).
+    """One ``warning:`` line per world and message a planner has about its parameters there.
 
-    Only the A* planners are concerned; planners sharing a step share the line.
+    Each planner says what it finds wrong (``Planner.warnings``; the A*: obstacles
+    with radius + rim < step, the paper's condition); planners with the same
+    message share its line.
     """
     lines = []
     for entry in worlds:
-        by_step: dict[float, list[str]] = {}
+        by_message: dict[str, list[str]] = {}
         for name in planners:
             planner = make_planner(name, **planner_params(entry.world, name, overrides))
-            if isinstance(planner, ModifiedAStar):
-                by_step.setdefault(planner.get_params()["step"], []).append(name)
-        for step, names in by_step.items():
-            where = entry.file or entry.world.name
-            lines += [f"warning: {where}: {', '.join(names)}: {message}"
-                      for message in safety_condition_violations(entry.world, step)]
+            for message in planner.warnings(Problem(entry.world)):
+                by_message.setdefault(message, []).append(name)
+        where = entry.file or entry.world.name
+        lines += [f"warning: {where}: {', '.join(names)}: {message}" for message, names in by_message.items()]
     return lines
 
 
-def _note_objective(planners: list[str], objective: str) -> None:
-    """Say on stderr which planners do not optimize ``objective`` (they are still run)."""
+def objective_notes(planners: list[str], objective: str) -> list[str]:
+    """Which planners do not optimize ``objective`` (they are still run)."""
     ignoring = [name for name in planners if objective_spec(name) is None]
     length_only = [name for name in planners if name not in ignoring
                    and objective not in getattr(objective_spec(name), "choices", (objective,))]
+    lines = []
     if ignoring:
-        sys.stderr.write(f"--objective {objective}: {', '.join(ignoring)} optimize no objective (ignored)\n")
+        lines.append(f"--objective {objective}: {', '.join(ignoring)} optimize no objective (ignored)")
     if length_only:
-        sys.stderr.write(f"--objective {objective}: {', '.join(length_only)} optimize length only "
-                         "(see bench planners)\n")
+        lines.append(f"--objective {objective}: {', '.join(length_only)} optimize length only (see bench planners)")
+    return lines
 
 
 def simplification_table(records: list[dict]) -> str:
