@@ -11,7 +11,9 @@ import sys
 from importlib import metadata
 from typing import Any, Iterable
 
+import toolkit
 from benchmarks.runner import WorldEntry
+from toolkit.validity import COMPILED
 
 RESULTS_FORMAT = "spherebench-results/1"
 
@@ -35,7 +37,8 @@ def environment() -> dict[str, str]:
         "numpy": version("numpy"),
         "python-fcl": version("python-fcl"),
         "trimesh": version("trimesh"),
-        "spherebench": version("spherebench"),
+        "spherebench": toolkit.__version__,
+        "core": "compiled" if COMPILED else "pure Python",
         "platform": platform.platform(),
         "host": platform.node(),
         "cpu": _cpu_name(),

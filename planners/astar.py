@@ -37,16 +37,13 @@ counts, slower.
 from __future__ import annotations
 
 import time
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
 from toolkit.errors import ParameterError
 from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, invalid_endpoint
-from toolkit.validity import COMPILED, ValidityChecker
-
-if COMPILED:
-    from toolkit import _core
+from toolkit.validity import COMPILED, CORE, ValidityChecker
 
 # Packed lattice keys: each of i, j, k is offset by _BIAS and given _BITS bits,
 # so neighbour keys are the node key plus a constant (see _OFFSET_KEYS).
@@ -129,7 +126,7 @@ class ModifiedAStar(Planner):
     """
 
     name = "astar"
-    PARAMS = (
+    PARAMS: ClassVar[tuple[ParamSpec, ...]] = (
         ParamSpec("step", 0.5, low=0.0, low_inclusive=False, doc="lattice spacing (world units)"),
         ParamSpec("weight", 2.0, low=1.0, doc="f = g + weight*h; 2 is the paper's F*"),
         ParamSpec("threshold", 1.0, low=0.0, doc="goal distance that starts accurate convergence"),
@@ -216,7 +213,7 @@ class _Search:
         if invalid is not None:
             return invalid[0], None, invalid[1]
         h_start = float(np.linalg.norm(self.goal - self.start))
-        status, path, self.expanded, self.generated, self.convergence_steps = _core.lattice_astar(
+        status, path, self.expanded, self.generated, self.convergence_steps = CORE.lattice_astar(
             checker.core, self.start.tolist(), self.goal.tolist(), self.step, self.weight, self.convergence_radius,
             self.tolerance, self.convergence, h_start, self.edge_costs.tolist(),
             self.deadline - time.perf_counter())

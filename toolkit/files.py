@@ -35,13 +35,13 @@ def write_atomic(path: str | Path, data: str | bytes) -> None:
     Readers see either the old file or the whole new one, never a part.
     """
     path = Path(path)
-    mode = "wb" if isinstance(data, bytes) else "w"
+    payload = data if isinstance(data, bytes) else data.encode("utf-8")  # text as UTF-8, newlines as given
     handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
     try:
         # mkstemp makes the file private (0600); give it the mode a plain open() would
         os.chmod(temporary, 0o666 & ~_umask())
-        with os.fdopen(handle, mode, **({} if mode == "wb" else {"encoding": "utf-8", "newline": ""})) as out:
-            out.write(data)
+        with os.fdopen(handle, "wb") as out:
+            out.write(payload)
             out.flush()
             os.fsync(out.fileno())
         os.replace(temporary, path)

@@ -41,7 +41,7 @@ import json
 import struct
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any, Callable, Iterable, cast
 
 import numpy as np
 import trimesh
@@ -108,7 +108,7 @@ def path_tube(path, radius: float, *, sides: int = TUBE_SIDES) -> trimesh.Trimes
     for first, last in zip([0] + cuts, cuts + [len(points) - 1]):
         pieces.append(_tube_piece(points[first:last + 1], radius, sides))
     pieces.extend(sphere_mesh(points[i], radius, subdivisions=2) for i in cuts)
-    return trimesh.util.concatenate(pieces) if len(pieces) > 1 else pieces[0]
+    return cast(trimesh.Trimesh, trimesh.util.concatenate(pieces)) if len(pieces) > 1 else pieces[0]
 
 
 def _distinct_points(path) -> np.ndarray:
@@ -178,8 +178,8 @@ def _tube_piece(points: np.ndarray, radius: float, sides: int) -> trimesh.Trimes
     for k in range(sides):
         faces.append((start_center, (k + 1) % sides, k))
         faces.append((end_center, last + k, last + (k + 1) % sides))
-    faces = np.array(faces)
-    return trimesh.Trimesh(vertices=vertices, faces=faces, vertex_normals=_smooth_normals(vertices, faces),
+    triangles = np.array(faces)
+    return trimesh.Trimesh(vertices=vertices, faces=triangles, vertex_normals=_smooth_normals(vertices, triangles),
                            process=False)
 
 
@@ -365,4 +365,4 @@ def write_mesh(path: str | Path, world: World, records: Iterable[dict[str, Any]]
 
 def load_scene(data: bytes, file_format: str = ".glb") -> trimesh.Scene:
     """Read a written scene back (for checks): a ``trimesh.Scene`` with its node names."""
-    return trimesh.load(io.BytesIO(data), file_type=file_format.lstrip("."), force="scene")
+    return cast(trimesh.Scene, trimesh.load(io.BytesIO(data), file_type=file_format.lstrip("."), force="scene"))

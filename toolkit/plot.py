@@ -29,13 +29,14 @@ from __future__ import annotations
 
 import io
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any, Iterable, Literal
 
 import numpy as np
 from matplotlib import rc_context
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.font_manager import FontProperties
+from matplotlib.layout_engine import ConstrainedLayoutEngine
 from matplotlib.lines import Line2D
 from matplotlib.ticker import NullFormatter
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" projection)
@@ -85,7 +86,7 @@ def write_figure(path: str | Path, figure: Figure, *, dpi: float | None = None) 
     write_atomic(path, figure_bytes(figure, plot_format(path), dpi=dpi))
 
 
-def _new_figure(width_in: float, height_in: float, dpi: float, layout: str | None = None) -> Figure:
+def _new_figure(width_in: float, height_in: float, dpi: float, layout: Literal["constrained"] | None = None) -> Figure:
     figure = Figure(figsize=(width_in, height_in), dpi=dpi, layout=layout)
     FigureCanvasAgg(figure)  # headless: the figure renders through Agg, never a GUI
     return figure
@@ -155,7 +156,8 @@ def _legend_entries(planners: Iterable[str], colors: dict[str, tuple]) -> tuple[
 def _outside_legend(figure: Figure, planners: Iterable[str], colors: dict[str, tuple], loc: str, ncols: int = 1):
     """A figure legend outside all axes (``loc`` is one of constrained layout's "outside ..." places)."""
     handles, labels = _legend_entries(planners, colors)
-    return figure.legend(handles, labels, loc=loc, ncols=ncols, fontsize=LEGEND_FONT, frameon=False)
+    return figure.legend(handles, labels, loc=loc, ncols=ncols, fontsize=LEGEND_FONT,  # type: ignore[call-overload]
+                         frameon=False)  # loc: constrained layout's "outside ..." words, which the stubs list
 
 
 def world_figure(world: World, records: Iterable[dict[str, Any]] = (), *, size_in: float = 6.0,
@@ -163,7 +165,9 @@ def world_figure(world: World, records: Iterable[dict[str, Any]] = (), *, size_i
     """One world in 3D with the paths of its solved ``records`` (if any)."""
     records = list(records)
     figure = _new_figure(size_in, size_in, dpi, layout="constrained")
-    figure.get_layout_engine().set(w_pad=AXIS_LABEL_ROOM_IN, h_pad=AXIS_LABEL_ROOM_IN)
+    engine = figure.get_layout_engine()
+    assert isinstance(engine, ConstrainedLayoutEngine)
+    engine.set(w_pad=AXIS_LABEL_ROOM_IN, h_pad=AXIS_LABEL_ROOM_IN)
     axes = figure.add_subplot(projection="3d")
     colors = planner_colors(r["planner"] for r in records if r.get("world", world.name) == world.name)
     drawn = draw_world(axes, world, records, colors=colors)
@@ -215,7 +219,9 @@ def _upright(figure: Figure, planners: list[str], notes: list[str], chart_in: fl
     Upright, a one-line label is one line wide, and each planner has at least
     ``CHART_IN_PER_PLANNER``, so upright labels never meet.
     """
-    renderer, font = figure.canvas.get_renderer(), FontProperties(size=TICK_FONT)
+    canvas = figure.canvas
+    assert isinstance(canvas, FigureCanvasAgg)
+    renderer, font = canvas.get_renderer(), FontProperties(size=TICK_FONT)
     widths = [max(renderer.get_text_width_height_descent(text, font, ismath=False)[0] for text in (p, n))
               / figure.dpi for p, n in zip(planners, notes)]
     slot = (chart_in - CHART_MARGIN_IN) / max(len(planners), 1)

@@ -35,20 +35,27 @@ import fcl
 import numpy as np
 
 import os
+from typing import Any
 
 from toolkit.geometry import norms
 from toolkit.world import World
 
-if os.environ.get("SPHEREBENCH_PURE_PYTHON", "") not in ("", "0"):
-    _core = None
-else:
-    try:
-        from toolkit import _core
-    except ImportError:  # an install without a C compiler: the pure-Python fallback
-        _core = None
 
-COMPILED = _core is not None
-"""Whether the compiled core (``toolkit._core``) is in use."""
+def _compiled_core() -> Any:
+    """``toolkit._core``, or None without it (or when ``SPHEREBENCH_PURE_PYTHON`` asks for the fallback)."""
+    if os.environ.get("SPHEREBENCH_PURE_PYTHON", "") not in ("", "0"):
+        return None
+    try:
+        from toolkit import _core  # type: ignore[attr-defined]  # a C extension: no type information
+    except ImportError:  # an install without a C compiler: the pure-Python fallback
+        return None
+    return _core
+
+
+CORE: Any = _compiled_core()
+"""The compiled core module (``toolkit._core``), or None: the checker and the A* core in C."""
+COMPILED = CORE is not None
+"""Whether the compiled core is in use."""
 MISSING_CORE_NOTE = ("note: the compiled core (toolkit._core) is not installed, so the checker runs on FCL's broad "
                      "phase with numpy and the A* in plain Python: the same answers, slower (the A* 35-95x, "
                      "OMPL's planners 4-13x); install with a C compiler to get it")
@@ -135,13 +142,13 @@ class ValidityChecker:
         self._margin = 1e-6 * max(1.0, world.boundary.radius)
         centre = world.boundary.center
         if COMPILED:
-            self._core = _core.Checker(world.obstacles, float(world.safety_rim),
+            self._core: Any = CORE.Checker(world.obstacles, float(world.safety_rim),
                                        (float(centre[0]), float(centre[1]), float(centre[2])),
                                        float(world.boundary.radius), float(self._wall), self._margin)
         else:
             self._core = _Counters()
         self.counts = CheckCounts(self._core)
-        self._manager = None  # FCL's tree: built at once for broad_phase="fcl", else on first clearance
+        self._manager: Any = None  # FCL's tree: built at once for broad_phase="fcl", else on first clearance
         if broad_phase == "fcl":
             self._use_fcl_broad_phase()
         else:
@@ -200,8 +207,7 @@ class ValidityChecker:
         self._manager.collide(probe, data, fcl.defaultCollisionCallback)
         found = {self._index_of_geometry.get(id(c.o1), self._index_of_geometry.get(id(c.o2)))
                  for c in data.result.contacts}
-        found.discard(None)
-        return np.array(sorted(found), dtype=np.intp)
+        return np.array(sorted(k for k in found if k is not None), dtype=np.intp)
 
     def _fcl_motions_valid_from(self, p: np.ndarray, targets: np.ndarray) -> np.ndarray:
         # The compiled checker's tests, term for term (see toolkit.geometry.norms): both
