@@ -64,6 +64,8 @@ static int build_grid(sc_world *w, double radius, int dims)
     w->cell_start = (int32_t *)calloc(cells + 1, sizeof(int32_t));
     if (!w->cell_start)
         return -1;
+    /* Two passes over the same cells, kept apart on purpose: the compressed-row layout needs
+     * every cell's count (pass 1) before any listing can be placed (pass 2). */
     /* pass 1: count listings per cell */
     size_t total = 0;
     for (int k = 0; k < w->n; k++) {
