@@ -37,5 +37,6 @@ def resolve_world(argument: str) -> Path:
     found = bundled_worlds().get(argument)
     if found is not None:
         return found
-    raise WorldError(f"{argument}: no such file, and no bundled world of that name "
-                     f"(bundled: {', '.join(bundled_worlds())})")
+    raise WorldError(
+        f"{argument}: no such file, and no bundled world of that name (bundled: {', '.join(bundled_worlds())})"
+    )

@@ -26,8 +26,9 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="bench", description="Spherebench: the paper's modified A* against OMPL's planners "
-                                               "in 3D sphere worlds.")
+    parser = _Parser(
+        prog="bench", description="Spherebench: the paper's modified A* against OMPL's planners in 3D sphere worlds."
+    )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
     for name in COMMANDS:

@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Any
 
 from toolkit.errors import UsageError
 
@@ -37,8 +38,13 @@ def run_key(record: dict[str, Any]) -> tuple[str, str, int]:
 class Journal:
     """Appends records to the journal file, one flushed JSON line each."""
 
-    def __init__(self, path: str | Path, settings: dict[str, Any], worlds: list[dict[str, Any]],
-                 previous: Iterable[dict[str, Any]] = ()):
+    def __init__(
+        self,
+        path: str | Path,
+        settings: dict[str, Any],
+        worlds: list[dict[str, Any]],
+        previous: Iterable[dict[str, Any]] = (),
+    ):
         self.path = Path(path)
         self._file = open(self.path, "w", encoding="utf-8")
         self._write({"format": JOURNAL_FORMAT, "settings": settings, "worlds": worlds})
@@ -109,5 +115,7 @@ def finished_runs(results_path: str | Path, settings: dict[str, Any]) -> list[di
 def _check_same(previous: dict[str, Any], current: dict[str, Any], source: Path) -> None:
     for key in RESUME_KEYS:
         if previous.get(key) != current.get(key):
-            raise UsageError(f"--resume: {source} was made with {key} = {previous.get(key)!r}, "
-                             f"not {current.get(key)!r}; rerun without --resume or with the same settings")
+            raise UsageError(
+                f"--resume: {source} was made with {key} = {previous.get(key)!r}, "
+                f"not {current.get(key)!r}; rerun without --resume or with the same settings"
+            )

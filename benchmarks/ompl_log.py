@@ -25,9 +25,10 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Callable
 from datetime import datetime
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 from toolkit.errors import UsageError
 from toolkit.files import write_atomic
@@ -36,10 +37,27 @@ LIBRARY = "Spherebench"
 
 # OMPL's PlannerStatus values, in order (index = stored value).  OMPL 2.0.1's
 # own log names the last two "Unknown status"; these are their real meanings.
-STATUS_NAMES = ("Unknown status", "Invalid start", "Invalid goal", "Unrecognized goal type", "Timeout",
-                "Approximate solution", "Exact solution", "Crash", "Abort", "Infeasible")
-STATUS_CODES = {"invalid_start": 1, "invalid_goal": 2, "timeout": 4, "approximate": 5, "exact": 6,
-                "error": 7, "infeasible": 9}
+STATUS_NAMES = (
+    "Unknown status",
+    "Invalid start",
+    "Invalid goal",
+    "Unrecognized goal type",
+    "Timeout",
+    "Approximate solution",
+    "Exact solution",
+    "Crash",
+    "Abort",
+    "Infeasible",
+)
+STATUS_CODES = {
+    "invalid_start": 1,
+    "invalid_goal": 2,
+    "timeout": 4,
+    "approximate": 5,
+    "exact": 6,
+    "error": 7,
+    "infeasible": 9,
+}
 
 
 def _status_code(record: dict[str, Any]) -> int:
@@ -116,8 +134,9 @@ def _world_entry(document: dict[str, Any], world: str) -> dict[str, Any]:
     raise UsageError(f"the results hold no world named {world!r} (they hold {names or 'none'})")
 
 
-def benchmark_log(document: dict[str, Any], world: str, *, started: datetime | None = None,
-                  total_time_s: float | None = None) -> str:
+def benchmark_log(
+    document: dict[str, Any], world: str, *, started: datetime | None = None, total_time_s: float | None = None
+) -> str:
     """The OMPL benchmark log of one world of a results ``document`` (spherebench-results/1).
 
     started : when the benchmark began (default: now); total_time_s : its wall
@@ -135,36 +154,48 @@ def benchmark_log(document: dict[str, Any], world: str, *, started: datetime | N
         total_time_s = sum(r.get("time_s") or 0.0 for r in records)
     started = started or datetime.now()
 
-    properties = [("obstacles", "INTEGER", len(data.get("obstacles", []))),
-                  ("boundary_radius", "REAL", data.get("boundary", {}).get("radius")),
-                  ("safety_rim", "REAL", data.get("safety_rim")),
-                  ("goal_tolerance", "REAL", data.get("goal_tolerance")),
-                  ("start", "TEXT", data.get("start")),
-                  ("goal", "TEXT", data.get("goal")),
-                  ("world_file", "TEXT", entry.get("file")),
-                  ("ompl_version", "TEXT", environment.get("ompl"))]
+    properties = [
+        ("obstacles", "INTEGER", len(data.get("obstacles", []))),
+        ("boundary_radius", "REAL", data.get("boundary", {}).get("radius")),
+        ("safety_rim", "REAL", data.get("safety_rim")),
+        ("goal_tolerance", "REAL", data.get("goal_tolerance")),
+        ("start", "TEXT", data.get("start")),
+        ("goal", "TEXT", data.get("goal")),
+        ("world_file", "TEXT", entry.get("file")),
+        ("ompl_version", "TEXT", environment.get("ompl")),
+    ]
     properties = [p for p in properties if p[2] is not None]
 
     version = environment.get("spherebench") or "0.0.0"
-    lines = [f"{LIBRARY} version {_one_line(version).replace(' ', '_')}",
-             f"Experiment {_one_line(world).replace(' ', '_')}",  # the reader keeps only the last word
-             f"{len(properties)} experiment properties"]
+    lines = [
+        f"{LIBRARY} version {_one_line(version).replace(' ', '_')}",
+        f"Experiment {_one_line(world).replace(' ', '_')}",  # the reader keeps only the last word
+        f"{len(properties)} experiment properties",
+    ]
     for name, kind, value in properties:
-        text = _value(value, kind) if kind != "TEXT" else _one_line(value if isinstance(value, str) else json.dumps(value))
+        text = (
+            _value(value, kind) if kind != "TEXT" else _one_line(value if isinstance(value, str) else json.dumps(value))
+        )
         lines.append(f"{name} {kind} = {text}")
-    lines += [f"Running on {_one_line(environment.get('host') or 'unknown').replace(' ', '_')}",
-              f"Starting at {started.strftime('%Y-%m-%d %H:%M:%S')}",
-              "<<<|", *_setup_text(data, settings), "|>>>",
-              "<<<|", _one_line(environment.get("cpu") or "unknown"),
-              _one_line(environment.get("platform") or ""), "|>>>",
-              f"{int(settings.get('seed') or 0)} is the random seed",
-              f"{_value(settings.get('time_limit_s') or 0.0, 'REAL')} seconds per run",
-              "0 MB per run",  # no memory limit is set; OMPL's reader requires the line
-              f"{int(settings.get('runs') or 0)} runs per planner",
-              f"{_value(total_time_s, 'REAL')} seconds spent to collect the data",
-              "1 enum type",
-              "|".join(("status",) + STATUS_NAMES),
-              f"{len(planners)} planners"]
+    lines += [
+        f"Running on {_one_line(environment.get('host') or 'unknown').replace(' ', '_')}",
+        f"Starting at {started.strftime('%Y-%m-%d %H:%M:%S')}",
+        "<<<|",
+        *_setup_text(data, settings),
+        "|>>>",
+        "<<<|",
+        _one_line(environment.get("cpu") or "unknown"),
+        _one_line(environment.get("platform") or ""),
+        "|>>>",
+        f"{int(settings.get('seed') or 0)} is the random seed",
+        f"{_value(settings.get('time_limit_s') or 0.0, 'REAL')} seconds per run",
+        "0 MB per run",  # no memory limit is set; OMPL's reader requires the line
+        f"{int(settings.get('runs') or 0)} runs per planner",
+        f"{_value(total_time_s, 'REAL')} seconds spent to collect the data",
+        "1 enum type",
+        "|".join(("status",) + STATUS_NAMES),
+        f"{len(planners)} planners",
+    ]
     for planner in planners:
         lines += _planner_block(planner, [r for r in records if r["planner"] == planner])
     return "\n".join(lines) + "\n"
@@ -172,11 +203,13 @@ def benchmark_log(document: dict[str, Any], world: str, *, started: datetime | N
 
 def _setup_text(data: dict[str, Any], settings: dict[str, Any]) -> list[str]:
     description = _one_line(data.get("description") or "")
-    text = [f"Spherebench world {data.get('name', '')}" + (f": {description}" if description else ""),
-            f"Planners: {', '.join(settings.get('planners') or [])}",
-            "Validity: one closed-form rule for every planner (obstacles grown and boundary shrunk by the "
-            "safety rim; motions checked exactly); every solution re-proven before it is recorded.",
-            "World:"]
+    text = [
+        f"Spherebench world {data.get('name', '')}" + (f": {description}" if description else ""),
+        f"Planners: {', '.join(settings.get('planners') or [])}",
+        "Validity: one closed-form rule for every planner (obstacles grown and boundary shrunk by the "
+        "safety rim; motions checked exactly); every solution re-proven before it is recorded.",
+        "World:",
+    ]
     # one JSON value per line keeps the text readable; no line can start with the "|>>>" terminator
     text += ["  " + line for line in json.dumps(data, indent=1).splitlines()]
     return text
@@ -200,7 +233,13 @@ def _planner_block(planner: str, records: list[dict[str, Any]]) -> list[str]:
     return lines
 
 
-def write_benchmark_log(path: str | Path, document: dict[str, Any], world: str, *,
-                        started: datetime | None = None, total_time_s: float | None = None) -> None:
+def write_benchmark_log(
+    path: str | Path,
+    document: dict[str, Any],
+    world: str,
+    *,
+    started: datetime | None = None,
+    total_time_s: float | None = None,
+) -> None:
     """``benchmark_log`` written to ``path`` atomically."""
     write_atomic(path, benchmark_log(document, world, started=started, total_time_s=total_time_s))

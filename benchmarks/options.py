@@ -70,8 +70,7 @@ def parse_param_overrides(items: list[str] | None) -> dict[str, dict[str, Any]]:
     return overrides
 
 
-def check_planner_params(worlds: list[WorldEntry], planners: list[str],
-                         overrides: dict[str, dict[str, Any]]) -> None:
+def check_planner_params(worlds: list[WorldEntry], planners: list[str], overrides: dict[str, dict[str, Any]]) -> None:
     """Refuse unknown planners or bad parameters (from files or options) before any run."""
     for name in overrides:
         if name not in planner_names():
@@ -83,8 +82,9 @@ def check_planner_params(worlds: list[WorldEntry], planners: list[str],
     for entry in worlds:
         for name in entry.world.planners:
             if name not in planner_names():
-                raise UsageError(f"{entry.file}: planners: unknown planner {name!r}; known planners: "
-                                 f"{', '.join(planner_names())}")
+                raise UsageError(
+                    f"{entry.file}: planners: unknown planner {name!r}; known planners: {', '.join(planner_names())}"
+                )
         for name in planners:
             params = dict(entry.world.planners.get(name, {}))
             params.update(overrides.get(name, {}))
@@ -104,7 +104,9 @@ def load_worlds(paths: list[str]) -> list[WorldEntry]:
     seen: dict[str, str] = {}
     for entry in entries:
         if entry.world.name in seen:
-            raise UsageError(f"{entry.file}: world name {entry.world.name!r} is also the name of {seen[entry.world.name]}; "
-                             "results are keyed by name, so give one of them another \"name\"")
+            raise UsageError(
+                f"{entry.file}: world name {entry.world.name!r} is also the name of {seen[entry.world.name]}; "
+                'results are keyed by name, so give one of them another "name"'
+            )
         seen[entry.world.name] = entry.file
     return entries

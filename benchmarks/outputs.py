@@ -41,14 +41,21 @@ class OutputPlan:
 
 
 def add_arguments(parser) -> None:
-    parser.add_argument("--mesh", metavar="FILE",
-                        help="write the world with every solved path as a 3D scene: .glb, .gltf, .obj, .stl "
-                             "or .ply (several worlds: one file each, FILE-WORLD.EXT)")
-    parser.add_argument("--plot", metavar="FILE",
-                        help="draw the worlds, paths and per-planner box plots: .png, .svg or .pdf")
-    parser.add_argument("--ompl-log", metavar="FILE",
-                        help="write an OMPL benchmark log (for ompl_benchmark_statistics and Planner Arena; "
-                             "several worlds: one file each, FILE-WORLD.EXT)")
+    parser.add_argument(
+        "--mesh",
+        metavar="FILE",
+        help="write the world with every solved path as a 3D scene: .glb, .gltf, .obj, .stl "
+        "or .ply (several worlds: one file each, FILE-WORLD.EXT)",
+    )
+    parser.add_argument(
+        "--plot", metavar="FILE", help="draw the worlds, paths and per-planner box plots: .png, .svg or .pdf"
+    )
+    parser.add_argument(
+        "--ompl-log",
+        metavar="FILE",
+        help="write an OMPL benchmark log (for ompl_benchmark_statistics and Planner Arena; "
+        "several worlds: one file each, FILE-WORLD.EXT)",
+    )
 
 
 def file_safe(name: str) -> str:
@@ -74,10 +81,12 @@ def plan_outputs(*, mesh: str | None, picture: str | None, log: str | None, worl
     meshes: dict[str, Path] = {}
     if mesh:
         from toolkit.mesh import mesh_format
+
         mesh_format(mesh, "--mesh")
         meshes = per_world_paths(mesh, world_names)
     if picture:
         from toolkit.plot import plot_format
+
         plot_format(picture, "--plot")
         check_writable(picture, "--plot")
     logs = per_world_paths(log, world_names) if log else {}
@@ -90,17 +99,25 @@ def plan_outputs(*, mesh: str | None, picture: str | None, log: str | None, worl
     return OutputPlan(meshes=meshes, picture=Path(picture) if picture else None, ompl_logs=logs)
 
 
-def write_outputs(plan: OutputPlan, document: dict[str, Any], worlds: list[World], *,
-                  started: datetime | None = None, total_time_s: float | None = None) -> None:
+def write_outputs(
+    plan: OutputPlan,
+    document: dict[str, Any],
+    worlds: list[World],
+    *,
+    started: datetime | None = None,
+    total_time_s: float | None = None,
+) -> None:
     """Write every planned output from the results ``document`` (each file atomically)."""
     records = document["runs"]
     by_name = {w.name: w for w in worlds}
     if plan.meshes:
         from toolkit.mesh import write_mesh
+
         for name, target in plan.meshes.items():
             write_mesh(target, by_name[name], [r for r in records if r["world"] == name])
     if plan.picture is not None:
         from toolkit.plot import write_benchmark_plot
+
         write_benchmark_plot(plan.picture, worlds, records)
     for name, target in plan.ompl_logs.items():
         ompl_log.write_benchmark_log(target, document, name, started=started, total_time_s=total_time_s)

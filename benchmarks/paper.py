@@ -19,10 +19,11 @@ from __future__ import annotations
 
 import json
 import statistics
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -66,6 +67,7 @@ class PaperCase:
 
 # --------------------------------------------------------------------------- inputs
 
+
 def load_paper_table() -> dict[str, dict[str, Any]]:
     """The paper's Table 1, figure -> {"caption", "F": {time_s, path_length}, "F*": {...}}."""
     text = resources.files("benchmarks").joinpath("data/paper_table1.json").read_text(encoding="utf-8")
@@ -106,6 +108,7 @@ def load_cases(worlds_dir: str | Path, figures: Sequence[str] | None = None) -> 
 
 
 # --------------------------------------------------------------------------- measuring
+
 
 @dataclass
 class Measurement:
@@ -152,8 +155,14 @@ class Measurement:
         }
 
 
-def measure(entry: WorldEntry, planner: str, *, repeats: int = DEFAULT_REPEATS,
-            time_limit_s: float = DEFAULT_TIME_LIMIT_S, **params: Any) -> Measurement:
+def measure(
+    entry: WorldEntry,
+    planner: str,
+    *,
+    repeats: int = DEFAULT_REPEATS,
+    time_limit_s: float = DEFAULT_TIME_LIMIT_S,
+    **params: Any,
+) -> Measurement:
     """Plan ``repeats`` times in this process; the path is re-proven with ``check_path``.
 
     ``params`` override the world file's ``planners`` entry for ``planner``.
@@ -168,7 +177,8 @@ def measure(entry: WorldEntry, planner: str, *, repeats: int = DEFAULT_REPEATS,
     status, message, path = first.status.value, first.message, first.path if first.solved else None
     for other in results[1:]:
         same_path = (other.path is None) == (first.path is None) and (
-            first.path is None or np.array_equal(other.path, first.path))
+            first.path is None or np.array_equal(other.path, first.path)
+        )
         if other.status is not first.status or other.expanded != first.expanded or not same_path:
             status, message, path = Status.ERROR.value, "repeated runs disagree: the search is not deterministic", None
             break
@@ -179,12 +189,18 @@ def measure(entry: WorldEntry, planner: str, *, repeats: int = DEFAULT_REPEATS,
         if not verdict.valid:
             status, message, path = Status.ERROR.value, f"path failed the exact re-check: {verdict.reason}", None
     return Measurement(
-        planner=planner, params=first.params, status=status, times_s=[r.time_s for r in results],
-        expanded=first.expanded, path=path,
+        planner=planner,
+        params=first.params,
+        status=status,
+        times_s=[r.time_s for r in results],
+        expanded=first.expanded,
+        path=path,
         path_length=path_length(path) if path is not None else None,
         final_goal_distance=goal_distance(world, path) if path is not None else None,
         min_clearance=path_clearance(world, path) if path is not None else None,
-        collision_free=collision_free, message=message)
+        collision_free=collision_free,
+        message=message,
+    )
 
 
 def _ratio(numerator: float | None, denominator: float | None) -> float | None:
@@ -203,24 +219,34 @@ def paper_row(case: PaperCase, measurements: dict[str, Measurement], paper: dict
         "F*": f_star.to_json(),
         "paper": {"F": dict(paper["F"]), "F*": dict(paper["F*"])},
         "ratios": {
-            "time_F_over_Fstar": {"here": _ratio(f.time_s, f_star.time_s),
-                                  "paper": _ratio(paper["F"]["time_s"], paper["F*"]["time_s"])},
-            "length_Fstar_over_F": {"here": _ratio(f_star.path_length, f.path_length),
-                                    "paper": _ratio(paper["F*"]["path_length"], paper["F"]["path_length"])},
+            "time_F_over_Fstar": {
+                "here": _ratio(f.time_s, f_star.time_s),
+                "paper": _ratio(paper["F"]["time_s"], paper["F*"]["time_s"]),
+            },
+            "length_Fstar_over_F": {
+                "here": _ratio(f_star.path_length, f.path_length),
+                "paper": _ratio(paper["F*"]["path_length"], paper["F"]["path_length"]),
+            },
         },
         "goal_tolerance": case.entry.world.goal_tolerance,
     }
 
 
-def paper_rows(cases: Sequence[PaperCase], *, repeats: int = DEFAULT_REPEATS,
-               time_limit_s: float = DEFAULT_TIME_LIMIT_S,
-               on_row: Callable[[dict[str, Any]], None] | None = None) -> list[dict[str, Any]]:
+def paper_rows(
+    cases: Sequence[PaperCase],
+    *,
+    repeats: int = DEFAULT_REPEATS,
+    time_limit_s: float = DEFAULT_TIME_LIMIT_S,
+    on_row: Callable[[dict[str, Any]], None] | None = None,
+) -> list[dict[str, Any]]:
     """Measure F and F* on every case; one row per figure, in figure order."""
     table = load_paper_table()
     rows = []
     for case in cases:
-        measurements = {label: measure(case.entry, planner, repeats=repeats, time_limit_s=time_limit_s)
-                        for label, planner in EVALUATIONS}
+        measurements = {
+            label: measure(case.entry, planner, repeats=repeats, time_limit_s=time_limit_s)
+            for label, planner in EVALUATIONS
+        }
         row = paper_row(case, measurements, table[case.figure])
         rows.append(row)
         if on_row is not None:
@@ -228,19 +254,30 @@ def paper_rows(cases: Sequence[PaperCase], *, repeats: int = DEFAULT_REPEATS,
     return rows
 
 
-def weight_sweep(cases: Sequence[PaperCase], weights: Sequence[float] = SWEEP_WEIGHTS, *,
-                 time_limit_s: float = DEFAULT_TIME_LIMIT_S) -> list[dict[str, Any]]:
+def weight_sweep(
+    cases: Sequence[PaperCase], weights: Sequence[float] = SWEEP_WEIGHTS, *, time_limit_s: float = DEFAULT_TIME_LIMIT_S
+) -> list[dict[str, Any]]:
     """``astar`` at each weight on each case (one run each: counts and lengths are exact)."""
     rows = []
     for weight in weights:
         for case in cases:
             m = measure(case.entry, "astar", repeats=1, time_limit_s=time_limit_s, weight=weight)
-            rows.append({"weight": weight, "figure": case.figure, "world": case.world_name, "status": m.status,
-                         "expanded": m.expanded, "path_length": m.path_length, "time_s": m.time_s})
+            rows.append(
+                {
+                    "weight": weight,
+                    "figure": case.figure,
+                    "world": case.world_name,
+                    "status": m.status,
+                    "expanded": m.expanded,
+                    "path_length": m.path_length,
+                    "time_s": m.time_s,
+                }
+            )
     return rows
 
 
 # --------------------------------------------------------------------------- the claims
+
 
 @dataclass(frozen=True)
 class Claim:
@@ -257,6 +294,7 @@ def _pct(ratio: float) -> str:
 
 def check_claims(rows: Sequence[dict[str, Any]]) -> list[Claim]:
     """The paper's claims, judged on ``rows`` (as ``paper_rows`` builds them)."""
+
     def both_solved(row: dict[str, Any]) -> bool:
         return row["F"]["status"] == "exact" and row["F*"]["status"] == "exact"
 
@@ -270,9 +308,17 @@ def check_claims(rows: Sequence[dict[str, Any]]) -> list[Claim]:
     expansions = Claim(
         "F* expands fewer nodes than F on every world",
         every and not not_fewer,
-        (f"F/F* expansions {min(expansion_ratios):.1f}x to {max(expansion_ratios):.1f}x" if expansion_ratios else "no data")
-        + "".join(f"; not fewer on {r['figure']} {r['world']} ({r['F*']['expanded']} vs {r['F']['expanded']})"
-                  for r in not_fewer) + missing)
+        (
+            f"F/F* expansions {min(expansion_ratios):.1f}x to {max(expansion_ratios):.1f}x"
+            if expansion_ratios
+            else "no data"
+        )
+        + "".join(
+            f"; not fewer on {r['figure']} {r['world']} ({r['F*']['expanded']} vs {r['F']['expanded']})"
+            for r in not_fewer
+        )
+        + missing,
+    )
 
     speedups = [r["ratios"]["time_F_over_Fstar"]["here"] for r in solved]
     slower = [r for r in solved if not r["F*"]["time_s"] < r["F"]["time_s"]]
@@ -280,7 +326,9 @@ def check_claims(rows: Sequence[dict[str, Any]]) -> list[Claim]:
         "F* runs faster than F on every world",
         every and not slower,
         (f"median time F/F* {min(speedups):.1f}x to {max(speedups):.1f}x" if speedups else "no data")
-        + "".join(f"; not faster on {r['figure']} {r['world']}" for r in slower) + missing)
+        + "".join(f"; not faster on {r['figure']} {r['world']}" for r in slower)
+        + missing,
+    )
 
     increases = [(r["ratios"]["length_Fstar_over_F"]["here"], r) for r in solved]
     worst = max(increases, key=lambda item: item[0]) if increases else None
@@ -288,7 +336,9 @@ def check_claims(rows: Sequence[dict[str, Any]]) -> list[Claim]:
         f"F* paths are at most a few percent longer than F paths (paper: at most {PAPER_MAX_LENGTH_INCREASE:+.1%})",
         every and worst is not None and worst[0] <= 1 + PAPER_MAX_LENGTH_INCREASE,
         ", ".join(f"{r['figure']} {_pct(ratio)}" for ratio, r in increases)
-        + (f"; worst {worst[1]['figure']} {worst[1]['world']} {_pct(worst[0])}" if worst else "") + missing)
+        + (f"; worst {worst[1]['figure']} {worst[1]['world']} {_pct(worst[0])}" if worst else "")
+        + missing,
+    )
 
     misses = [(r[label]["final_goal_distance"], r["goal_tolerance"], r, label) for r in solved for label in ("F", "F*")]
     outside = [m for m in misses if not m[0] <= m[1]]
@@ -296,7 +346,9 @@ def check_claims(rows: Sequence[dict[str, Any]]) -> list[Claim]:
         "the final point lands within the goal tolerance (0.02)",
         every and not outside,
         (f"largest final distance {max(m[0] for m in misses):.4f}" if misses else "no data")
-        + "".join(f"; {r['figure']} {label} ends {d:.4f} from the goal" for d, _, r, label in outside) + missing)
+        + "".join(f"; {r['figure']} {label} ends {d:.4f} from the goal" for d, _, r, label in outside)
+        + missing,
+    )
 
     checked = [(r, label) for r in rows for label in ("F", "F*")]
     unsafe = [(r, label) for r, label in checked if not r[label]["collision_free"]]
@@ -304,15 +356,22 @@ def check_claims(rows: Sequence[dict[str, Any]]) -> list[Claim]:
     safe = Claim(
         "every path is collision free with the safety rim",
         bool(rows) and not unsafe,
-        (f"all {len(checked)} paths pass the exact re-check (check_path)" if not unsafe
-         else f"{len(checked) - len(unsafe)} of {len(checked)} paths pass the exact re-check (check_path)")
+        (
+            f"all {len(checked)} paths pass the exact re-check (check_path)"
+            if not unsafe
+            else f"{len(checked) - len(unsafe)} of {len(checked)} paths pass the exact re-check (check_path)"
+        )
         + (f"; smallest clearance {min(clearances):.3f} (rim 0.3)" if clearances and not unsafe else "")
-        + "".join(f"; {r['figure']} {r['world']} {label}: {r[label]['status']} {r[label]['message'] or ''}".rstrip()
-                  for r, label in unsafe))
+        + "".join(
+            f"; {r['figure']} {r['world']} {label}: {r[label]['status']} {r[label]['message'] or ''}".rstrip()
+            for r, label in unsafe
+        ),
+    )
     return [expansions, faster, longer, converged, safe]
 
 
 # --------------------------------------------------------------------------- tables
+
 
 def _num(value: float | None, spec: str) -> str:
     return "-" if value is None else format(value, spec)
@@ -324,9 +383,22 @@ def _pair(here: float | None, paper: float | None, spec: str) -> str:
 
 def markdown_table(rows: Sequence[dict[str, Any]]) -> str:
     """Table 1 side by side: each cell is ``here / paper`` where the paper has a number."""
-    header = ("Fig.", "world", "F time s", "F length", "F expanded", "F* time s", "F* length", "F* expanded",
-              "time F/F*", "length F*/F")
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" if i < 2 else "---:" for i in range(len(header))) + "|"]
+    header = (
+        "Fig.",
+        "world",
+        "F time s",
+        "F length",
+        "F expanded",
+        "F* time s",
+        "F* length",
+        "F* expanded",
+        "time F/F*",
+        "length F*/F",
+    )
+    lines = [
+        "| " + " | ".join(header) + " |",
+        "|" + "|".join("---" if i < 2 else "---:" for i in range(len(header))) + "|",
+    ]
     for r in rows:
         cells = [r["figure"], r["world"]]
         for label in ("F", "F*"):
@@ -334,11 +406,12 @@ def markdown_table(rows: Sequence[dict[str, Any]]) -> str:
             time_cell = _pair(here["time_s"], paper["time_s"], ".4g")
             if here["status"] != "exact":
                 time_cell += f" ({here['status']})"
-            cells += [time_cell, _pair(here["path_length"], paper["path_length"], ".2f"),
-                      _num(here["expanded"], "d")]
+            cells += [time_cell, _pair(here["path_length"], paper["path_length"], ".2f"), _num(here["expanded"], "d")]
         ratios = r["ratios"]
-        cells += [_pair(ratios["time_F_over_Fstar"]["here"], ratios["time_F_over_Fstar"]["paper"], ".1f"),
-                  _pair(ratios["length_Fstar_over_F"]["here"], ratios["length_Fstar_over_F"]["paper"], ".3f")]
+        cells += [
+            _pair(ratios["time_F_over_Fstar"]["here"], ratios["time_F_over_Fstar"]["paper"], ".1f"),
+            _pair(ratios["length_Fstar_over_F"]["here"], ratios["length_Fstar_over_F"]["paper"], ".3f"),
+        ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -357,15 +430,21 @@ def sweep_markdown(sweep: Sequence[dict[str, Any]]) -> str:
         lengths = [cell[(weight, w)]["path_length"] for _, w in worlds]
         totals[weight] = sum(lengths) if all(x is not None for x in lengths) else None
     reference = min(weights) if weights else None
-    header = ["weight"] + [f"{figure} {world} expanded / length" for figure, world in worlds] + \
-             ["total expanded", "total length", f"length vs weight {reference:g}" if weights else "length"]
+    header = (
+        ["weight"]
+        + [f"{figure} {world} expanded / length" for figure, world in worlds]
+        + ["total expanded", "total length", f"length vs weight {reference:g}" if weights else "length"]
+    )
     lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---:" for _ in header) + "|"]
     for weight in weights:
         row = [cell[(weight, w)] for _, w in worlds]
         cells = [f"{weight:g}"] + [f"{_num(r['expanded'], 'd')} / {_num(r['path_length'], '.2f')}" for r in row]
         relative = _ratio(totals[weight], totals[reference])
-        cells += [str(sum(r["expanded"] or 0 for r in row)), _num(totals[weight], ".2f"),
-                  "-" if relative is None else _pct(relative)]
+        cells += [
+            str(sum(r["expanded"] or 0 for r in row)),
+            _num(totals[weight], ".2f"),
+            "-" if relative is None else _pct(relative),
+        ]
         lines.append("| " + " | ".join(cells) + " |")
     return "\n".join(lines) + "\n"
 
@@ -373,15 +452,26 @@ def sweep_markdown(sweep: Sequence[dict[str, Any]]) -> str:
 def settings_line(rows: Sequence[dict[str, Any]], repeats: int, cpu: str) -> str:
     """What was run, in one sentence, for the top of the report."""
     params = rows[0]["F*"]["params"] if rows else {}
-    described = ", ".join(f"{k} {v:g}" for k, v in params.items() if isinstance(v, (int, float))
-                          and not isinstance(v, bool) and k != "weight")
-    return (f"F = `astar-w1` (weight 1), F* = `astar` (weight 2); {described or 'default parameters'}. "
-            f"Time: median of {repeats} in-process runs on {cpu}; the paper: Matlab on an i7-3517U. "
-            f"Each cell: here / paper.")
+    described = ", ".join(
+        f"{k} {v:g}"
+        for k, v in params.items()
+        if isinstance(v, (int, float)) and not isinstance(v, bool) and k != "weight"
+    )
+    return (
+        f"F = `astar-w1` (weight 1), F* = `astar` (weight 2); {described or 'default parameters'}. "
+        f"Time: median of {repeats} in-process runs on {cpu}; the paper: Matlab on an i7-3517U. "
+        f"Each cell: here / paper."
+    )
 
 
-def report_markdown(rows: Sequence[dict[str, Any]], claims: Sequence[Claim], *, repeats: int, cpu: str,
-                    sweep: Sequence[dict[str, Any]] | None = None) -> str:
+def report_markdown(
+    rows: Sequence[dict[str, Any]],
+    claims: Sequence[Claim],
+    *,
+    repeats: int,
+    cpu: str,
+    sweep: Sequence[dict[str, Any]] | None = None,
+) -> str:
     """The whole report: settings, Table 1 side by side, the claims, and the sweep when run."""
     parts = [settings_line(rows, repeats, cpu) + "\n", markdown_table(rows), "Claims:\n", claims_markdown(claims)]
     if sweep:

@@ -16,7 +16,8 @@ import shutil
 import sys
 import threading
 import time
-from typing import Any, Sequence, TextIO
+from collections.abc import Sequence
+from typing import Any, TextIO
 
 DELAY_S = 0.5
 BAR_WIDTH = 20
@@ -33,8 +34,9 @@ def wanted(stream: TextIO, *, quiet: bool) -> bool:
         return False
 
 
-def progress_line(done: int, total: int, world: str | None, planner: str | None, elapsed_s: float,
-                  width: int = 80) -> str:
+def progress_line(
+    done: int, total: int, world: str | None, planner: str | None, elapsed_s: float, width: int = 80
+) -> str:
     """The bar's text, cut to ``width`` characters.
 
     >>> progress_line(5, 20, "crowded", "rrtstar", 3.2)
@@ -46,7 +48,7 @@ def progress_line(done: int, total: int, world: str | None, planner: str | None,
     if world is not None and planner is not None:
         text += f"  {world}  {planner}"
     text += f"  {elapsed_s:.0f}s"
-    return text[:max(10, width - 1)]
+    return text[: max(10, width - 1)]
 
 
 class ProgressBar:
@@ -57,8 +59,14 @@ class ProgressBar:
     is erased however the benchmark ends.
     """
 
-    def __init__(self, order: Sequence[tuple[str, str]], *, stream: TextIO | None = None, enabled: bool = True,
-                 delay_s: float = DELAY_S):
+    def __init__(
+        self,
+        order: Sequence[tuple[str, str]],
+        *,
+        stream: TextIO | None = None,
+        enabled: bool = True,
+        delay_s: float = DELAY_S,
+    ):
         self.order = list(order)
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = enabled and bool(self.order)
@@ -69,7 +77,7 @@ class ProgressBar:
         self._lock = threading.Lock()
         self._timer: threading.Timer | None = None
 
-    def __enter__(self) -> "ProgressBar":
+    def __enter__(self) -> ProgressBar:
         self._started = time.monotonic()
         if self.enabled:
             # the first draw comes from a timer, so a long first run is not a blank screen
@@ -81,8 +89,7 @@ class ProgressBar:
     def __exit__(self, *exc_info: Any) -> None:
         self.close()
 
-    def update(self, record: dict[str, Any] | None = None, done: int | None = None,
-               total: int | None = None) -> None:
+    def update(self, record: dict[str, Any] | None = None, done: int | None = None, total: int | None = None) -> None:
         """One more run finished (``done`` of ``total`` when the runner says so)."""
         with self._lock:
             self.done = done if done is not None else self.done + 1

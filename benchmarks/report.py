@@ -8,8 +8,9 @@ import json
 import platform
 import statistics
 import sys
+from collections.abc import Iterable
 from importlib import metadata
-from typing import Any, Iterable
+from typing import Any
 
 import toolkit
 from benchmarks.runner import WorldEntry
@@ -18,13 +19,30 @@ from toolkit.validity import COMPILED
 RESULTS_FORMAT = "spherebench-results/1"
 
 # CSV columns: every scalar field of a run record (paths and histories stay in the JSON)
-CSV_FIELDS = ("world", "planner", "run", "seed", "status", "solved", "time_s", "first_solution_s",
-              "path_length", "min_clearance", "goal_distance", "expanded", "graph_states",
-              "collision_checks", "waypoints", "params", "message")
+CSV_FIELDS = (
+    "world",
+    "planner",
+    "run",
+    "seed",
+    "status",
+    "solved",
+    "time_s",
+    "first_solution_s",
+    "path_length",
+    "min_clearance",
+    "goal_distance",
+    "expanded",
+    "graph_states",
+    "collision_checks",
+    "waypoints",
+    "params",
+    "message",
+)
 
 
 def environment() -> dict[str, str]:
     """Versions and machine, recorded with every results file."""
+
     def version(package: str) -> str:
         try:
             return metadata.version(package)
@@ -56,8 +74,14 @@ def _cpu_name() -> str:
     return platform.processor() or platform.machine()
 
 
-def results_document(records: list[dict[str, Any]], worlds: list[WorldEntry], settings: dict[str, Any],
-                     *, interrupted: bool = False, not_run: int = 0) -> dict[str, Any]:
+def results_document(
+    records: list[dict[str, Any]],
+    worlds: list[WorldEntry],
+    settings: dict[str, Any],
+    *,
+    interrupted: bool = False,
+    not_run: int = 0,
+) -> dict[str, Any]:
     """The contract's results document (section 6)."""
     document = {
         "format": RESULTS_FORMAT,
@@ -88,6 +112,7 @@ def results_csv(records: Iterable[dict[str, Any]]) -> str:
 
 # --------------------------------------------------------------------------- the table
 
+
 def _median(values: list[float]) -> float | None:
     return statistics.median(values) if values else None
 
@@ -103,21 +128,23 @@ def summarize(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
         statuses: dict[str, int] = {}
         for r in group:
             statuses[r["status"]] = statuses.get(r["status"], 0) + 1
-        rows.append({
-            "world": world,
-            "planner": planner,
-            "runs": len(group),
-            "solved": len(solved),
-            "statuses": statuses,
-            "time_s": _median([r["time_s"] for r in group]),
-            "first_solution_s": _median([r["first_solution_s"] for r in solved]),
-            "length_median": _median([r["path_length"] for r in solved]),
-            "length_best": min((r["path_length"] for r in solved), default=None),
-            "clearance_median": _median([r["min_clearance"] for r in solved]),
-            "expanded": _median([r["expanded"] for r in group if r["expanded"] is not None]),
-            "graph_states": _median([r["graph_states"] for r in group if r["graph_states"] is not None]),
-            "collision_checks": _median([r["collision_checks"] for r in group]),
-        })
+        rows.append(
+            {
+                "world": world,
+                "planner": planner,
+                "runs": len(group),
+                "solved": len(solved),
+                "statuses": statuses,
+                "time_s": _median([r["time_s"] for r in group]),
+                "first_solution_s": _median([r["first_solution_s"] for r in solved]),
+                "length_median": _median([r["path_length"] for r in solved]),
+                "length_best": min((r["path_length"] for r in solved), default=None),
+                "clearance_median": _median([r["min_clearance"] for r in solved]),
+                "expanded": _median([r["expanded"] for r in group if r["expanded"] is not None]),
+                "graph_states": _median([r["graph_states"] for r in group if r["graph_states"] is not None]),
+                "collision_checks": _median([r["collision_checks"] for r in group]),
+            }
+        )
     return rows
 
 
@@ -139,8 +166,18 @@ def comparison_table(records: list[dict[str, Any]]) -> str:
     Times are medians over all runs (time) or over solved runs (first
     solution); lengths and clearance over solved runs; "-" where nothing applies.
     """
-    header = ("world", "planner", "solved", "time ms", "first sol ms", "length med", "length best",
-              "clearance med", "expanded/states", "checks")
+    header = (
+        "world",
+        "planner",
+        "solved",
+        "time ms",
+        "first sol ms",
+        "length med",
+        "length best",
+        "clearance med",
+        "expanded/states",
+        "checks",
+    )
     lines = [header]
     for row in summarize(records):
         unsolved = {k: v for k, v in row["statuses"].items() if k != "exact"}
@@ -148,9 +185,20 @@ def comparison_table(records: list[dict[str, Any]]) -> str:
         if unsolved:
             solved += " (" + ", ".join(f"{n} {k}" for k, n in sorted(unsolved.items())) + ")"
         work = row["expanded"] if row["expanded"] is not None else row["graph_states"]
-        lines.append((row["world"], row["planner"], solved, _ms(row["time_s"]), _ms(row["first_solution_s"]),
-                      _fmt(row["length_median"]), _fmt(row["length_best"]), _fmt(row["clearance_median"]),
-                      "-" if work is None else f"{work:.0f}", f"{row['collision_checks']:.0f}"))
+        lines.append(
+            (
+                row["world"],
+                row["planner"],
+                solved,
+                _ms(row["time_s"]),
+                _ms(row["first_solution_s"]),
+                _fmt(row["length_median"]),
+                _fmt(row["length_best"]),
+                _fmt(row["clearance_median"]),
+                "-" if work is None else f"{work:.0f}",
+                f"{row['collision_checks']:.0f}",
+            )
+        )
     return columns(lines, left=3)
 
 
@@ -201,6 +249,8 @@ def error_lines(records: list[dict[str, Any]]) -> list[str]:
         errors = [r for r in group if r["status"] == "error"]
         if errors:
             first = (errors[0].get("message") or "no message").replace("\r", "\\r").replace("\n", "\\n")
-            lines.append(f"error: {planner}: {len(errors)} of {len(group)} runs ended in error; "
-                         f"first ({errors[0]['world']}, run {errors[0]['run']}): {first}")
+            lines.append(
+                f"error: {planner}: {len(errors)} of {len(group)} runs ended in error; "
+                f"first ({errors[0]['world']}, run {errors[0]['run']}): {first}"
+            )
     return lines

@@ -41,8 +41,10 @@ def load_results(path: str | Path) -> Results:
     if not isinstance(document, dict):
         raise UsageError(f"{source}: not a results file (the top level must be a JSON object)")
     if document.get("format") != RESULTS_FORMAT:
-        raise UsageError(f"{source}: format: expected {RESULTS_FORMAT!r}, got {document.get('format')!r} "
-                         "(write one with bench run --json FILE)")
+        raise UsageError(
+            f"{source}: format: expected {RESULTS_FORMAT!r}, got {document.get('format')!r} "
+            "(write one with bench run --json FILE)"
+        )
     worlds_data = document.get("worlds")
     if not isinstance(worlds_data, list):
         raise UsageError(f"{source}: worlds: must be a list")
@@ -68,13 +70,17 @@ def _check_record(record: Any, where: str) -> None:
             raise UsageError(f"{where}.{key}: must be a {kind.__name__}, got {record.get(key)!r}")
     path = record.get("path")
     if path is not None:
-        if not isinstance(path, list) or not path or not all(
-                isinstance(p, list) and len(p) == 3 and all(_finite(v) for v in p) for p in path):
+        if (
+            not isinstance(path, list)
+            or not path
+            or not all(isinstance(p, list) and len(p) == 3 and all(_finite(v) for v in p) for p in path)
+        ):
             raise UsageError(f"{where}.path: must be null or a non-empty list of [x, y, z] numbers")
     history = record.get("cost_history")
     if history is not None:
         if not isinstance(history, list) or not all(
-                isinstance(s, list) and len(s) == 2 and all(isinstance(v, (int, float)) for v in s) for s in history):
+            isinstance(s, list) and len(s) == 2 and all(isinstance(v, (int, float)) for v in s) for s in history
+        ):
             raise UsageError(f"{where}.cost_history: must be null or a list of [seconds, cost] pairs")
 
 

@@ -20,11 +20,12 @@ the run's own process (``SimplifyingPlanner``) and re-proven like the raw path.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from multiprocessing.connection import wait
-from typing import Any, Callable, Iterable
+from typing import Any
 
-import planners  # noqa: F401  (registers the planners Spherebench ships)
+import planners as _shipped_planners  # noqa: F401  (importing it registers the planners Spherebench ships)
 from toolkit.errors import UsageError
 from toolkit.geometry import check_path
 from toolkit.isolation import RunningPlan, in_worker, run_isolated, start_isolated
@@ -72,8 +73,9 @@ class SimplifyingPlanner(Planner):
 
         result = self.planner.plan(problem, budget, seed=seed)
         if result.status is Status.EXACT and result.path is not None:
-            result.simplified = simplify_path(problem, result.path, objective=self.objective, smooth=self.smooth,
-                                              seed=seed)
+            result.simplified = simplify_path(
+                problem, result.path, objective=self.objective, smooth=self.smooth, seed=seed
+            )
         return result
 
 
@@ -82,8 +84,9 @@ def objective_spec(planner: str) -> ParamSpec | None:
     return next((spec for spec in make_planner(planner).PARAMS if spec.name == "objective"), None)
 
 
-def with_objective(planner: str, params: dict[str, Any], objective: str | None,
-                   source: str = "--param") -> dict[str, Any]:
+def with_objective(
+    planner: str, params: dict[str, Any], objective: str | None, source: str = "--param"
+) -> dict[str, Any]:
     """``params`` with the benchmark's objective set where the planner can optimize it.
 
     A planner without an objective ignores it (it is recorded as null); one
@@ -123,8 +126,9 @@ class RunSpec:
         planner = make_planner(self.planner, **self.params)
         if self.simplify is None:
             return planner
-        return SimplifyingPlanner(planner, objective=self.objective or self.params.get("objective", "length"),
-                          smooth=self.simplify.smooth)
+        return SimplifyingPlanner(
+            planner, objective=self.objective or self.params.get("objective", "length"), smooth=self.simplify.smooth
+        )
 
     @property
     def key(self) -> tuple[str, str, int]:
@@ -147,9 +151,16 @@ def planner_params(world: World, planner: str, overrides: dict[str, dict[str, An
     return params
 
 
-def plan_runs(worlds: Iterable[WorldEntry], planners: Iterable[str], *, runs: int, seed: int,
-              overrides: dict[str, dict[str, Any]] | None = None, objective: str | None = None,
-              simplify: SimplifyOptions | None = None) -> list[RunSpec]:
+def plan_runs(
+    worlds: Iterable[WorldEntry],
+    planners: Iterable[str],
+    *,
+    runs: int,
+    seed: int,
+    overrides: dict[str, dict[str, Any]] | None = None,
+    objective: str | None = None,
+    simplify: SimplifyOptions | None = None,
+) -> list[RunSpec]:
     """Every run of the benchmark, world by world, planner by planner, run by run.
 
     ``objective`` None leaves each planner's own setting (length by default).
@@ -158,19 +169,28 @@ def plan_runs(worlds: Iterable[WorldEntry], planners: Iterable[str], *, runs: in
     specs = []
     for entry in worlds:
         for name in planners:
-            params = with_objective(name, planner_params(entry.world, name, overrides), objective,
-                                    source=entry.file or "--param")
+            params = with_objective(
+                name, planner_params(entry.world, name, overrides), objective, source=entry.file or "--param"
+            )
             specs.extend(RunSpec(entry, name, params, run, seed + run, objective, simplify) for run in range(runs))
     return specs
 
 
-def run_benchmark(worlds: list[WorldEntry], planners: Iterable[str], *, runs: int = 10,
-                  time_limit_s: float = 1.0, seed: int = 1, jobs: int = 1,
-                  overrides: dict[str, dict[str, Any]] | None = None,
-                  objective: str | None = None, simplify: SimplifyOptions | None = None,
-                  iterations: int | None = None,
-                  skip: set[tuple[str, str, int]] | frozenset = frozenset(),
-                  on_record: Callable[[dict[str, Any], int, int], None] | None = None) -> BenchmarkResult:
+def run_benchmark(
+    worlds: list[WorldEntry],
+    planners: Iterable[str],
+    *,
+    runs: int = 10,
+    time_limit_s: float = 1.0,
+    seed: int = 1,
+    jobs: int = 1,
+    overrides: dict[str, dict[str, Any]] | None = None,
+    objective: str | None = None,
+    simplify: SimplifyOptions | None = None,
+    iterations: int | None = None,
+    skip: set[tuple[str, str, int]] | frozenset = frozenset(),
+    on_record: Callable[[dict[str, Any], int, int], None] | None = None,
+) -> BenchmarkResult:
     """Run the benchmark and return its records.
 
     ``jobs`` worker processes run at once (every run happens in a worker
@@ -182,8 +202,13 @@ def run_benchmark(worlds: list[WorldEntry], planners: Iterable[str], *, runs: in
     the children and returns what finished, with ``interrupted`` set.
     """
     budget = Budget(time_limit_s, iterations)
-    specs = [s for s in plan_runs(worlds, planners, runs=runs, seed=seed, overrides=overrides, objective=objective,
-                                  simplify=simplify) if s.key not in skip]
+    specs = [
+        s
+        for s in plan_runs(
+            worlds, planners, runs=runs, seed=seed, overrides=overrides, objective=objective, simplify=simplify
+        )
+        if s.key not in skip
+    ]
     result = BenchmarkResult()
     finished: dict[int, dict[str, Any]] = {}
     running: dict[int, RunningPlan] = {}
@@ -261,8 +286,9 @@ def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
         "cost_interval_s": plan.cost_interval_s if solved else None,
         "cost_interval_iterations": plan.cost_interval_iterations if solved else None,
         "stopped_by": plan.stopped_by if solved else None,
-        "cost_history": ([[float(t), _finite(c)] for t, c in plan.cost_history]
-                         if solved and plan.cost_history else None),
+        "cost_history": (
+            [[float(t), _finite(c)] for t, c in plan.cost_history] if solved and plan.cost_history else None
+        ),
         "path": path.tolist() if solved else None,
     }
     if spec.simplify is not None:
@@ -272,9 +298,15 @@ def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
 
 def _simplified_fields(world: World, simplified: Simplification | None) -> dict[str, Any]:
     """The record's ``simplified_*`` fields: the simplified path re-proven, then measured."""
-    fields: dict[str, Any] = {"simplified_path_length": None, "simplified_min_clearance": None,
-                              "simplified_waypoints": None, "simplify_time_s": None, "simplify_checks": None,
-                              "simplify_message": None, "simplified_path": None}
+    fields: dict[str, Any] = {
+        "simplified_path_length": None,
+        "simplified_min_clearance": None,
+        "simplified_waypoints": None,
+        "simplify_time_s": None,
+        "simplify_checks": None,
+        "simplify_message": None,
+        "simplified_path": None,
+    }
     if simplified is None:
         return fields
     points = simplified.path
@@ -284,8 +316,12 @@ def _simplified_fields(world: World, simplified: Simplification | None) -> dict[
     if not verdict.valid:
         fields["simplify_message"] = f"simplified path failed the exact re-check: {verdict.reason}"
         return fields
-    fields.update(simplified_path_length=path_length(points), simplified_min_clearance=path_clearance(world, points),
-                  simplified_waypoints=len(points), simplified_path=points.tolist())
+    fields.update(
+        simplified_path_length=path_length(points),
+        simplified_min_clearance=path_clearance(world, points),
+        simplified_waypoints=len(points),
+        simplified_path=points.tolist(),
+    )
     return fields
 
 

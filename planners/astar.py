@@ -53,8 +53,10 @@ _MASK = (1 << _BITS) - 1
 
 # The 26 lattice directions, in a fixed order (x slowest): also the tie order of
 # the convergence phase.
-DIRECTIONS = np.array([(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1)
-                       if (dx, dy, dz) != (0, 0, 0)], dtype=np.int64)
+DIRECTIONS = np.array(
+    [(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1) if (dx, dy, dz) != (0, 0, 0)],
+    dtype=np.int64,
+)
 _OFFSET_KEYS = [(int(dx) << (2 * _BITS)) + (int(dy) << _BITS) + int(dz) for dx, dy, dz in DIRECTIONS]
 _DIRECTION_LENGTHS = np.linalg.norm(DIRECTIONS, axis=1)
 
@@ -89,9 +91,12 @@ def safety_condition_violations(world, step: float) -> list[str]:
     ['obstacles[0]: radius 0.2 + safety_rim 0.1 = 0.3 < step 0.5 (the paper asks radius + rim >= step)']
     """
     rim = world.safety_rim
-    return [f"obstacles[{k}]: radius {o.radius:g} + safety_rim {rim:g} = {o.radius + rim:g} < step {step:g} "
-            f"(the paper asks radius + rim >= step)"
-            for k, o in enumerate(world.obstacles) if o.radius + rim < step]
+    return [
+        f"obstacles[{k}]: radius {o.radius:g} + safety_rim {rim:g} = {o.radius + rim:g} < step {step:g} "
+        f"(the paper asks radius + rim >= step)"
+        for k, o in enumerate(world.obstacles)
+        if o.radius + rim < step
+    ]
 
 
 class ModifiedAStar(Planner):
@@ -130,8 +135,13 @@ class ModifiedAStar(Planner):
         ParamSpec("step", 0.5, low=0.0, low_inclusive=False, doc="lattice spacing (world units)"),
         ParamSpec("weight", 2.0, low=1.0, doc="f = g + weight*h; 2 is the paper's F*"),
         ParamSpec("threshold", 1.0, low=0.0, doc="goal distance that starts accurate convergence"),
-        ParamSpec("tolerance", None, low=0.0, low_inclusive=False,
-                  doc="final goal distance; default: the world's goal_tolerance"),
+        ParamSpec(
+            "tolerance",
+            None,
+            low=0.0,
+            low_inclusive=False,
+            doc="final goal distance; default: the world's goal_tolerance",
+        ),
         ParamSpec("accurate_convergence", True, kind=bool, doc="the paper's convergence phase on/off"),
     )
     asymptotically_optimal = False
@@ -143,12 +153,16 @@ class ModifiedAStar(Planner):
         if params["tolerance"] is None:
             params["tolerance"] = problem.goal_tolerance
         if params["tolerance"] > problem.goal_tolerance:
-            raise ParameterError(f"{self.name}: tolerance {params['tolerance']:g} exceeds the world's goal_tolerance "
-                                 f"{problem.goal_tolerance:g}; its paths would not count as reaching the goal")
+            raise ParameterError(
+                f"{self.name}: tolerance {params['tolerance']:g} exceeds the world's goal_tolerance "
+                f"{problem.goal_tolerance:g}; its paths would not count as reaching the goal"
+            )
         radius = problem.world.boundary.radius
         if 2 * radius / params["step"] >= _BIAS - 2:
-            raise ParameterError(f"{self.name}: step {params['step']:g} is too small for a boundary of radius "
-                                 f"{radius:g} (at most {_BIAS - 2} lattice steps per axis)")
+            raise ParameterError(
+                f"{self.name}: step {params['step']:g} is too small for a boundary of radius "
+                f"{radius:g} (at most {_BIAS - 2} lattice steps per axis)"
+            )
         return params
 
     def warnings(self, problem: Problem) -> list[str]:
@@ -170,11 +184,19 @@ class ModifiedAStar(Planner):
         status, path, message = search.run()
         elapsed = time.perf_counter() - clock_start
         solved = status is Status.EXACT
-        return PlanResult(status=status, path=path, time_s=elapsed,
-                          first_solution_s=elapsed if solved else None,
-                          expanded=search.expanded, graph_states=None,
-                          collision_checks=checker.counts.total, params=params, message=message,
-                          generated=search.generated, convergence_steps=search.convergence_steps)
+        return PlanResult(
+            status=status,
+            path=path,
+            time_s=elapsed,
+            first_solution_s=elapsed if solved else None,
+            expanded=search.expanded,
+            graph_states=None,
+            collision_checks=checker.counts.total,
+            params=params,
+            message=message,
+            generated=search.generated,
+            convergence_steps=search.convergence_steps,
+        )
 
 
 class _Search:
@@ -189,8 +211,7 @@ class _Search:
     convergence step), so the budget holds.
     """
 
-    def __init__(self, problem: Problem, checker: ValidityChecker, params: dict, tolerance: float,
-                 deadline: float):
+    def __init__(self, problem: Problem, checker: ValidityChecker, params: dict, tolerance: float, deadline: float):
         self.problem = problem
         self.start = problem.start
         self.goal = problem.goal
@@ -214,9 +235,18 @@ class _Search:
             return invalid[0], None, invalid[1]
         h_start = float(np.linalg.norm(self.goal - self.start))
         status, path, self.expanded, self.generated, self.convergence_steps = CORE.lattice_astar(
-            checker.core, self.start.tolist(), self.goal.tolist(), self.step, self.weight, self.convergence_radius,
-            self.tolerance, self.convergence, h_start, self.edge_costs.tolist(),
-            self.deadline - time.perf_counter())
+            checker.core,
+            self.start.tolist(),
+            self.goal.tolist(),
+            self.step,
+            self.weight,
+            self.convergence_radius,
+            self.tolerance,
+            self.convergence,
+            h_start,
+            self.edge_costs.tolist(),
+            self.deadline - time.perf_counter(),
+        )
         if status == "exact":
             return Status.EXACT, np.frombuffer(path, dtype=float).reshape(-1, 3), ""
         if status == "timeout":
@@ -228,13 +258,19 @@ class _Search:
 
     def infeasible_message(self) -> str:
         """What an exhausted search proves: no path on this lattice, not that no path exists."""
-        return (f"no lattice path at step {self.step:g}: all {self.expanded} reachable nodes expanded; "
-                "a smaller step may find one")
+        return (
+            f"no lattice path at step {self.step:g}: all {self.expanded} reachable nodes expanded; "
+            "a smaller step may find one"
+        )
 
 
 class OriginalAStar(ModifiedAStar):
     """The same planner with the original evaluation F = g + h (weight 1)."""
 
     name = "astar-w1"
-    PARAMS = tuple(ParamSpec("weight", 1.0, low=1.0, doc="f = g + weight*h; 1 is the original F")
-                   if spec.name == "weight" else spec for spec in ModifiedAStar.PARAMS)
+    PARAMS = tuple(
+        ParamSpec("weight", 1.0, low=1.0, doc="f = g + weight*h; 1 is the original F")
+        if spec.name == "weight"
+        else spec
+        for spec in ModifiedAStar.PARAMS
+    )

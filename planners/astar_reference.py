@@ -28,23 +28,43 @@ from toolkit.planner import PlanResult, Problem, Status, invalid_endpoint
 from toolkit.validity import ValidityChecker
 
 
-def reference_plan(problem: Problem, *, step: float = 0.5, weight: float = 2.0, threshold: float = 1.0,
-                   tolerance: float | None = None, accurate_convergence: bool = True,
-                   time_limit_s: float = 60.0) -> PlanResult:
+def reference_plan(
+    problem: Problem,
+    *,
+    step: float = 0.5,
+    weight: float = 2.0,
+    threshold: float = 1.0,
+    tolerance: float | None = None,
+    accurate_convergence: bool = True,
+    time_limit_s: float = 60.0,
+) -> PlanResult:
     """Plan with the plain-Python search; the same parameters and result fields as ``astar``."""
     clock_start = time.perf_counter()
-    params = {"step": step, "weight": weight, "threshold": threshold, "tolerance": tolerance,
-              "accurate_convergence": accurate_convergence}
+    params = {
+        "step": step,
+        "weight": weight,
+        "threshold": threshold,
+        "tolerance": tolerance,
+        "accurate_convergence": accurate_convergence,
+    }
     tolerance = problem.goal_tolerance if tolerance is None else tolerance
     checker = ValidityChecker(problem.world)
     search = ReferenceSearch(problem, checker, params, tolerance, clock_start + time_limit_s)
     status, path, message = search.run()
     elapsed = time.perf_counter() - clock_start
-    return PlanResult(status=status, path=path, time_s=elapsed,
-                      first_solution_s=elapsed if status is Status.EXACT else None,
-                      expanded=search.expanded, graph_states=None, collision_checks=checker.counts.total,
-                      params=params, message=message,
-                      generated=search.generated, convergence_steps=search.convergence_steps)
+    return PlanResult(
+        status=status,
+        path=path,
+        time_s=elapsed,
+        first_solution_s=elapsed if status is Status.EXACT else None,
+        expanded=search.expanded,
+        graph_states=None,
+        collision_checks=checker.counts.total,
+        params=params,
+        message=message,
+        generated=search.generated,
+        convergence_steps=search.convergence_steps,
+    )
 
 
 class ReferenceSearch(_Search):

@@ -13,8 +13,18 @@ REPO = Path(__file__).resolve().parent.parent
 WORLDS = REPO / "worlds"
 
 
-def make_world(obstacles=(), *, radius=10.0, center=(0.0, 0.0, 0.0), rim=0.0, start=(-5.0, 0.0, 0.0),
-               goal=(5.0, 0.0, 0.0), tolerance=0.02, check_points=True, name="test"):
+def make_world(
+    obstacles=(),
+    *,
+    radius=10.0,
+    center=(0.0, 0.0, 0.0),
+    rim=0.0,
+    start=(-5.0, 0.0, 0.0),
+    goal=(5.0, 0.0, 0.0),
+    tolerance=0.02,
+    check_points=True,
+    name="test",
+):
     """A world from plain values; obstacles are (center, radius) pairs."""
     data = {
         "name": name,
@@ -31,7 +41,7 @@ def make_world(obstacles=(), *, radius=10.0, center=(0.0, 0.0, 0.0), rim=0.0, st
 def sealed_world():
     """The goal sits inside a closed shell of overlapping spheres: no path exists."""
     goal = np.array([5.0, 0.0, 0.0])
-    shell = [(tuple(goal + (0.0, 0.0, 1.6)), 0.7), (tuple(goal - (0.0, 0.0, 1.6)), 0.7)]   # the poles
+    shell = [(tuple(goal + (0.0, 0.0, 1.6)), 0.7), (tuple(goal - (0.0, 0.0, 1.6)), 0.7)]  # the poles
     # a shell of radius 1.6 around the goal, spheres of radius 0.7 every 30 degrees
     for theta in np.linspace(0, np.pi, 7)[1:-1]:
         for phi in np.linspace(0, 2 * np.pi, 12, endpoint=False):

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from conftest import WORLDS, make_world, sealed_world
 
 from planners.astar import DIRECTIONS, ModifiedAStar, OriginalAStar, pack, unpack
 from toolkit.errors import ParameterError
@@ -13,8 +14,6 @@ from toolkit.geometry import check_path
 from toolkit.metrics import path_length
 from toolkit.planner import Budget, Problem, Status, make_planner
 from toolkit.world import load_world
-
-from conftest import WORLDS, make_world, sealed_world
 
 BUDGET = Budget(30.0)
 
@@ -31,12 +30,15 @@ def solve(planner, world):
     return result
 
 
-@pytest.mark.parametrize("goal_index, cost_in_steps", [
-    ((3, 1, 0), 2 + math.sqrt(2)),       # one face diagonal and two straight moves
-    ((2, 2, 2), 2 * math.sqrt(3)),       # two space diagonals
-    ((-4, 0, 0), 4.0),
-    ((1, 2, 3), math.sqrt(3) + math.sqrt(2) + 1),
-])
+@pytest.mark.parametrize(
+    "goal_index, cost_in_steps",
+    [
+        ((3, 1, 0), 2 + math.sqrt(2)),  # one face diagonal and two straight moves
+        ((2, 2, 2), 2 * math.sqrt(3)),  # two space diagonals
+        ((-4, 0, 0), 4.0),
+        ((1, 2, 3), math.sqrt(3) + math.sqrt(2) + 1),
+    ],
+)
 def test_free_lattice_costs(goal_index, cost_in_steps):
     step = 0.5
     world = make_world(start=(0.0, 0.0, 0.0), goal=tuple(step * np.array(goal_index)))
@@ -80,7 +82,7 @@ def test_accurate_convergence_lands_within_tolerance():
     steps = result.convergence_steps
     assert steps >= 2
     # each convergence move is one of the 26 directions scaled by half the distance before it
-    tail = result.path[-steps - 1:]
+    tail = result.path[-steps - 1 :]
     for before, after in zip(tail[:-1], tail[1:]):
         distance = np.linalg.norm(before - world.goal)
         move = (after - before) / (distance / 2)
@@ -106,11 +108,14 @@ def test_plain_lattice_search_without_convergence_exhausts_and_says_infeasible()
 
 def test_sealed_goal_is_infeasible_after_exhausting_the_lattice():
     world = sealed_world()
-    small = make_world([(tuple(o.center), o.radius) for o in world.obstacles], radius=7.0,
-                       start=(1.0, 0.0, 0.0), goal=world.goal)
+    small = make_world(
+        [(tuple(o.center), o.radius) for o in world.obstacles], radius=7.0, start=(1.0, 0.0, 0.0), goal=world.goal
+    )
     result = solve(ModifiedAStar(step=1.0), small)
     assert result.status is Status.INFEASIBLE
-    assert result.message.startswith("no lattice path at step 1: all ") and "a smaller step may find one" in result.message
+    assert (
+        result.message.startswith("no lattice path at step 1: all ") and "a smaller step may find one" in result.message
+    )
 
 
 def test_time_limit_gives_timeout():

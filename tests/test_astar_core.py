@@ -25,8 +25,10 @@ def random_world(seed: int, *, radius: float = 5.0, obstacles: int = 25):
     """A world with ``obstacles`` random spheres and a free start and goal."""
     rng = np.random.default_rng(seed)
     rim = float(rng.choice([0.0, 0.1, 0.25]))
-    spheres = [{"center": rng.uniform(-radius, radius, 3).round(3).tolist(),
-                "radius": round(float(rng.uniform(0.3, 1.5)), 3)} for _ in range(int(rng.integers(0, obstacles + 1)))]
+    spheres = [
+        {"center": rng.uniform(-radius, radius, 3).round(3).tolist(), "radius": round(float(rng.uniform(0.3, 1.5)), 3)}
+        for _ in range(int(rng.integers(0, obstacles + 1)))
+    ]
 
     centre = np.array([0.5, -0.25, 0.0])
 
@@ -34,11 +36,20 @@ def random_world(seed: int, *, radius: float = 5.0, obstacles: int = 25):
         while True:
             p = (centre + rng.uniform(-0.8 * radius, 0.8 * radius, 3)).round(3)
             if np.linalg.norm(p - centre) < radius - rim and all(
-                    np.linalg.norm(p - s["center"]) > s["radius"] + rim for s in spheres):
+                np.linalg.norm(p - s["center"]) > s["radius"] + rim for s in spheres
+            ):
                 return p.tolist()
 
-    return world_from_dict({"name": f"random-{seed}", "boundary": {"center": centre.tolist(), "radius": radius},
-                            "safety_rim": rim, "start": free_point(), "goal": free_point(), "obstacles": spheres})
+    return world_from_dict(
+        {
+            "name": f"random-{seed}",
+            "boundary": {"center": centre.tolist(), "radius": radius},
+            "safety_rim": rim,
+            "start": free_point(),
+            "goal": free_point(),
+            "obstacles": spheres,
+        }
+    )
 
 
 def same_search(world, **params):
@@ -72,9 +83,12 @@ RANDOM_CASES = 40
 def random_case(seed: int):
     """World and A* parameters of random case ``seed``."""
     rng = np.random.default_rng(1000 + seed)
-    params = {"step": float(rng.choice([0.5, 0.7, 1.0])), "weight": float(rng.choice([1.0, 1.5, 2.0])),
-              "threshold": float(rng.choice([0.5, 1.0, 2.0])),
-              "accurate_convergence": bool(rng.random() < 0.8)}
+    params = {
+        "step": float(rng.choice([0.5, 0.7, 1.0])),
+        "weight": float(rng.choice([1.0, 1.5, 2.0])),
+        "threshold": float(rng.choice([0.5, 1.0, 2.0])),
+        "accurate_convergence": bool(rng.random() < 0.8),
+    }
     return random_world(seed), params
 
 
@@ -86,8 +100,10 @@ def test_random_worlds_match_the_reference(seed):
 
 def test_random_cases_include_solved_and_unsolved_searches():
     # the comparison above proves less than it claims unless both kinds of outcome occur
-    statuses = {make_planner("astar", **params).plan(Problem(world), Budget(5.0)).status
-                for world, params in map(random_case, range(RANDOM_CASES))}
+    statuses = {
+        make_planner("astar", **params).plan(Problem(world), Budget(5.0)).status
+        for world, params in map(random_case, range(RANDOM_CASES))
+    }
     assert Status.EXACT in statuses
     assert statuses & {Status.INFEASIBLE, Status.INVALID_START, Status.INVALID_GOAL}
 
@@ -95,7 +111,7 @@ def test_random_cases_include_solved_and_unsolved_searches():
 def sealed_shell(radius: float, count: int, sphere_radius: float) -> list[dict]:
     """``count`` overlapping spheres on a sphere of ``radius`` (a Fibonacci lattice): no way through."""
     k = np.arange(count) + 0.5
-    polar, azimuth = np.arccos(1 - 2 * k / count), np.pi * (1 + 5 ** 0.5) * k
+    polar, azimuth = np.arccos(1 - 2 * k / count), np.pi * (1 + 5**0.5) * k
     centres = radius * np.stack([np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar), np.cos(polar)], 1)
     return [{"center": c.round(6).tolist(), "radius": sphere_radius} for c in centres]
 
@@ -103,16 +119,24 @@ def sealed_shell(radius: float, count: int, sphere_radius: float) -> list[dict]:
 def test_enclosed_start_is_infeasible_with_the_same_counts():
     # a shell of spheres around the start: the reachable lattice runs out
     shell = sealed_shell(3.0, 200, 0.6)
-    world = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10}, "obstacles": shell,
-                             "start": [0, 0, 0], "goal": [7, 0, 0]})
+    world = world_from_dict(
+        {"boundary": {"center": [0, 0, 0], "radius": 10}, "obstacles": shell, "start": [0, 0, 0], "goal": [7, 0, 0]}
+    )
     result = same_search(world, step=0.5)
     assert result.status is Status.INFEASIBLE
     assert result.expanded > 100
 
 
 def test_no_convergence_phase_matches_the_reference():
-    world = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 6}, "obstacles": [],
-                             "start": [0, 0, 0], "goal": [2.0, 1.0, -0.5], "goal_tolerance": 0.02})
+    world = world_from_dict(
+        {
+            "boundary": {"center": [0, 0, 0], "radius": 6},
+            "obstacles": [],
+            "start": [0, 0, 0],
+            "goal": [2.0, 1.0, -0.5],
+            "goal_tolerance": 0.02,
+        }
+    )
     result = same_search(world, step=0.5, accurate_convergence=False)
     assert result.status is Status.EXACT
     assert np.array_equal(result.path[-1], [2.0, 1.0, -0.5])  # a lattice node lies on the goal
@@ -121,9 +145,14 @@ def test_no_convergence_phase_matches_the_reference():
 def test_convergence_ties_go_to_the_first_direction():
     # the straight move to the goal is blocked; four diagonal moves tie exactly, and the first
     # of them in direction order, (+1, -1, 0), must win
-    world = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 5},
-                             "obstacles": [{"center": [0.4, 0, 0], "radius": 0.1}],
-                             "start": [0, 0, 0], "goal": [0.8, 0, 0]})
+    world = world_from_dict(
+        {
+            "boundary": {"center": [0, 0, 0], "radius": 5},
+            "obstacles": [{"center": [0.4, 0, 0], "radius": 0.1}],
+            "start": [0, 0, 0],
+            "goal": [0.8, 0, 0],
+        }
+    )
     result = same_search(world, step=0.5, threshold=1.0)
     assert result.status is Status.EXACT and result.expanded == 0
     assert np.array_equal(result.path[1], [0.4, -0.4, 0.0])
@@ -132,8 +161,9 @@ def test_convergence_ties_go_to_the_first_direction():
 def test_timeout_when_the_budget_runs_out():
     # a sealed start with over a million lattice nodes inside to exhaust, and 10 ms to do it
     shell = sealed_shell(40.0, 2000, 3.0)
-    world = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 100}, "obstacles": shell,
-                             "start": [0, 0, 0], "goal": [90, 0, 0]})
+    world = world_from_dict(
+        {"boundary": {"center": [0, 0, 0], "radius": 100}, "obstacles": shell, "start": [0, 0, 0], "goal": [90, 0, 0]}
+    )
     result = make_planner("astar-w1", step=0.5).plan(Problem(world), Budget(0.01))
     assert result.status is Status.TIMEOUT
     assert result.path is None and result.expanded > 0
@@ -142,9 +172,14 @@ def test_timeout_when_the_budget_runs_out():
 def test_work_grows_with_the_search_not_the_arena():
     # the same short query in a small and in an enormous arena: the same search, node for node
     def query(radius):
-        world = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": radius},
-                                 "obstacles": [{"center": [1.5, 0.2, 0], "radius": 0.6}],
-                                 "start": [0, 0, 0], "goal": [3.1, 0.4, 0.2]})
+        world = world_from_dict(
+            {
+                "boundary": {"center": [0, 0, 0], "radius": radius},
+                "obstacles": [{"center": [1.5, 0.2, 0], "radius": 0.6}],
+                "start": [0, 0, 0],
+                "goal": [3.1, 0.4, 0.2],
+            }
+        )
         return make_planner("astar", step=0.5).plan(Problem(world), Budget(10.0))
 
     small, huge = query(5.0), query(50_000.0)  # 200,000 lattice steps per axis

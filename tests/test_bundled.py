@@ -7,19 +7,18 @@ import subprocess
 import sys
 
 import pytest
+from conftest import WORLDS
 
 from benchmarks.bundled import bundled_worlds, resolve_world
 from toolkit.errors import WorldError
-from toolkit.world import load_world
-
-from conftest import WORLDS
 
 PAPER_WORLDS = ["crowded", "cup", "multi", "pocket", "single", "wall"]
 
 
 def bench(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True, text=True,
-                          timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
+    )
 
 
 def test_every_world_of_the_repository_is_bundled_and_identical():
@@ -37,8 +36,11 @@ def test_a_file_wins_over_a_bundled_name(tmp_path, monkeypatch):
 
 
 def test_an_unknown_name_lists_the_bundled_ones():
-    with pytest.raises(WorldError, match=r"^nosuchworld: no such file, and no bundled world of that name "
-                                         r"\(bundled: crowded, cup, multi, pocket, single, wall\)$"):
+    with pytest.raises(
+        WorldError,
+        match=r"^nosuchworld: no such file, and no bundled world of that name "
+        r"\(bundled: crowded, cup, multi, pocket, single, wall\)$",
+    ):
         resolve_world("nosuchworld")
 
 
@@ -54,8 +56,10 @@ def test_bench_run_takes_a_bundled_name_from_any_directory(tmp_path):
 def test_bench_run_with_an_unknown_world_is_one_line_and_exit_2(tmp_path):
     done = bench("run", "nosuchworld", "--json", str(tmp_path / "r.json"), cwd=tmp_path)
     assert done.returncode == 2
-    assert done.stderr.splitlines() == ["WorldError: nosuchworld: no such file, and no bundled world of that name "
-                                        "(bundled: crowded, cup, multi, pocket, single, wall)"]
+    assert done.stderr.splitlines() == [
+        "WorldError: nosuchworld: no such file, and no bundled world of that name "
+        "(bundled: crowded, cup, multi, pocket, single, wall)"
+    ]
     assert not (tmp_path / "r.json").exists()
 
 

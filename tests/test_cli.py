@@ -9,26 +9,38 @@ import subprocess
 import sys
 
 import pytest
+from conftest import REPO, WORLDS
 
 from toolkit.geometry import check_path
 from toolkit.metrics import path_clearance, path_length
 from toolkit.world import world_from_dict
 
-from conftest import REPO, WORLDS
-
 CROWDED = str(WORLDS / "crowded.json")
 
 
 def bench(*args, cwd=REPO, timeout=300):
-    return subprocess.run([sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True,
-                          text=True, timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=timeout
+    )
 
 
 @pytest.fixture(scope="module")
 def crowded_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("run")
-    done = bench("run", CROWDED, "--runs", "2", "--time-limit", "0.2", "--seed", "3",
-                 "--json", str(out / "r.json"), "--csv", str(out / "r.csv"))
+    done = bench(
+        "run",
+        CROWDED,
+        "--runs",
+        "2",
+        "--time-limit",
+        "0.2",
+        "--seed",
+        "3",
+        "--json",
+        str(out / "r.json"),
+        "--csv",
+        str(out / "r.csv"),
+    )
     return done, json.loads((out / "r.json").read_text()), (out / "r.csv").read_text()
 
 
@@ -56,13 +68,35 @@ def test_results_file_has_the_contract_fields(crowded_run):
     world = world_from_dict(world_entry["data"])
     runs = document["runs"]
     assert len(runs) == 5 * 2
-    required = {"world", "planner", "params", "run", "seed", "status", "solved", "time_s", "first_solution_s",
-                "path_length", "min_clearance", "expanded", "graph_states", "collision_checks", "path"}
+    required = {
+        "world",
+        "planner",
+        "params",
+        "run",
+        "seed",
+        "status",
+        "solved",
+        "time_s",
+        "first_solution_s",
+        "path_length",
+        "min_clearance",
+        "expanded",
+        "graph_states",
+        "collision_checks",
+        "path",
+    }
     for record in runs:
         assert required <= set(record)
         assert record["seed"] == 3 + record["run"]
-        assert record["status"] in {"exact", "approximate", "timeout", "infeasible", "invalid_start",
-                                    "invalid_goal", "error"}
+        assert record["status"] in {
+            "exact",
+            "approximate",
+            "timeout",
+            "infeasible",
+            "invalid_start",
+            "invalid_goal",
+            "error",
+        }
         if record["solved"]:
             # the recorded metrics agree with an independent recomputation from the recorded path
             assert check_path(world, record["path"]).valid
@@ -74,8 +108,13 @@ def test_results_file_has_the_contract_fields(crowded_run):
             assert record["path"] is None and record["path_length"] is None
     astar = [r for r in runs if r["planner"] == "astar"]
     assert all(r["solved"] and r["expanded"] > 0 and r["graph_states"] is None for r in astar)
-    assert astar[0]["params"] == {"step": 0.5, "weight": 2.0, "threshold": 1.0, "tolerance": 0.02,
-                                  "accurate_convergence": True}
+    assert astar[0]["params"] == {
+        "step": 0.5,
+        "weight": 2.0,
+        "threshold": 1.0,
+        "tolerance": 0.02,
+        "accurate_convergence": True,
+    }
     assert all(r["graph_states"] > 0 and r["expanded"] is None for r in runs if r["planner"] == "rrtstar")
 
 
@@ -90,20 +129,43 @@ def test_csv_has_one_row_per_run(crowded_run):
 
 
 def test_several_worlds_in_one_call(tmp_path):
-    done = bench("run", str(WORLDS / "single.json"), str(WORLDS / "multi.json"), "--planners", "astar,rrtconnect",
-                 "--runs", "1", "--json", str(tmp_path / "r.json"))
+    done = bench(
+        "run",
+        str(WORLDS / "single.json"),
+        str(WORLDS / "multi.json"),
+        "--planners",
+        "astar,rrtconnect",
+        "--runs",
+        "1",
+        "--json",
+        str(tmp_path / "r.json"),
+    )
     assert done.returncode == 0, done.stderr
     document = json.loads((tmp_path / "r.json").read_text())
     assert [w["name"] for w in document["worlds"]] == ["single", "multi"]
     assert {(r["world"], r["planner"]) for r in document["runs"]} == {
-        ("single", "astar"), ("single", "rrtconnect"), ("multi", "astar"), ("multi", "rrtconnect")}
+        ("single", "astar"),
+        ("single", "rrtconnect"),
+        ("multi", "astar"),
+        ("multi", "rrtconnect"),
+    }
 
 
 def test_same_seed_same_astar_and_rrtconnect_paths(tmp_path):
     paths = []
     for n in (1, 2):
-        done = bench("run", CROWDED, "--planners", "astar,rrtconnect", "--runs", "2", "--seed", "5",
-                     "--json", str(tmp_path / f"{n}.json"))
+        done = bench(
+            "run",
+            CROWDED,
+            "--planners",
+            "astar,rrtconnect",
+            "--runs",
+            "2",
+            "--seed",
+            "5",
+            "--json",
+            str(tmp_path / f"{n}.json"),
+        )
         assert done.returncode == 0
         paths.append([r["path"] for r in json.loads((tmp_path / f"{n}.json").read_text())["runs"]])
     assert paths[0] == paths[1]
@@ -160,25 +222,28 @@ def test_bad_world_one_line_exit_2_nothing_written(tmp_path, name):
     assert done.returncode == 2
     assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
     assert str(path) in done.stderr and BAD_WORLDS[name][1] in done.stderr
-    assert results.read_text() == "previous results"   # untouched, not truncated
+    assert results.read_text() == "previous results"  # untouched, not truncated
     assert done.stdout == ""
 
 
-@pytest.mark.parametrize("args, expected", [
-    (["--planners", "astar,nosuch"], "unknown planner 'nosuch'"),
-    (["--time-limit", "0"], "must be a finite number > 0"),
-    (["--time-limit", "-1"], "must be a finite number > 0"),
-    (["--time-limit", "nan"], "must be a finite number > 0"),
-    (["--runs", "0"], "must be >= 1"),
-    (["--param", "astar.step=-1"], "parameter step must be > 0"),
-    (["--param", "astar.stride=1"], "unknown parameter 'stride'"),
-    (["--param", "astar"], "expected PLANNER.NAME=VALUE"),
-    (["--json", "/nonexistent-folder/r.json"], "does not exist"),
-    # parameters that cannot serve this world, and parameters of a planner that is not run
-    (["--param", "astar.tolerance=0.5"], "tolerance 0.5 exceeds the world's goal_tolerance 0.02"),
-    (["--param", "astar.step=1e-9"], "step 1e-09 is too small for a boundary of radius 10"),
-    (["--planners", "astar", "--param", "rrt.range=-1"], "rrt: parameter range must be >= 0.0"),
-])
+@pytest.mark.parametrize(
+    "args, expected",
+    [
+        (["--planners", "astar,nosuch"], "unknown planner 'nosuch'"),
+        (["--time-limit", "0"], "must be a finite number > 0"),
+        (["--time-limit", "-1"], "must be a finite number > 0"),
+        (["--time-limit", "nan"], "must be a finite number > 0"),
+        (["--runs", "0"], "must be >= 1"),
+        (["--param", "astar.step=-1"], "parameter step must be > 0"),
+        (["--param", "astar.stride=1"], "unknown parameter 'stride'"),
+        (["--param", "astar"], "expected PLANNER.NAME=VALUE"),
+        (["--json", "/nonexistent-folder/r.json"], "does not exist"),
+        # parameters that cannot serve this world, and parameters of a planner that is not run
+        (["--param", "astar.tolerance=0.5"], "tolerance 0.5 exceeds the world's goal_tolerance 0.02"),
+        (["--param", "astar.step=1e-9"], "step 1e-09 is too small for a boundary of radius 10"),
+        (["--planners", "astar", "--param", "rrt.range=-1"], "rrt: parameter range must be >= 0.0"),
+    ],
+)
 def test_bad_options_one_line_exit_2(tmp_path, args, expected):
     done = bench("run", CROWDED, *args)
     assert done.returncode == 2
@@ -194,8 +259,22 @@ def test_missing_world_file(tmp_path):
 def test_iterations_make_anytime_planners_reproducible_end_to_end(tmp_path):
     paths = []
     for n in (1, 2):
-        done = bench("run", str(WORLDS / "single.json"), "--planners", "rrtstar,bitstar", "--runs", "2",
-                     "--iterations", "200", "--time-limit", "20", "--jobs", str(n), "--json", str(tmp_path / f"{n}.json"))
+        done = bench(
+            "run",
+            str(WORLDS / "single.json"),
+            "--planners",
+            "rrtstar,bitstar",
+            "--runs",
+            "2",
+            "--iterations",
+            "200",
+            "--time-limit",
+            "20",
+            "--jobs",
+            str(n),
+            "--json",
+            str(tmp_path / f"{n}.json"),
+        )
         assert done.returncode == 0, done.stderr
         runs = json.loads((tmp_path / f"{n}.json").read_text())["runs"]
         assert all(r["stopped_by"] == "iterations" for r in runs)

@@ -16,15 +16,27 @@ from toolkit.world import world_from_dict
 
 
 def make_world(obstacles, *, radius=10.0, rim=0.5, centre=(0.0, 0.0, 0.0)):
-    return world_from_dict({"boundary": {"center": list(centre), "radius": radius}, "safety_rim": rim,
-                            "obstacles": obstacles, "start": [0, 0, 0], "goal": [1, 0, 0]}, check_points=False)
+    return world_from_dict(
+        {
+            "boundary": {"center": list(centre), "radius": radius},
+            "safety_rim": rim,
+            "obstacles": obstacles,
+            "start": [0, 0, 0],
+            "goal": [1, 0, 0],
+        },
+        check_points=False,
+    )
 
 
 def random_world(rng, count, radius=10.0):
     centre = rng.uniform(-3, 3, 3)
-    obstacles = [{"center": (centre + rng.uniform(-1.2 * radius, 1.2 * radius, 3)).tolist(),
-                  "radius": float(rng.choice([rng.uniform(0.1, 0.8), rng.uniform(0.8, 4.0)]))}
-                 for _ in range(count)]
+    obstacles = [
+        {
+            "center": (centre + rng.uniform(-1.2 * radius, 1.2 * radius, 3)).tolist(),
+            "radius": float(rng.choice([rng.uniform(0.1, 0.8), rng.uniform(0.8, 4.0)])),
+        }
+        for _ in range(count)
+    ]
     return make_world(obstacles, radius=radius, rim=float(rng.choice([0.0, 0.3])), centre=tuple(centre))
 
 
@@ -33,16 +45,19 @@ def random_world(rng, count, radius=10.0):
 ONE = make_world([{"center": [0, 0, 0], "radius": 1.0}], rim=0.5)
 
 
-@pytest.mark.parametrize("point, valid", [
-    ((1.5, 0, 0), False),          # exactly on the grown sphere: strict >, so invalid
-    ((0, -1.5, 0), False),
-    ((1.5000001, 0, 0), True),
-    ((9.5, 0, 0), True),           # exactly on the shrunk wall: <=, so valid
-    ((0, 0, -9.5), True),
-    ((9.5000001, 0, 0), False),
-    ((float("nan"), 0, 0), False),
-    ((float("inf"), 0, 0), False),
-])
+@pytest.mark.parametrize(
+    "point, valid",
+    [
+        ((1.5, 0, 0), False),  # exactly on the grown sphere: strict >, so invalid
+        ((0, -1.5, 0), False),
+        ((1.5000001, 0, 0), True),
+        ((9.5, 0, 0), True),  # exactly on the shrunk wall: <=, so valid
+        ((0, 0, -9.5), True),
+        ((9.5000001, 0, 0), False),
+        ((float("nan"), 0, 0), False),
+        ((float("inf"), 0, 0), False),
+    ],
+)
 def test_point_boundaries_match_the_closed_form(point, valid):
     checker = ValidityChecker(ONE)
     assert geometry.point_valid(ONE, point) is valid
@@ -52,24 +67,27 @@ def test_point_boundaries_match_the_closed_form(point, valid):
     assert bool(checker.points_valid([point])[0]) is valid
 
 
-@pytest.mark.parametrize("p, q, valid", [
-    ((-5, 1.5, 0), (5, 1.5, 0), False),        # tangent to the grown sphere at exactly 1.5
-    ((-5, 0, -1.5), (5, 0, -1.5), False),
-    ((-5, 1.5000001, 0), (5, 1.5000001, 0), True),
-    ((-5, 0, 0), (-1.5, 0, 0), False),         # ends exactly on the grown sphere
-    ((-5, 0, 0), (-1.5000001, 0, 0), True),
-    ((-9.5, 0, 0), (-2, 2, 0), True),          # starts exactly on the wall
-    ((3, 3, 3), (3, 3, 3), True),              # zero length: the point rule
-    ((1.5, 0, 0), (1.5, 0, 0), False),
-    ((-5, 0, 0), (12, 0, 0), False),           # leaves the boundary
-])
+@pytest.mark.parametrize(
+    "p, q, valid",
+    [
+        ((-5, 1.5, 0), (5, 1.5, 0), False),  # tangent to the grown sphere at exactly 1.5
+        ((-5, 0, -1.5), (5, 0, -1.5), False),
+        ((-5, 1.5000001, 0), (5, 1.5000001, 0), True),
+        ((-5, 0, 0), (-1.5, 0, 0), False),  # ends exactly on the grown sphere
+        ((-5, 0, 0), (-1.5000001, 0, 0), True),
+        ((-9.5, 0, 0), (-2, 2, 0), True),  # starts exactly on the wall
+        ((3, 3, 3), (3, 3, 3), True),  # zero length: the point rule
+        ((1.5, 0, 0), (1.5, 0, 0), False),
+        ((-5, 0, 0), (12, 0, 0), False),  # leaves the boundary
+    ],
+)
 def test_motion_boundaries_match_the_closed_form(p, q, valid):
     checker = ValidityChecker(ONE)
     assert geometry.motion_valid(ONE, p, q) is valid
     assert checker.motion_valid(p, q) is valid
     assert checker.motion_valid_xyz(*p, *q) is valid
     assert checker.motion_valid_states(p, q) is valid
-    assert checker.motion_valid_states(p, q, None) is valid   # OMPL's overload with a last-valid slot
+    assert checker.motion_valid_states(p, q, None) is valid  # OMPL's overload with a last-valid slot
     assert bool(checker.motions_valid_from(p, [q])[0]) is valid
 
 
@@ -93,6 +111,7 @@ def test_an_endpoint_on_a_grown_sphere_is_invalid_even_when_the_segment_rounds_c
 
 
 # ------------------------------------------------------------------ random agreement
+
 
 @pytest.mark.parametrize("seed", range(12))
 def test_random_queries_agree_with_the_closed_form(seed):
@@ -130,6 +149,7 @@ def test_obstacles_outside_the_boundary_and_larger_than_cells():
 
 # ------------------------------------------------------------------ broad phase
 
+
 def spheres_meeting_box(centres, radii, lo, hi) -> set[int]:
     nearest = np.clip(centres, lo, hi)
     return set(np.flatnonzero(np.linalg.norm(nearest - centres, axis=1) <= radii).tolist())
@@ -163,6 +183,7 @@ def test_candidates_per_query_do_not_grow_with_the_obstacle_count():
 
 # ------------------------------------------------------------------ counting
 
+
 def test_every_entry_point_counts_like_the_python_methods():
     checker = ValidityChecker(ONE)
     checker.point_valid([3, 0, 0])
@@ -193,6 +214,7 @@ def test_bad_arguments_raise_instead_of_guessing():
 
 # ------------------------------------------------------------------ clearance
 
+
 def test_clearance_is_the_nearest_surface():
     rng = np.random.default_rng(3)
     world = random_world(rng, 50)
@@ -222,6 +244,7 @@ def test_ompl_callbacks_answer_through_the_compiled_checker():
 
 # ------------------------------------------------------------------ rounding-level agreement
 
+
 def near_tangent_cases(seed: int, count: int):
     """Segments that pass within rounding of a grown sphere, and points on grown spheres and on the wall.
 
@@ -241,7 +264,7 @@ def near_tangent_cases(seed: int, count: int):
     along = np.cross(normal, rng.normal(size=(count, 3)))
     along /= np.linalg.norm(along, axis=1)[:, None]
     # the segment's closest point to the centre sits at the grown radius, give or take a few ulps
-    closest = centres[k] + normal * (grown * (1 + rng.integers(-4, 5, count) * 2.0 ** -52))[:, None]
+    closest = centres[k] + normal * (grown * (1 + rng.integers(-4, 5, count) * 2.0**-52))[:, None]
     half = rng.uniform(0.2, 3.0, (count, 1))
     shift = rng.uniform(-0.9, 0.9, (count, 1)) * half
     motions = np.stack([closest - along * (half + shift), closest + along * (half - shift)], axis=1)
@@ -255,7 +278,7 @@ def test_checker_and_re_check_agree_exactly_near_tangency(seed):
     world, motions, points = near_tangent_cases(seed, 20000)
     grid, tree = ValidityChecker(world, broad_phase="grid"), ValidityChecker(world, broad_phase="fcl")
     reference = [geometry.motion_valid(world, p, q) for p, q in motions]
-    assert 0.1 < np.mean(reference) < 0.9           # both answers occur: the cases sit on the boundary
+    assert 0.1 < np.mean(reference) < 0.9  # both answers occur: the cases sit on the boundary
     for checker in (grid, tree):
         answers = [checker.motion_valid(p, q) for p, q in motions]
         disagreements = sum(a != b for a, b in zip(answers, reference))

@@ -35,12 +35,18 @@ def comparable(record: dict) -> dict:
 
 # --------------------------------------------------------------------------- objective
 
+
 def test_objective_goes_to_every_planner_that_can_optimize_it_and_is_recorded():
     names = ["astar", "rrtconnect", "rrtstar", "bitstar", "prm"]
     records = run_benchmark([SINGLE], names, runs=1, time_limit_s=0.3, seed=2, objective="clearance").records
     objective = {r["planner"]: r["objective"] for r in records}
-    assert objective == {"astar": None, "rrtconnect": None, "rrtstar": "clearance", "bitstar": "clearance",
-                         "prm": "length"}  # the A* and RRT-Connect optimize nothing; PRM length only
+    assert objective == {
+        "astar": None,
+        "rrtconnect": None,
+        "rrtstar": "clearance",
+        "bitstar": "clearance",
+        "prm": "length",
+    }  # the A* and RRT-Connect optimize nothing; PRM length only
     for record in records:
         assert record["solved"] and check_path(SINGLE.world, record["path"]).valid
     rrtstar = next(r for r in records if r["planner"] == "rrtstar")
@@ -55,16 +61,31 @@ def test_an_explicit_objective_that_contradicts_the_option_is_refused():
     assert with_objective("rrtstar", {"objective": "length"}, None) == {"objective": "length"}
     with pytest.raises(UsageError, match="contradicts --objective clearance"):
         with_objective("rrtstar", {"objective": "length"}, "clearance")
-    assert bench(["run", str(ROOT / "worlds/single.json"), "--planners", "rrtstar", "--objective", "clearance",
-                  "--param", "rrtstar.objective=length", "--runs", "1"]) == 2
+    assert (
+        bench(
+            [
+                "run",
+                str(ROOT / "worlds/single.json"),
+                "--planners",
+                "rrtstar",
+                "--objective",
+                "clearance",
+                "--param",
+                "rrtstar.objective=length",
+                "--runs",
+                "1",
+            ]
+        )
+        == 2
+    )
 
 
 # --------------------------------------------------------------------------- simplification
 
+
 def test_simplify_treats_every_planner_the_same_and_rechecks_every_path():
     names = ["astar", "rrt", "rrtstar", "fmt", "kpiece1"]
-    records = run_benchmark([CROWDED], names, runs=1, time_limit_s=1.5, seed=5,
-                            simplify=SimplifyOptions()).records
+    records = run_benchmark([CROWDED], names, runs=1, time_limit_s=1.5, seed=5, simplify=SimplifyOptions()).records
     assert [r["planner"] for r in records] == names
     for record in records:
         assert record["solved"], record
@@ -83,8 +104,9 @@ def test_a_simplified_path_that_fails_the_recheck_is_left_out():
     through = np.array([world.start, world.goal], dtype=float)  # straight through the sphere
     assert check_path(world, good).valid and not check_path(world, through).valid
     spec = plan_runs([SINGLE], ["rrt"], runs=1, seed=1, simplify=SimplifyOptions())[0]
-    result = PlanResult(Status.EXACT, path=good, simplified=Simplification(through, time_s=0.01, collision_checks=3,
-                                                                            rounds=1))
+    result = PlanResult(
+        Status.EXACT, path=good, simplified=Simplification(through, time_s=0.01, collision_checks=3, rounds=1)
+    )
     record = make_record(spec, result)
     assert record["solved"] and record["path_length"] == pytest.approx(path_length(good))
     assert record["simplified_path"] is None and record["simplified_path_length"] is None
@@ -93,14 +115,34 @@ def test_a_simplified_path_that_fails_the_recheck_is_left_out():
 
 # --------------------------------------------------------------------------- parameters
 
+
 def test_world_file_and_command_line_parameters_reach_the_planner_and_the_record(tmp_path):
     data = json.loads((ROOT / "worlds" / "single.json").read_text())
     data["planners"] = {"rrt": {"range": 0.8}, "astar": {"step": 0.4}}
     world_file = tmp_path / "w.json"
     world_file.write_text(json.dumps(data))
     out = tmp_path / "r.json"
-    assert bench(["run", str(world_file), "--planners", "rrt,astar,rrtconnect", "--runs", "1", "--time-limit", "0.5",
-                  "--param", "rrtconnect.range=1.5", "--param", "astar.weight=1.5", "--json", str(out)]) == 0
+    assert (
+        bench(
+            [
+                "run",
+                str(world_file),
+                "--planners",
+                "rrt,astar,rrtconnect",
+                "--runs",
+                "1",
+                "--time-limit",
+                "0.5",
+                "--param",
+                "rrtconnect.range=1.5",
+                "--param",
+                "astar.weight=1.5",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
     params = {r["planner"]: r["params"] for r in json.loads(out.read_text())["runs"]}
     assert params["rrt"]["range"] == 0.8 and params["rrtconnect"]["range"] == 1.5
     assert params["astar"]["step"] == 0.4 and params["astar"]["weight"] == 1.5
@@ -109,13 +151,27 @@ def test_world_file_and_command_line_parameters_reach_the_planner_and_the_record
 
 def test_bad_parameters_anywhere_are_refused_before_any_run(tmp_path, capsys):
     out = tmp_path / "r.json"
-    assert bench(["run", str(ROOT / "worlds/single.json"), "--planners", "bitstar", "--param",
-                  "bitstar.samples_per_batch=0", "--json", str(out)]) == 2
+    assert (
+        bench(
+            [
+                "run",
+                str(ROOT / "worlds/single.json"),
+                "--planners",
+                "bitstar",
+                "--param",
+                "bitstar.samples_per_batch=0",
+                "--json",
+                str(out),
+            ]
+        )
+        == 2
+    )
     assert "samples_per_batch" in capsys.readouterr().err and not out.exists()
     assert bench(["run", str(ROOT / "worlds/single.json"), "--smooth"]) == 2
 
 
 # --------------------------------------------------------------------------- bench planners
+
 
 def test_bench_planners_lists_every_planner_with_its_capabilities(capsys):
     assert bench(["planners", "--json"]) == 0
@@ -137,6 +193,7 @@ def test_bench_planners_lists_every_planner_with_its_capabilities(capsys):
 
 
 # --------------------------------------------------------------------------- --jobs
+
 
 def test_jobs_2_gives_the_records_of_jobs_1_apart_from_times():
     names = ["astar"] + sorted(REPRODUCIBLE)
@@ -162,8 +219,26 @@ def test_jobs_2_keeps_the_first_solution_of_anytime_planners():
 
 def test_the_results_file_keeps_the_cost_history_and_the_settings(tmp_path):
     out = tmp_path / "r.json"
-    assert bench(["run", str(ROOT / "worlds/single.json"), "--planners", "astar,rrtstar", "--runs", "1",
-                  "--time-limit", "0.2", "--objective", "clearance", "--simplify", "--json", str(out)]) == 0
+    assert (
+        bench(
+            [
+                "run",
+                str(ROOT / "worlds/single.json"),
+                "--planners",
+                "astar,rrtstar",
+                "--runs",
+                "1",
+                "--time-limit",
+                "0.2",
+                "--objective",
+                "clearance",
+                "--simplify",
+                "--json",
+                str(out),
+            ]
+        )
+        == 0
+    )
     document = json.loads(out.read_text())
     assert document["settings"]["objective"] == "clearance" and document["settings"]["simplify"] == {"smooth": False}
     rrtstar = next(r for r in document["runs"] if r["planner"] == "rrtstar")

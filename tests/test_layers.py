@@ -9,13 +9,16 @@ import ast
 from pathlib import Path
 
 import pytest
-
 from conftest import REPO
 
 LAYERS = ("toolkit", "planners", "benchmarks")  # each may import only those before it
 # the one module of the package that may import each heavy third-party library
-HOMES = {"fcl": "toolkit/validity.py", "ompl": "planners/ompl.py", "trimesh": "toolkit/mesh.py",
-         "matplotlib": "toolkit/plot.py"}
+HOMES = {
+    "fcl": "toolkit/validity.py",
+    "ompl": "planners/ompl.py",
+    "trimesh": "toolkit/mesh.py",
+    "matplotlib": "toolkit/plot.py",
+}
 
 
 def imported_modules(path: Path) -> set[str]:
@@ -39,16 +42,24 @@ def sources(layer: str) -> list[Path]:
 
 @pytest.mark.parametrize("layer", LAYERS)
 def test_no_module_imports_a_layer_above_its_own(layer):
-    above = LAYERS[LAYERS.index(layer) + 1:]
-    wrong = [f"{path.relative_to(REPO)} imports {name}" for path in sources(layer)
-             for name in sorted(imported_modules(path)) if name.split(".")[0] in above]
+    above = LAYERS[LAYERS.index(layer) + 1 :]
+    wrong = [
+        f"{path.relative_to(REPO)} imports {name}"
+        for path in sources(layer)
+        for name in sorted(imported_modules(path))
+        if name.split(".")[0] in above
+    ]
     assert wrong == []
 
 
 def test_each_heavy_library_is_imported_in_one_module():
-    wrong = [f"{path.relative_to(REPO)} imports {name}" for layer in LAYERS for path in sources(layer)
-             for name in sorted(imported_modules(path))
-             if name.split(".")[0] in HOMES and str(path.relative_to(REPO)) != HOMES[name.split(".")[0]]]
+    wrong = [
+        f"{path.relative_to(REPO)} imports {name}"
+        for layer in LAYERS
+        for path in sources(layer)
+        for name in sorted(imported_modules(path))
+        if name.split(".")[0] in HOMES and str(path.relative_to(REPO)) != HOMES[name.split(".")[0]]
+    ]
     assert wrong == []
 
 

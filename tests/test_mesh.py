@@ -25,7 +25,7 @@ SIDES = mesh.TUBE_SIDES
 
 def polygon_area(radius: float, sides: int = SIDES) -> float:
     """Area of the regular polygon a tube's cross-section is."""
-    return sides / 2 * np.sin(2 * np.pi / sides) * radius ** 2
+    return sides / 2 * np.sin(2 * np.pi / sides) * radius**2
 
 
 def polyline_distance(path, points) -> np.ndarray:
@@ -35,12 +35,16 @@ def polyline_distance(path, points) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def world():
-    return world_from_dict({
-        "name": "two balls",
-        "boundary": {"center": [0, 0, 0], "radius": 10},
-        "safety_rim": 0.3,
-        "obstacles": [{"center": [0, 0, 0], "radius": 2}, {"center": [0, 5, 5], "radius": 1, "name": "small"}],
-        "start": [-6, 0, 0], "goal": [6, 0, 0]})
+    return world_from_dict(
+        {
+            "name": "two balls",
+            "boundary": {"center": [0, 0, 0], "radius": 10},
+            "safety_rim": 0.3,
+            "obstacles": [{"center": [0, 0, 0], "radius": 2}, {"center": [0, 5, 5], "radius": 1, "name": "small"}],
+            "start": [-6, 0, 0],
+            "goal": [6, 0, 0],
+        }
+    )
 
 
 @pytest.fixture(scope="module")
@@ -60,6 +64,7 @@ def records(world):
 
 
 # --------------------------------------------------------------------------- tubes
+
 
 def test_straight_tube_is_a_closed_prism_of_the_right_volume():
     tube = mesh.path_tube([[0, 0, 0], [10, 0, 0]], 0.5)
@@ -98,10 +103,19 @@ def test_a_path_without_two_distinct_points_is_a_ball():
 
 # --------------------------------------------------------------------------- the scene
 
+
 def test_scene_pieces_are_named_for_what_they_are(world, records):
     names = [p.name for p in mesh.scene_parts(world, records)]
-    assert names == ["boundary", "obstacle 0", "obstacle 1 small", "start", "goal",
-                     "path astar run 0", "path astar run 1", "path rrtstar run 0"]
+    assert names == [
+        "boundary",
+        "obstacle 0",
+        "obstacle 1 small",
+        "start",
+        "goal",
+        "path astar run 0",
+        "path astar run 1",
+        "path rrtstar run 0",
+    ]
     with_rims = [p.name for p in mesh.scene_parts(world, records, rim_shells=True)]
     assert "rim shell 0" in with_rims and "rim shell 1" in with_rims
 
@@ -116,8 +130,11 @@ def test_one_colour_per_planner(world, records):
 
 def test_spheres_have_the_world_radii(world):
     parts = {p.name: p for p in mesh.scene_parts(world, rim_shells=True)}
-    for name, centre, radius in (("obstacle 0", [0, 0, 0], 2), ("rim shell 1", [0, 5, 5], 1.3),
-                                 ("boundary", [0, 0, 0], 10)):
+    for name, centre, radius in (
+        ("obstacle 0", [0, 0, 0], 2),
+        ("rim shell 1", [0, 5, 5], 1.3),
+        ("boundary", [0, 0, 0], 10),
+    ):
         distances = np.linalg.norm(parts[name].mesh.vertices - centre, axis=1)
         assert np.allclose(distances, radius)
 
@@ -142,6 +159,7 @@ def test_a_run_listed_twice_is_refused(world, records):
 
 
 # --------------------------------------------------------------------------- formats read back
+
 
 def test_glb_loads_back_with_names_geometry_materials_and_y_up(world, records):
     data = mesh.scene_bytes(world, records, file_format=".glb", rim_shells=True)
@@ -184,21 +202,26 @@ def test_obj_has_one_named_object_per_piece(world, records):
     text = mesh.scene_bytes(world, records, file_format=".obj").decode()
     objects = [line[2:] for line in text.splitlines() if line.startswith("o ")]
     assert objects == [p.name for p in mesh.scene_parts(world, records)]
-    loaded = trimesh.load(trimesh.util.wrap_as_stream(text.encode()), file_type="obj", force="mesh",
-                          process=False)
+    loaded = trimesh.load(trimesh.util.wrap_as_stream(text.encode()), file_type="obj", force="mesh", process=False)
     parts = mesh.scene_parts(world, records)
     assert len(loaded.faces) == sum(len(p.mesh.faces) for p in parts)
 
 
 def test_ply_holds_colours_with_alpha_and_stl_the_geometry(world, records):
     parts = mesh.scene_parts(world, records)
-    ply = trimesh.load(trimesh.util.wrap_as_stream(mesh.scene_bytes(world, records, file_format=".ply")),
-                       file_type="ply", process=False)
+    ply = trimesh.load(
+        trimesh.util.wrap_as_stream(mesh.scene_bytes(world, records, file_format=".ply")),
+        file_type="ply",
+        process=False,
+    )
     assert len(ply.vertices) == sum(len(p.mesh.vertices) for p in parts)
     boundary_rgba = np.round(np.asarray(BOUNDARY_COLOR) * 255)
     assert np.array_equal(ply.visual.vertex_colors[0], boundary_rgba)  # the boundary comes first
-    stl = trimesh.load(trimesh.util.wrap_as_stream(mesh.scene_bytes(world, records, file_format=".stl")),
-                       file_type="stl", process=False)
+    stl = trimesh.load(
+        trimesh.util.wrap_as_stream(mesh.scene_bytes(world, records, file_format=".stl")),
+        file_type="stl",
+        process=False,
+    )
     assert len(stl.faces) == sum(len(p.mesh.faces) for p in parts)
     assert np.allclose(stl.bounds, [[-10, -10, -10], [10, 10, 10]], atol=1e-3)
 
@@ -210,7 +233,8 @@ def test_write_mesh_picks_the_format_from_the_extension(tmp_path, world, records
         if magic is not None:
             assert target.read_bytes().startswith(magic)
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
-        f"scene{s}" for s in (".glb", ".gltf", ".ply", ".obj", ".STL"))  # no temporary files left
+        f"scene{s}" for s in (".glb", ".gltf", ".ply", ".obj", ".STL")
+    )  # no temporary files left
     with pytest.raises(UsageError, match=r"\.fbx.*\.glb, \.gltf, \.obj, \.stl, \.ply"):
         mesh.write_mesh(tmp_path / "scene.fbx", world, records)
 
@@ -234,8 +258,10 @@ def _validator() -> str:
     node = shutil.which("node")
     if found and node:
         return found
-    message = ("the Khronos glTF validator is needed: npm install --prefix .ci/node gltf-validator "
-               "(or set GLTF_VALIDATOR to its folder), and node on PATH")
+    message = (
+        "the Khronos glTF validator is needed: npm install --prefix .ci/node gltf-validator "
+        "(or set GLTF_VALIDATOR to its folder), and node on PATH"
+    )
     if os.environ.get("CI", "").lower() == "true":
         pytest.fail(message)  # CI installs it (.ci/run): missing there is a broken set-up, not a skip
     pytest.skip(message)
@@ -243,8 +269,7 @@ def _validator() -> str:
 
 def validate(path: Path) -> dict:
     package = _validator()
-    done = subprocess.run(["node", "-e", VALIDATE_JS, package, str(path)], capture_output=True, text=True,
-                          timeout=120)
+    done = subprocess.run(["node", "-e", VALIDATE_JS, package, str(path)], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
     return json.loads(done.stdout)
 
@@ -261,13 +286,19 @@ def test_khronos_validator_catches_a_broken_file(tmp_path, world, records):
     # the check above could not fail if the harness ignored the validator: break a .glb on purpose
     data = bytearray(mesh.scene_bytes(world, records, file_format=".glb"))
     json_length = struct.unpack_from("<I", data, 12)[0]
-    tree = json.loads(data[20:20 + json_length])
+    tree = json.loads(data[20 : 20 + json_length])
     tree["accessors"][0]["count"] += 1000  # more vertices than the buffer holds
     text = json.dumps(tree).encode()
     text += b" " * (-len(text) % 4)
-    binary = data[20 + json_length:]
-    broken = b"glTF" + struct.pack("<II", 2, 12 + 8 + len(text) + len(binary)) \
-        + struct.pack("<I", len(text)) + b"JSON" + text + binary
+    binary = data[20 + json_length :]
+    broken = (
+        b"glTF"
+        + struct.pack("<II", 2, 12 + 8 + len(text) + len(binary))
+        + struct.pack("<I", len(text))
+        + b"JSON"
+        + text
+        + binary
+    )
     target = tmp_path / "broken.glb"
     target.write_bytes(broken)
     assert validate(target)["numErrors"] > 0
@@ -275,14 +306,27 @@ def test_khronos_validator_catches_a_broken_file(tmp_path, world, records):
 
 # --------------------------------------------------------------------------- the same colours as the plot
 
+
 def test_every_planner_has_its_plot_colour_in_the_glb(world, records):
     from toolkit import plot
     from toolkit.planner import planner_names
+
     over, under = records[0]["path"], records[2]["path"]
     names = planner_names()
-    runs = [{"world": world.name, "planner": name, "run": run, "solved": True, "time_s": 0.01 * (k + 1),
-             "path_length": 15.0, "min_clearance": 0.5, "path": over if (k + run) % 2 else under}
-            for k, name in enumerate(names) for run in range(2)]
+    runs = [
+        {
+            "world": world.name,
+            "planner": name,
+            "run": run,
+            "solved": True,
+            "time_s": 0.01 * (k + 1),
+            "path_length": 15.0,
+            "min_clearance": 0.5,
+            "path": over if (k + run) % 2 else under,
+        }
+        for k, name in enumerate(names)
+        for run in range(2)
+    ]
     view = plot.benchmark_figure([world], runs, dpi=30).axes[0]
     in_plot = {}
     assert len(view.lines) == len(runs)  # one line per solved run, in the records' order

@@ -30,25 +30,50 @@ def statistics_script() -> str:
 def to_database(log_text: str, folder: Path) -> sqlite3.Connection:
     log, database = folder / "bench.log", folder / "bench.db"
     log.write_text(log_text, encoding="utf-8")
-    done = subprocess.run([statistics_script(), str(log), "-d", str(database)], capture_output=True, text=True,
-                          timeout=120)
+    done = subprocess.run(
+        [statistics_script(), str(log), "-d", str(database)], capture_output=True, text=True, timeout=120
+    )
     assert done.returncode == 0, done.stderr
     connection = sqlite3.connect(database)
     connection.row_factory = sqlite3.Row
     return connection
 
 
-WORLD = world_from_dict({"name": "ball world", "boundary": {"center": [0, 0, 0], "radius": 10}, "safety_rim": 0.3,
-                         "obstacles": [{"center": [0, 0, 0], "radius": 2}], "start": [-5, 0, 0], "goal": [5, 0, 0]})
+WORLD = world_from_dict(
+    {
+        "name": "ball world",
+        "boundary": {"center": [0, 0, 0], "radius": 10},
+        "safety_rim": 0.3,
+        "obstacles": [{"center": [0, 0, 0], "radius": 2}],
+        "start": [-5, 0, 0],
+        "goal": [5, 0, 0],
+    }
+)
 OVER = [[-5.0, 0.0, 0.0], [0.0, 3.0, 0.0], [5.0, 0.0, 0.0]]
 
 
 def _record(planner, run, **fields):
-    record = {"world": WORLD.name, "planner": planner, "run": run, "seed": 1 + run, "status": "exact",
-              "solved": True, "time_s": 0.01, "first_solution_s": 0.01, "path_length": 11.66,
-              "min_clearance": 0.9, "goal_distance": 0.0, "expanded": None, "graph_states": None,
-              "collision_checks": 100, "waypoints": 3, "message": None, "cost_history": None, "path": OVER,
-              "params": {}}
+    record = {
+        "world": WORLD.name,
+        "planner": planner,
+        "run": run,
+        "seed": 1 + run,
+        "status": "exact",
+        "solved": True,
+        "time_s": 0.01,
+        "first_solution_s": 0.01,
+        "path_length": 11.66,
+        "min_clearance": 0.9,
+        "goal_distance": 0.0,
+        "expanded": None,
+        "graph_states": None,
+        "collision_checks": 100,
+        "waypoints": 3,
+        "message": None,
+        "cost_history": None,
+        "path": OVER,
+        "params": {},
+    }
     record.update(fields)
     return record
 
@@ -59,11 +84,29 @@ def document():
     records = [
         _record("astar", 0, params={"step": 0.5, "weight": 2.0}, expanded=30, time_s=0.004),
         _record("astar", 1, params={"step": 0.5, "weight": 2.0}, expanded=31, time_s=0.005),
-        _record("rrtstar", 0, params={"range": 2.0}, graph_states=900, time_s=1.0,
-                cost_history=[[0.1, 13.0], [0.5, 12.0], [0.5, 12.0], [1.0, 11.7]]),
-        _record("rrtstar", 1, params={"range": 2.0}, status="timeout", solved=False, time_s=1.0,
-                first_solution_s=None, path_length=None, min_clearance=None, goal_distance=None, waypoints=None,
-                graph_states=1200, path=None),
+        _record(
+            "rrtstar",
+            0,
+            params={"range": 2.0},
+            graph_states=900,
+            time_s=1.0,
+            cost_history=[[0.1, 13.0], [0.5, 12.0], [0.5, 12.0], [1.0, 11.7]],
+        ),
+        _record(
+            "rrtstar",
+            1,
+            params={"range": 2.0},
+            status="timeout",
+            solved=False,
+            time_s=1.0,
+            first_solution_s=None,
+            path_length=None,
+            min_clearance=None,
+            goal_distance=None,
+            waypoints=None,
+            graph_states=1200,
+            path=None,
+        ),
     ]
     settings = {"runs": 2, "time_limit_s": 1.0, "seed": 1, "planners": ["astar", "rrtstar"]}
     return report.results_document(records, [WorldEntry(WORLD, "worlds/ball.json")], settings)
@@ -82,8 +125,14 @@ def test_statistics_script_reads_every_value_back(tmp_path, document):
     text = ompl_log.benchmark_log(document, WORLD.name, started=datetime(2024, 5, 6, 7, 8, 9), total_time_s=2.5)
     db = to_database(text, tmp_path)
     experiment = db.execute("SELECT * FROM experiments").fetchone()
-    assert (experiment["name"], experiment["timelimit"], experiment["runcount"], experiment["seed"],
-            experiment["totaltime"], experiment["date"]) == ("ball_world", 1.0, 2, "1", 2.5, "2024-05-06 07:08:09")
+    assert (
+        experiment["name"],
+        experiment["timelimit"],
+        experiment["runcount"],
+        experiment["seed"],
+        experiment["totaltime"],
+        experiment["date"],
+    ) == ("ball_world", 1.0, 2, "1", 2.5, "2024-05-06 07:08:09")
     assert experiment["version"].startswith("Spherebench ")
     assert (experiment["obstacles"], experiment["safety_rim"], experiment["world_file"]) == (1, 0.3, "worlds/ball.json")
 
@@ -91,8 +140,10 @@ def test_statistics_script_reads_every_value_back(tmp_path, document):
     assert [c["name"] for c in configs] == ["astar", "rrtstar"]
     assert configs[0]["settings"] == "step = 0.5\n;weight = 2.0\n;"
 
-    rows = db.execute("SELECT plannerConfigs.name AS planner, runs.* FROM runs JOIN plannerConfigs "
-                      "ON runs.plannerid = plannerConfigs.id ORDER BY runs.id").fetchall()
+    rows = db.execute(
+        "SELECT plannerConfigs.name AS planner, runs.* FROM runs JOIN plannerConfigs "
+        "ON runs.plannerid = plannerConfigs.id ORDER BY runs.id"
+    ).fetchall()
     records = document["runs"]
     assert len(rows) == len(records)
     for row, record in zip(rows, records):
@@ -111,8 +162,11 @@ def test_statistics_script_reads_every_value_back(tmp_path, document):
 
     progress = db.execute("SELECT runid, time, best_cost FROM progress ORDER BY runid, time").fetchall()
     rrtstar_run = rows[2]["id"]
-    assert [tuple(p) for p in progress] == [(rrtstar_run, 0.1, 13.0), (rrtstar_run, 0.5, 12.0),
-                                            (rrtstar_run, 1.0, 11.7)]  # the repeated 0.5 s sample once
+    assert [tuple(p) for p in progress] == [
+        (rrtstar_run, 0.1, 13.0),
+        (rrtstar_run, 0.5, 12.0),
+        (rrtstar_run, 1.0, 11.7),
+    ]  # the repeated 0.5 s sample once
     best = db.execute("SELECT plannerid FROM bestPlannerConfigs").fetchall()
     assert len(best) == 2  # the views Planner Arena reads were built
 
@@ -127,6 +181,7 @@ def test_text_that_would_break_the_format_is_flattened(tmp_path, document):
 
 def test_a_world_not_in_the_results_is_refused(document):
     from toolkit.errors import UsageError
+
     with pytest.raises(UsageError, match="no world named 'nowhere'.*'ball world'"):
         ompl_log.benchmark_log(document, "nowhere")
 
@@ -145,8 +200,12 @@ def test_real_benchmark_log_becomes_a_planner_arena_database(tmp_path):
     ompl_log.write_benchmark_log(target, document, world.name)
     db = to_database(target.read_text(encoding="utf-8"), tmp_path)
 
-    counts = dict(db.execute("SELECT plannerConfigs.name, COUNT(*) FROM runs JOIN plannerConfigs "
-                             "ON runs.plannerid = plannerConfigs.id GROUP BY plannerConfigs.name").fetchall())
+    counts = dict(
+        db.execute(
+            "SELECT plannerConfigs.name, COUNT(*) FROM runs JOIN plannerConfigs "
+            "ON runs.plannerid = plannerConfigs.id GROUP BY plannerConfigs.name"
+        ).fetchall()
+    )
     assert counts == {"astar": 2, "rrtstar": 2, "rrtconnect": 2}
     lengths = [row[0] for row in db.execute("SELECT solution_length FROM runs ORDER BY id")]
     assert lengths == [r["path_length"] for r in result.records]

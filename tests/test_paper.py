@@ -33,14 +33,20 @@ def test_one_row_per_figure_in_the_papers_order(rows):
 
 
 def test_fstar_expands_no_more_nodes_than_f_on_every_world(rows):
-    more = {r["world"]: (r["F*"]["expanded"], r["F"]["expanded"]) for r in rows
-            if not r["F*"]["expanded"] <= r["F"]["expanded"]}
+    more = {
+        r["world"]: (r["F*"]["expanded"], r["F"]["expanded"])
+        for r in rows
+        if not r["F*"]["expanded"] <= r["F"]["expanded"]
+    }
     assert not more, f"F* expanded more than F (F*, F): {more}"
 
 
 def test_fstar_path_at_most_15_percent_longer_on_every_world(rows):
-    too_long = {r["world"]: r["F*"]["path_length"] / r["F"]["path_length"] for r in rows
-                if not r["F*"]["path_length"] <= 1.15 * r["F"]["path_length"]}
+    too_long = {
+        r["world"]: r["F*"]["path_length"] / r["F"]["path_length"]
+        for r in rows
+        if not r["F*"]["path_length"] <= 1.15 * r["F"]["path_length"]
+    }
     assert not too_long, f"F* / F path length above 1.15: {too_long}"
 
 
@@ -55,7 +61,8 @@ def test_every_path_in_the_rows_is_proven_valid_independently(rows, label):
         assert result["collision_free"] is True
         assert result["final_goal_distance"] <= world.goal_tolerance
         assert result["final_goal_distance"] == pytest.approx(
-            float(np.linalg.norm(np.asarray(result["path"][-1]) - world.goal)))
+            float(np.linalg.norm(np.asarray(result["path"][-1]) - world.goal))
+        )
         assert result["path_length"] == pytest.approx(path_length(result["path"]))
 
 
@@ -83,6 +90,7 @@ def test_paper_table_holds_six_figures_and_its_own_worst_case_is_its_stated_boun
 
 # --------------------------------------------------------------------------- the worlds
 
+
 @pytest.mark.parametrize("figure,name", paper.FIGURE_WORLDS)
 def test_world_models_a_paper_arena_with_the_straight_line_blocked(figure, name):
     world = load_world(WORLDS / f"{name}.json")
@@ -108,6 +116,7 @@ def test_local_minima_worlds_trap_the_greedy_search(rows):
 
 # --------------------------------------------------------------------------- claims
 
+
 def test_claims_hold_on_the_real_rows_and_fail_on_doctored_ones(rows):
     claims = paper.check_claims(rows)
     assert len(claims) == 5
@@ -127,8 +136,7 @@ def test_claims_hold_on_the_real_rows_and_fail_on_doctored_ones(rows):
 
 def test_a_failed_run_makes_every_claim_fail(rows):
     failed = copy.deepcopy(rows)
-    failed[1]["F"].update(status="timeout", path=None, path_length=None, final_goal_distance=None,
-                          collision_free=False)
+    failed[1]["F"].update(status="timeout", path=None, path_length=None, final_goal_distance=None, collision_free=False)
     failed[1]["ratios"]["length_Fstar_over_F"]["here"] = None
     failed[1]["ratios"]["time_F_over_Fstar"]["here"] = None
     claims = paper.check_claims(failed)
@@ -143,6 +151,7 @@ def test_markdown_table_has_one_line_per_row_with_here_and_paper(rows):
 
 
 # --------------------------------------------------------------------------- measuring and the sweep
+
 
 def test_measure_repeats_agree_and_the_time_is_their_median():
     entry = WorldEntry(load_world(WORLDS / "crowded.json"), "crowded.json")
@@ -163,10 +172,17 @@ def test_sweep_weight_1_and_2_are_f_and_fstar(rows):
 
 # --------------------------------------------------------------------------- the safety condition
 
+
 def _world(radii, rim):
-    return world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10}, "safety_rim": rim,
-                            "obstacles": [{"center": [0, 3 * i - 3, 0], "radius": r} for i, r in enumerate(radii)],
-                            "start": [-5, 0, 0], "goal": [5, 0, 0]})
+    return world_from_dict(
+        {
+            "boundary": {"center": [0, 0, 0], "radius": 10},
+            "safety_rim": rim,
+            "obstacles": [{"center": [0, 3 * i - 3, 0], "radius": r} for i, r in enumerate(radii)],
+            "start": [-5, 0, 0],
+            "goal": [5, 0, 0],
+        }
+    )
 
 
 def test_safety_condition_names_each_obstacle_below_the_step():
@@ -196,10 +212,24 @@ def test_bench_run_prints_the_warning_and_still_runs(tmp_path, capsys):
 
 # --------------------------------------------------------------------------- the command
 
+
 def test_bench_paper_writes_json_rows_and_markdown(tmp_path, capsys):
     out_json, out_md = tmp_path / "rows.json", tmp_path / "table.md"
-    code = bench(["paper", "--figures", "1-c", "--repeats", "1", "--worlds", str(WORLDS),
-                  "--json", str(out_json), "--markdown", str(out_md)])
+    code = bench(
+        [
+            "paper",
+            "--figures",
+            "1-c",
+            "--repeats",
+            "1",
+            "--worlds",
+            str(WORLDS),
+            "--json",
+            str(out_json),
+            "--markdown",
+            str(out_md),
+        ]
+    )
     captured = capsys.readouterr()
     assert code == 0 and captured.err == ""
     data = json.loads(out_json.read_text())
@@ -218,11 +248,14 @@ def test_bench_paper_warns_on_the_safety_condition(tmp_path, capsys):
     assert len(err) == 1 and err[0].startswith("warning: ") and f"obstacles[{len(data['obstacles']) - 1}]" in err[0]
 
 
-@pytest.mark.parametrize("argv,needle", [
-    (["--figures", "3-a"], "--figures"),
-    (["--sweep", "0.5"], "--sweep"),
-    (["--worlds", "/no/such/folder"], "--worlds"),
-])
+@pytest.mark.parametrize(
+    "argv,needle",
+    [
+        (["--figures", "3-a"], "--figures"),
+        (["--sweep", "0.5"], "--sweep"),
+        (["--worlds", "/no/such/folder"], "--worlds"),
+    ],
+)
 def test_bench_paper_refuses_bad_input_in_one_line_and_writes_nothing(tmp_path, capsys, argv, needle):
     out = tmp_path / "rows.json"
     assert bench(["paper", "--json", str(out), *argv]) == 2

@@ -11,13 +11,12 @@ import time
 
 import numpy as np
 import pytest
+from conftest import WORLDS, make_world, sealed_world
 
 from toolkit.geometry import check_path
 from toolkit.isolation import hard_limit_s
 from toolkit.planner import Budget, Problem, Status, make_planner, planner_names
 from toolkit.world import load_world
-
-from conftest import WORLDS, make_world, sealed_world
 
 ALL = planner_names()
 # How far past its limit a planner may report finishing (its last iteration, the
@@ -43,8 +42,15 @@ def assert_valid(world, result):
 FREE_WORLD_BROKEN = {"aorrtc": "OMPL 2.0.1 AORRTC answers 'invalid goal' when the straight line is free"}
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=pytest.mark.xfail(reason=FREE_WORLD_BROKEN[n], strict=True))
-                                  if n in FREE_WORLD_BROKEN else n for n in ALL])
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(n, marks=pytest.mark.xfail(reason=FREE_WORLD_BROKEN[n], strict=True))
+        if n in FREE_WORLD_BROKEN
+        else n
+        for n in ALL
+    ],
+)
 def test_solves_a_free_world(name):
     world = make_world(start=(-4.0, 1.0, 0.0), goal=(4.0, -1.0, 2.0))
     planner = make_planner(name)
@@ -139,13 +145,14 @@ def test_every_returned_path_is_valid_on_crowded(name):
 def test_a_reused_worker_gives_the_path_a_fresh_one_gives(name):
     # workers are reused across runs: a run's path must depend on its seed only
     from toolkit import isolation
+
     world = load_world(WORLDS / "multi.json")
     planner = make_planner(name)
     budget = Budget(20.0, iterations=200 if planner.anytime else None)
-    isolation.shutdown()                                   # the next run gets a fresh worker
+    isolation.shutdown()  # the next run gets a fresh worker
     fresh = planner.plan(Problem(world), budget, seed=5)
-    other = planner.plan(Problem(world), budget, seed=9)   # the same worker, another seed
-    again = planner.plan(Problem(world), budget, seed=5)   # the same worker again
+    other = planner.plan(Problem(world), budget, seed=9)  # the same worker, another seed
+    again = planner.plan(Problem(world), budget, seed=5)  # the same worker again
     assert_valid(world, fresh)
     assert np.array_equal(fresh.path, again.path)
-    assert not np.array_equal(fresh.path, other.path)   # and the seed does matter
+    assert not np.array_equal(fresh.path, other.path)  # and the seed does matter

@@ -24,18 +24,35 @@ SMALL = {"dpi": 30}
 
 @pytest.fixture(scope="module")
 def world():
-    return world_from_dict({
-        "name": "ball", "boundary": {"center": [1, 2, 3], "radius": 10}, "safety_rim": 0.3,
-        "obstacles": [{"center": [1, 2, 3], "radius": 2}], "start": [-5, 2, 3], "goal": [7, 2, 3]})
+    return world_from_dict(
+        {
+            "name": "ball",
+            "boundary": {"center": [1, 2, 3], "radius": 10},
+            "safety_rim": 0.3,
+            "obstacles": [{"center": [1, 2, 3], "radius": 2}],
+            "start": [-5, 2, 3],
+            "goal": [7, 2, 3],
+        }
+    )
 
 
 def _record(world, planner, run, path, *, time_s, history=None):
     path = np.asarray(path, dtype=float)
     assert check_path(world, path).valid
     length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
-    return {"world": world.name, "planner": planner, "run": run, "status": "exact", "solved": True,
-            "time_s": time_s, "first_solution_s": time_s / 2, "path_length": length,
-            "min_clearance": 0.5 + run / 10, "cost_history": history, "path": path.tolist()}
+    return {
+        "world": world.name,
+        "planner": planner,
+        "run": run,
+        "status": "exact",
+        "solved": True,
+        "time_s": time_s,
+        "first_solution_s": time_s / 2,
+        "path_length": length,
+        "min_clearance": 0.5 + run / 10,
+        "cost_history": history,
+        "path": path.tolist(),
+    }
 
 
 @pytest.fixture(scope="module")
@@ -47,8 +64,19 @@ def records(world):
         _record(world, "astar", 1, over, time_s=0.03),
         _record(world, "rrtstar", 0, under, time_s=0.5, history=[[0.1, 15.0], [0.3, 13.0], [0.5, 12.7]]),
         _record(world, "rrtstar", 1, under, time_s=0.5, history=[[0.2, 14.0], [0.5, 12.9]]),
-        {"world": world.name, "planner": "prm", "run": 0, "status": "timeout", "solved": False, "time_s": 0.5,
-         "first_solution_s": None, "path_length": None, "min_clearance": None, "cost_history": None, "path": None},
+        {
+            "world": world.name,
+            "planner": "prm",
+            "run": 0,
+            "status": "timeout",
+            "solved": False,
+            "time_s": 0.5,
+            "first_solution_s": None,
+            "path_length": None,
+            "min_clearance": None,
+            "cost_history": None,
+            "path": None,
+        },
     ]
 
 
@@ -56,7 +84,7 @@ def test_world_view_has_equal_scaling_and_marked_start_and_goal(world, records):
     figure = plot.world_figure(world, records, size_in=3, **SMALL)
     axes = figure.axes[0]
     limits = [axes.get_xlim3d(), axes.get_ylim3d(), axes.get_zlim3d()]
-    assert [tuple(np.round(l, 9)) for l in limits] == [(-9, 11), (-8, 12), (-7, 13)]  # centre +- radius
+    assert [tuple(np.round(item, 9)) for item in limits] == [(-9, 11), (-8, 12), (-7, 13)]  # centre +- radius
     assert np.allclose(axes.get_box_aspect() / axes.get_box_aspect()[0], 1)
     markers = {c.get_label(): c for c in axes.collections if c.get_label() in ("start", "goal")}
     for name, point, color in (("start", world.start, START_COLOR), ("goal", world.goal, GOAL_COLOR)):
@@ -67,7 +95,7 @@ def test_world_view_has_equal_scaling_and_marked_start_and_goal(world, records):
 
 def test_one_colour_per_planner_and_every_solved_path_drawn(world, records):
     axes = plot.world_figure(world, records, **SMALL).axes[0]
-    lines = [l for l in axes.lines if len(l.get_xdata()) > 1]
+    lines = [item for item in axes.lines if len(item.get_xdata()) > 1]
     assert len(lines) == 4  # four solved runs; the unsolved prm run draws nothing
     colors = planner_colors(["astar", "rrtstar"])
     by_color = {}
@@ -81,9 +109,12 @@ def test_one_colour_per_planner_and_every_solved_path_drawn(world, records):
 
 def test_a_planner_keeps_its_colour_in_pictures_and_meshes_even_when_it_solved_nothing(world, records):
     from toolkit import mesh
+
     unsolved_first = [records[-1]] + records[:-1]  # prm (no path) is named first: it takes the first colour
     expected = planner_colors(["prm", "astar", "rrtstar"])
-    lines = [l for l in plot.world_figure(world, unsolved_first, **SMALL).axes[0].lines if l.get_label() == "astar"]
+    lines = [
+        item for item in plot.world_figure(world, unsolved_first, **SMALL).axes[0].lines if item.get_label() == "astar"
+    ]
     assert np.allclose(lines[0].get_color(), expected["astar"])
     parts = {p.name: p for p in mesh.scene_parts(world, unsolved_first)}
     assert parts["path astar run 0"].color == expected["astar"]
@@ -94,24 +125,24 @@ def test_benchmark_figure_box_plots_hold_the_records(world, records):
     figure = plot.benchmark_figure([world], records, **SMALL)
     view, time_axes, length_axes, clearance_axes, cost_axes = figure.axes
     assert view.name == "3d"
-    assert [t.get_text() for t in time_axes.get_xticklabels()] == ["astar\n2 runs", "rrtstar\n2 runs",
-                                                                   "prm\n1 run"]
-    assert [t.get_text().split("\n")[1] for t in length_axes.get_xticklabels()] == [
-        "2/2", "2/2", "0/1"]
+    assert [t.get_text() for t in time_axes.get_xticklabels()] == ["astar\n2 runs", "rrtstar\n2 runs", "prm\n1 run"]
+    assert [t.get_text().split("\n")[1] for t in length_axes.get_xticklabels()] == ["2/2", "2/2", "0/1"]
     # every run is a dot: the time panel's dots are the records' times
     dots = np.concatenate([c.get_offsets()[:, 1] for c in time_axes.collections])
     assert sorted(dots) == sorted(r["time_s"] for r in records)
     assert time_axes.get_yscale() == "log"  # 4 ms next to 0.5 s
     # the median line of each box is the median of that planner's solved lengths
-    medians = [l.get_ydata()[0] for l in length_axes.lines if l.get_gid() == "median"]
-    expected = [statistics.median(r["path_length"] for r in records if r["planner"] == p and r["solved"])
-                for p in ("astar", "rrtstar")]
+    medians = [item.get_ydata()[0] for item in length_axes.lines if item.get_gid() == "median"]
+    expected = [
+        statistics.median(r["path_length"] for r in records if r["planner"] == p and r["solved"])
+        for p in ("astar", "rrtstar")
+    ]
     assert np.allclose(medians, expected)
     # the rim is drawn on the clearance panel: valid paths stay above it
-    assert any(np.allclose(l.get_ydata(), 0.3) for l in clearance_axes.lines)
+    assert any(np.allclose(item.get_ydata(), 0.3) for item in clearance_axes.lines)
     # best cost over time: a step line per anytime run (its history), a dot per one-shot astar run
-    steps = [l for l in cost_axes.lines if len(l.get_xdata()) > 1]
-    assert [list(l.get_xdata()) for l in steps] == [[0.1, 0.3, 0.5], [0.2, 0.5]]
+    steps = [item for item in cost_axes.lines if len(item.get_xdata()) > 1]
+    assert [list(item.get_xdata()) for item in steps] == [[0.1, 0.3, 0.5], [0.2, 0.5]]
     assert sum(len(c.get_offsets()) for c in cost_axes.collections) == 2
     assert cost_axes.get_xscale() == "log"  # 2 ms first solutions next to 0.5 s histories
 
@@ -147,13 +178,21 @@ def test_unknown_format_is_refused(tmp_path, world):
 
 def test_renders_headless_without_pyplot(tmp_path):
     # a display-less machine with an interactive backend asked for: still renders, never imports pyplot
-    script = ("import sys; from toolkit import plot; from toolkit.world import load_world; "
-              f"plot.write_world_picture(sys.argv[1], load_world({str(REPO / 'worlds' / 'single.json')!r}), "
-              "size_in=1, dpi=20); assert 'matplotlib.pyplot' not in sys.modules")
+    script = (
+        "import sys; from toolkit import plot; from toolkit.world import load_world; "
+        f"plot.write_world_picture(sys.argv[1], load_world({str(REPO / 'worlds' / 'single.json')!r}), "
+        "size_in=1, dpi=20); assert 'matplotlib.pyplot' not in sys.modules"
+    )
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     env["MPLBACKEND"] = "TkAgg"
-    done = subprocess.run([sys.executable, "-c", script, str(tmp_path / "w.png")], env=env, cwd=REPO,
-                          capture_output=True, text=True, timeout=120)
+    done = subprocess.run(
+        [sys.executable, "-c", script, str(tmp_path / "w.png")],
+        env=env,
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "w.png").read_bytes().startswith(b"\x89PNG")
 
@@ -172,8 +211,13 @@ def srgb_to_lab(rgb) -> np.ndarray:
     """CIELAB (D65) of sRGB colours in [0, 1], shape (..., 3 or 4); alpha is ignored."""
     rgb = np.asarray(rgb, dtype=float)[..., :3]
     linear = np.where(rgb <= 0.04045, rgb / 12.92, ((rgb + 0.055) / 1.055) ** 2.4)
-    xyz = linear @ np.array([[0.4124564, 0.3575761, 0.1804375], [0.2126729, 0.7151522, 0.0721750],
-                             [0.0193339, 0.1191920, 0.9503041]]).T / [0.95047, 1.0, 1.08883]
+    xyz = (
+        linear
+        @ np.array(
+            [[0.4124564, 0.3575761, 0.1804375], [0.2126729, 0.7151522, 0.0721750], [0.0193339, 0.1191920, 0.9503041]]
+        ).T
+        / [0.95047, 1.0, 1.08883]
+    )
     f = np.where(xyz > (6 / 29) ** 3, np.cbrt(xyz), xyz / (3 * (6 / 29) ** 2) + 4 / 29)
     return np.stack([116 * f[..., 1] - 16, 500 * (f[..., 0] - f[..., 1]), 200 * (f[..., 1] - f[..., 2])], axis=-1)
 
@@ -182,7 +226,7 @@ def delta_e_2000(lab1, lab2) -> float:
     """CIEDE2000 colour difference (Sharma, Wu & Dalal 2005) of two CIELAB colours."""
     (l1, a1, b1), (l2, a2, b2) = lab1, lab2
     c_mean = (np.hypot(a1, b1) + np.hypot(a2, b2)) / 2
-    g = 0.5 * (1 - np.sqrt(c_mean ** 7 / (c_mean ** 7 + 25 ** 7)))
+    g = 0.5 * (1 - np.sqrt(c_mean**7 / (c_mean**7 + 25**7)))
     a1, a2 = (1 + g) * a1, (1 + g) * a2
     c1, c2 = np.hypot(a1, b1), np.hypot(a2, b2)
     h1, h2 = np.degrees(np.arctan2(b1, a1)) % 360, np.degrees(np.arctan2(b2, a2)) % 360
@@ -195,34 +239,39 @@ def delta_e_2000(lab1, lab2) -> float:
         h_mean = (h1 + h2) / 2
     else:
         h_mean = (h1 + h2 + 360) / 2 if h1 + h2 < 360 else (h1 + h2 - 360) / 2
-    t = (1 - 0.17 * np.cos(np.radians(h_mean - 30)) + 0.24 * np.cos(np.radians(2 * h_mean))
-         + 0.32 * np.cos(np.radians(3 * h_mean + 6)) - 0.20 * np.cos(np.radians(4 * h_mean - 63)))
+    t = (
+        1
+        - 0.17 * np.cos(np.radians(h_mean - 30))
+        + 0.24 * np.cos(np.radians(2 * h_mean))
+        + 0.32 * np.cos(np.radians(3 * h_mean + 6))
+        - 0.20 * np.cos(np.radians(4 * h_mean - 63))
+    )
     s_l = 1 + 0.015 * (l_mean - 50) ** 2 / np.sqrt(20 + (l_mean - 50) ** 2)
     s_c, s_h = 1 + 0.045 * c_mean, 1 + 0.015 * c_mean * t
-    r_t = (-np.sin(np.radians(60 * np.exp(-(((h_mean - 275) / 25) ** 2))))
-           * 2 * np.sqrt(c_mean ** 7 / (c_mean ** 7 + 25 ** 7)))
-    return float(np.sqrt((dl / s_l) ** 2 + (dc / s_c) ** 2 + (dh_big / s_h) ** 2
-                         + r_t * (dc / s_c) * (dh_big / s_h)))
+    r_t = -np.sin(np.radians(60 * np.exp(-(((h_mean - 275) / 25) ** 2)))) * 2 * np.sqrt(c_mean**7 / (c_mean**7 + 25**7))
+    return float(np.sqrt((dl / s_l) ** 2 + (dc / s_c) ** 2 + (dh_big / s_h) ** 2 + r_t * (dc / s_c) * (dh_big / s_h)))
 
 
 def closest_pair(colors: dict) -> tuple[float, str, str]:
     """The smallest CIEDE2000 difference between two of ``colors`` (name -> RGB(A)) and their names."""
     labs = {name: srgb_to_lab(c) for name, c in colors.items()}
     names = list(labs)
-    return min((delta_e_2000(labs[p], labs[q]), p, q) for i, p in enumerate(names) for q in names[i + 1:])
+    return min((delta_e_2000(labs[p], labs[q]), p, q) for i, p in enumerate(names) for q in names[i + 1 :])
 
 
 def _hex_rgb(code: str) -> tuple[float, float, float]:
-    return tuple(int(code[i:i + 2], 16) / 255 for i in (1, 3, 5))
+    return tuple(int(code[i : i + 2], 16) / 255 for i in (1, 3, 5))
 
 
 def test_the_colour_difference_is_ciede2000():
     # pairs 1, 7, 17, 25 and 12 of Sharma, Wu & Dalal's CIEDE2000 test data, and sRGB red's CIELAB
-    for lab1, lab2, expected in (((50, 2.6772, -79.7751), (50, 0, -82.7485), 2.0425),
-                                 ((50, 0, 0), (50, -1, 2), 2.3669),
-                                 ((50, 2.5, 0), (73, 25, -18), 27.1492),
-                                 ((60.2574, -34.0099, 36.2677), (60.4626, -34.1751, 39.4387), 1.2644),
-                                 ((50, 2.5, 0), (50, 0, -2.5), 4.3065)):
+    for lab1, lab2, expected in (
+        ((50, 2.6772, -79.7751), (50, 0, -82.7485), 2.0425),
+        ((50, 0, 0), (50, -1, 2), 2.3669),
+        ((50, 2.5, 0), (73, 25, -18), 27.1492),
+        ((60.2574, -34.0099, 36.2677), (60.4626, -34.1751, 39.4387), 1.2644),
+        ((50, 2.5, 0), (50, 0, -2.5), 4.3065),
+    ):
         assert delta_e_2000(lab1, lab2) == pytest.approx(expected, abs=1e-4)
     assert np.allclose(srgb_to_lab([1, 0, 0]), [53.2408, 80.0925, 67.2032], atol=1e-3)
 
@@ -249,13 +298,23 @@ def test_planner_colours_are_not_the_markers_or_obstacles_and_show_on_white():
 
 # --------------------------------------------------------------------------- 16 planners: labels and legends
 
+
 def _every_planner(world) -> list[dict]:
     """Three solved runs of every registered planner, times spread over three decades."""
     over = [[-5, 2, 3], [1, 6, 3], [7, 2, 3]]
     under = [[-5, 2, 3], [1, -2, 3], [7, 2, 3]]
-    return [_record(world, name, run, over if (k + run) % 2 else under, time_s=0.001 * 10 ** (3 * k / 15) * (1 + run),
-                    history=[[0.1, 15.0], [0.4, 13.0]] if k % 3 == 0 else None)
-            for k, name in enumerate(planner_names()) for run in range(3)]
+    return [
+        _record(
+            world,
+            name,
+            run,
+            over if (k + run) % 2 else under,
+            time_s=0.001 * 10 ** (3 * k / 15) * (1 + run),
+            history=[[0.1, 15.0], [0.4, 13.0]] if k % 3 == 0 else None,
+        )
+        for k, name in enumerate(planner_names())
+        for run in range(3)
+    ]
 
 
 def _drawn(figure):
@@ -271,8 +330,10 @@ DEFAULT_PLANNERS = ["astar", "astar-w1", "rrtstar", "prm", "rrtconnect"]
 LONG_NAMES = ["informedrrtstar", "sorrtstar", "lbkpiece1", "bkpiece1", "rrtconnect"]
 
 
-@pytest.mark.parametrize("planners, upright", [(["astar", "astar-w1", "rrt"], False), (DEFAULT_PLANNERS, False),
-                                               (LONG_NAMES, True), (None, True)])
+@pytest.mark.parametrize(
+    "planners, upright",
+    [(["astar", "astar-w1", "rrt"], False), (DEFAULT_PLANNERS, False), (LONG_NAMES, True), (None, True)],
+)
 def test_planner_names_under_the_charts_never_overlap(world, planners, upright):
     planners = planners or planner_names()  # None: all 16
     records = [r for r in _every_planner(world) if r["planner"] in planners]
@@ -321,6 +382,15 @@ def test_the_legend_covers_no_data_with_every_planner(world):
 
 def test_a_few_planners_keep_their_legend_outside_too(world, records):
     assert _legend_clear_of_every_axes(plot.benchmark_figure([world], records)) == [
-        "astar", "rrtstar", "prm", "start", "goal"]
+        "astar",
+        "rrtstar",
+        "prm",
+        "start",
+        "goal",
+    ]
     assert _legend_clear_of_every_axes(plot.world_figure(world, records, size_in=3)) == [
-        "astar", "rrtstar", "start", "goal"]
+        "astar",
+        "rrtstar",
+        "start",
+        "goal",
+    ]

@@ -58,6 +58,7 @@ def test_first_draw_does_not_wait_for_the_first_run_to_finish():
 
 def test_bench_run_with_stderr_not_a_terminal_prints_no_bar(capsys):
     from pathlib import Path
+
     world = str(Path(__file__).resolve().parents[1] / "worlds" / "single.json")
     assert main(["run", world, "--planners", "astar", "--runs", "2"]) == 0
     err = capsys.readouterr().err

@@ -11,7 +11,9 @@ import json
 import math
 
 import numpy as np
-from hypothesis import HealthCheck, assume, given, settings, strategies as st
+from conftest import make_world
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
 from planners.astar import DIRECTIONS, ModifiedAStar
 from toolkit import geometry
@@ -21,8 +23,6 @@ from toolkit.planner import Budget, Problem, Status, make_planner
 from toolkit.validity import ValidityChecker
 from toolkit.world import world_from_dict
 
-from conftest import make_world
-
 coordinate = st.floats(-3.0, 3.0, allow_nan=False)
 point = st.tuples(coordinate, coordinate, coordinate)
 obstacle = st.tuples(point, st.floats(0.1, 1.2))
@@ -31,8 +31,11 @@ rim = st.sampled_from([0.0, 0.1, 0.25])
 SLOW = settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
-@given(obstacles=st.lists(obstacle, max_size=8, unique=True), rim=rim, queries=st.lists(st.tuples(point, point), min_size=1,
-                                                                          max_size=20))
+@given(
+    obstacles=st.lists(obstacle, max_size=8, unique=True),
+    rim=rim,
+    queries=st.lists(st.tuples(point, point), min_size=1, max_size=20),
+)
 @settings(max_examples=60, deadline=None)
 def test_checker_agrees_with_closed_form(obstacles, rim, queries):
     world = make_world(obstacles, radius=4.0, rim=rim, start=(0, 0, 0), goal=(1, 0, 0), check_points=False)
@@ -58,12 +61,21 @@ def test_checker_agrees_near_the_rim(center, radius, rim, direction, sign):
 # ---------------------------------------------------------------- world loading never escapes
 
 json_values = st.recursive(
-    st.none() | st.booleans() | st.integers(-5, 5) | st.floats(allow_nan=True, allow_infinity=True) | st.text(max_size=4),
+    st.none()
+    | st.booleans()
+    | st.integers(-5, 5)
+    | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=4),
     lambda children: st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=8), children, max_size=4),
-    max_leaves=12)
+    max_leaves=12,
+)
 
-VALID = {"boundary": {"center": [0, 0, 0], "radius": 10}, "obstacles": [{"center": [0, 0, 0], "radius": 1}],
-         "start": [-5, 0, 0], "goal": [5, 0, 0]}
+VALID = {
+    "boundary": {"center": [0, 0, 0], "radius": 10},
+    "obstacles": [{"center": [0, 0, 0], "radius": 1}],
+    "start": [-5, 0, 0],
+    "goal": [5, 0, 0],
+}
 
 
 @given(data=json_values)
@@ -75,8 +87,16 @@ def test_loading_arbitrary_json_returns_a_world_or_raises_world_error(data):
         assert str(error) and "\n" not in str(error)
 
 
-@given(path=st.lists(st.sampled_from(["boundary", "center", "radius", "obstacles", 0, "start", "goal", "safety_rim",
-                                      "goal_tolerance", "name"]), min_size=1, max_size=3), value=json_values)
+@given(
+    path=st.lists(
+        st.sampled_from(
+            ["boundary", "center", "radius", "obstacles", 0, "start", "goal", "safety_rim", "goal_tolerance", "name"]
+        ),
+        min_size=1,
+        max_size=3,
+    ),
+    value=json_values,
+)
 @settings(max_examples=300, deadline=None)
 def test_loading_mutated_worlds_returns_a_world_or_raises_world_error(path, value):
     data = json.loads(json.dumps(VALID))
@@ -98,6 +118,7 @@ def test_loading_mutated_worlds_returns_a_world_or_raises_world_error(path, valu
 
 
 # ---------------------------------------------------------------- A* against brute-force Dijkstra
+
 
 def dijkstra_lattice(world, step, goal_index=None):
     """Shortest lattice costs from the start by exhaustive Dijkstra, edges judged by geometry.motion_valid."""
@@ -128,12 +149,16 @@ def dijkstra_lattice(world, step, goal_index=None):
     return {n: costs[n] for n in done}
 
 
-small_obstacle = st.tuples(st.tuples(st.floats(-1.5, 1.5), st.floats(-1.5, 1.5), st.floats(-1.5, 1.5)),
-                           st.floats(0.1, 0.6))
+small_obstacle = st.tuples(
+    st.tuples(st.floats(-1.5, 1.5), st.floats(-1.5, 1.5), st.floats(-1.5, 1.5)), st.floats(0.1, 0.6)
+)
 
 
-@given(obstacles=st.lists(small_obstacle, max_size=4, unique=True), goal_index=st.tuples(*[st.integers(-4, 4)] * 3),
-       rim=st.sampled_from([0.0, 0.1]))
+@given(
+    obstacles=st.lists(small_obstacle, max_size=4, unique=True),
+    goal_index=st.tuples(*[st.integers(-4, 4)] * 3),
+    rim=st.sampled_from([0.0, 0.1]),
+)
 @SLOW
 def test_original_astar_cost_equals_dijkstra_on_the_same_lattice(obstacles, goal_index, rim):
     step = 0.5
@@ -167,8 +192,14 @@ def test_original_astar_lattice_prefix_is_optimal_up_to_the_convergence_tail(obs
     assert math.isclose(path_length(lattice_part), costs[last_index], abs_tol=1e-9)
 
 
-@given(obstacles=st.lists(obstacle, max_size=6, unique=True), rim=rim, start=point, goal=point,
-       planner=st.sampled_from(["astar", "astar-w1", "rrtconnect"]), seed=st.integers(1, 1000))
+@given(
+    obstacles=st.lists(obstacle, max_size=6, unique=True),
+    rim=rim,
+    start=point,
+    goal=point,
+    planner=st.sampled_from(["astar", "astar-w1", "rrtconnect"]),
+    seed=st.integers(1, 1000),
+)
 @SLOW
 def test_every_returned_path_is_valid(obstacles, rim, start, goal, planner, seed):
     world = make_world(obstacles, radius=4.0, rim=rim, start=start, goal=goal, check_points=False)

@@ -14,18 +14,20 @@ import sys
 import textwrap
 
 import pytest
+from conftest import WORLDS
 
 from benchmarks.runner import WorldEntry, run_benchmark
 from toolkit.validity import COMPILED
 from toolkit.world import load_world
 
-from conftest import WORLDS
-
 pytestmark = pytest.mark.skipif(not COMPILED, reason="compares the compiled core with the fallback")
 
 # (worlds, planners, runs): the A* on every paper world, OMPL's reproducible planners on two
-CASES = [("single,multi,crowded,cup,wall,pocket", "astar", 1), ("single,crowded", "astar-w1", 1),
-         ("crowded,cup", "rrtconnect,kpiece1", 3)]
+CASES = [
+    ("single,multi,crowded,cup,wall,pocket", "astar", 1),
+    ("single,crowded", "astar-w1", 1),
+    ("crowded,cup", "rrtconnect,kpiece1", 3),
+]
 FIELDS = ("world", "planner", "run", "status", "path", "expanded", "graph_states", "collision_checks", "params")
 
 SCRIPT = """
@@ -55,8 +57,13 @@ def compiled_records():
 
 def test_the_fallback_gives_the_same_paths_and_counts_as_the_compiled_core():
     env = {**os.environ, "SPHEREBENCH_PURE_PYTHON": "1"}
-    done = subprocess.run([sys.executable, "-c", SCRIPT, str(WORLDS), json.dumps(CASES), json.dumps(FIELDS)],
-                          env=env, capture_output=True, text=True, timeout=600)
+    done = subprocess.run(
+        [sys.executable, "-c", SCRIPT, str(WORLDS), json.dumps(CASES), json.dumps(FIELDS)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert done.returncode == 0, done.stderr
     fallback = json.loads(done.stdout)
     compiled = compiled_records()
@@ -69,9 +76,29 @@ def test_the_fallback_gives_the_same_paths_and_counts_as_the_compiled_core():
 def test_bench_run_without_the_core_says_so_once_and_plans(tmp_path):
     env = {**os.environ, "SPHEREBENCH_PURE_PYTHON": "1"}
     out = tmp_path / "r.json"
-    done = subprocess.run([sys.executable, "-m", "benchmarks", "run", str(WORLDS / "crowded.json"), "--planners",
-                           "astar,rrtstar", "--runs", "2", "--time-limit", "0.3", "--json", str(out), "--quiet"],
-                          env=env, capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "benchmarks",
+            "run",
+            str(WORLDS / "crowded.json"),
+            "--planners",
+            "astar,rrtstar",
+            "--runs",
+            "2",
+            "--time-limit",
+            "0.3",
+            "--json",
+            str(out),
+            "--quiet",
+        ],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=tmp_path,
+    )
     assert done.returncode == 0, done.stderr
     assert done.stderr.count("the compiled core (toolkit._core) is not installed") == 1
     assert {r["status"] for r in json.loads(out.read_text())["runs"]} == {"exact"}
@@ -90,7 +117,10 @@ def test_the_fallback_checker_refuses_the_grid_and_reports_its_broad_phase():
             print(error)
     """)
     env = {**os.environ, "SPHEREBENCH_PURE_PYTHON": "1"}
-    done = subprocess.run([sys.executable, "-c", code, str(WORLDS / "crowded.json")], env=env, capture_output=True,
-                          text=True, timeout=120)
-    assert done.stdout.splitlines() == ["fcl None", "broad_phase 'grid' needs the compiled core (toolkit._core), "
-                                                    "which is not installed"], done.stderr
+    done = subprocess.run(
+        [sys.executable, "-c", code, str(WORLDS / "crowded.json")], env=env, capture_output=True, text=True, timeout=120
+    )
+    assert done.stdout.splitlines() == [
+        "fcl None",
+        "broad_phase 'grid' needs the compiled core (toolkit._core), which is not installed",
+    ], done.stderr

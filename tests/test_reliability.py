@@ -9,24 +9,28 @@ import subprocess
 import sys
 import time
 
+import faulty_planners
 import pytest
+from conftest import REPO, WORLDS, make_world, sealed_world
 
 from benchmarks.journal import journal_path, read_journal
 from benchmarks.runner import WorldEntry, run_benchmark
 from toolkit.planner import register
 from toolkit.world import load_world, world_from_dict
 
-import faulty_planners
-from conftest import REPO, WORLDS, make_world, sealed_world
-
-FAULTY = (faulty_planners.CheatingPlanner, faulty_planners.RaisingPlanner,
-          faulty_planners.HangingPlanner, faulty_planners.DyingPlanner)
+FAULTY = (
+    faulty_planners.CheatingPlanner,
+    faulty_planners.RaisingPlanner,
+    faulty_planners.HangingPlanner,
+    faulty_planners.DyingPlanner,
+)
 
 
 @pytest.fixture(scope="module", autouse=True)
 def faulty_planners_registered():
     """Register the misbehaving planners for this module only (other suites list every planner)."""
     from toolkit import planner as registry
+
     for cls in FAULTY:
         register(cls.name, cls)
     yield
@@ -35,8 +39,9 @@ def faulty_planners_registered():
 
 
 def bench(*args, timeout=300):
-    return subprocess.run([sys.executable, "-m", "benchmarks", *args], cwd=REPO, capture_output=True, text=True,
-                          timeout=timeout)
+    return subprocess.run(
+        [sys.executable, "-m", "benchmarks", *args], cwd=REPO, capture_output=True, text=True, timeout=timeout
+    )
 
 
 def records_for(planner, world=None, **kw):
@@ -77,8 +82,20 @@ def test_a_worker_that_dies_is_an_error_and_the_benchmark_goes_on():
 def test_sealed_goal_exit_0_and_the_table_says_no_path(tmp_path):
     world_file = tmp_path / "sealed.json"
     world_file.write_text(json.dumps(sealed_world().to_dict()))
-    done = bench("run", str(world_file), "--planners", "astar,rrtconnect,rrtstar", "--runs", "1",
-                 "--time-limit", "0.3", "--param", "astar.step=1.0", "--json", str(tmp_path / "r.json"))
+    done = bench(
+        "run",
+        str(world_file),
+        "--planners",
+        "astar,rrtconnect,rrtstar",
+        "--runs",
+        "1",
+        "--time-limit",
+        "0.3",
+        "--param",
+        "astar.step=1.0",
+        "--json",
+        str(tmp_path / "r.json"),
+    )
     assert done.returncode == 0, done.stderr
     statuses = {r["planner"]: r["status"] for r in json.loads((tmp_path / "r.json").read_text())["runs"]}
     assert statuses["rrtconnect"] == "timeout"
@@ -91,8 +108,20 @@ def test_sealed_goal_exit_0_and_the_table_says_no_path(tmp_path):
 def test_sealed_goal_astar_infeasible_once_the_lattice_is_exhausted(tmp_path):
     world_file = tmp_path / "sealed.json"
     world_file.write_text(json.dumps(sealed_world().to_dict()))
-    done = bench("run", str(world_file), "--planners", "astar", "--runs", "1", "--time-limit", "30",
-                 "--param", "astar.step=1.0", "--json", str(tmp_path / "r.json"))
+    done = bench(
+        "run",
+        str(world_file),
+        "--planners",
+        "astar",
+        "--runs",
+        "1",
+        "--time-limit",
+        "30",
+        "--param",
+        "astar.step=1.0",
+        "--json",
+        str(tmp_path / "r.json"),
+    )
     [record] = json.loads((tmp_path / "r.json").read_text())["runs"]
     assert record["status"] == "infeasible" and record["expanded"] > 1000
     assert "0/1 (1 infeasible)" in done.stdout
@@ -110,10 +139,23 @@ def _wait_for_journal_lines(path, count, timeout=60):
 @pytest.mark.parametrize("signal_number", [signal.SIGINT, signal.SIGKILL])
 def test_interrupt_keeps_finished_runs_and_resume_finishes(tmp_path, signal_number):
     results = tmp_path / "r.json"
-    args = ["run", str(WORLDS / "single.json"), "--planners", "astar,rrtconnect,rrtstar", "--runs", "3",
-            "--time-limit", "0.3", "--seed", "4", "--json", str(results)]
-    process = subprocess.Popen([sys.executable, "-m", "benchmarks", *args], cwd=REPO, stdout=subprocess.PIPE,
-                               stderr=subprocess.PIPE, text=True)
+    args = [
+        "run",
+        str(WORLDS / "single.json"),
+        "--planners",
+        "astar,rrtconnect,rrtstar",
+        "--runs",
+        "3",
+        "--time-limit",
+        "0.3",
+        "--seed",
+        "4",
+        "--json",
+        str(results),
+    ]
+    process = subprocess.Popen(
+        [sys.executable, "-m", "benchmarks", *args], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
     _wait_for_journal_lines(journal_path(results), 4)
     process.send_signal(signal_number)
     _, err = process.communicate(timeout=60)
@@ -126,7 +168,7 @@ def test_interrupt_keeps_finished_runs_and_resume_finishes(tmp_path, signal_numb
         assert not journal_path(results).exists()
         before = kept["runs"]
     else:
-        assert not results.exists()                 # bench died before writing: the journal has it all
+        assert not results.exists()  # bench died before writing: the journal has it all
         _, before = read_journal(journal_path(results))
         assert len(before) >= 4
     done = bench(*args, "--resume")
@@ -136,7 +178,7 @@ def test_interrupt_keeps_finished_runs_and_resume_finishes(tmp_path, signal_numb
     assert len(final["runs"]) == 9 and "interrupted" not in final
     by_key = {(r["planner"], r["run"]): r for r in final["runs"]}
     for old in before:
-        assert by_key[(old["planner"], old["run"])] == old   # reused, not rerun
+        assert by_key[(old["planner"], old["run"])] == old  # reused, not rerun
     assert not journal_path(results).exists()
 
 
@@ -177,7 +219,7 @@ def _hostile(tmp_path, name):
         path.mkdir()
         return path
     elif name == "unreadable":
-        return "/proc/self/mem"                 # exists, but reading it fails with an I/O error
+        return "/proc/self/mem"  # exists, but reading it fails with an I/O error
     elif name == "not_utf8":
         path.write_bytes(b'{"name": "\xff\xfe"}')
         return path
@@ -217,8 +259,9 @@ def test_hostile_world_files(tmp_path, name):
 def test_overlapping_obstacles_and_empty_worlds_are_accepted():
     overlapping = make_world([((0.0, 0.0, 0.0), 1.0), ((0.5, 0.0, 0.0), 1.0)])
     assert len(overlapping.obstacles) == 2
-    empty = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 5}, "obstacles": [],
-                             "start": [0, 0, 0], "goal": [1, 1, 1]})
+    empty = world_from_dict(
+        {"boundary": {"center": [0, 0, 0], "radius": 5}, "obstacles": [], "start": [0, 0, 0], "goal": [1, 1, 1]}
+    )
     assert empty.obstacles == ()
 
 
@@ -234,6 +277,7 @@ def test_unwritable_outputs_fail_before_planning(tmp_path):
 def test_all_worlds_all_planners_several_seeds_zero_invalid_paths():
     from toolkit.geometry import check_path
     from toolkit.planner import planner_names
+
     worlds = [WorldEntry(load_world(path), str(path)) for path in sorted(WORLDS.glob("*.json"))]
     planners = [name for name in planner_names() if name not in {cls.name for cls in FAULTY}]
     result = run_benchmark(worlds, planners, runs=2, time_limit_s=0.2, seed=7, jobs=2)
@@ -242,13 +286,14 @@ def test_all_worlds_all_planners_several_seeds_zero_invalid_paths():
     assert errors == []
     by_name = {e.world.name: e.world for e in worlds}
     solved = [r for r in result.records if r["solved"]]
-    assert {r["world"] for r in solved} == set(by_name)   # every world solved by someone: paths were checked
+    assert {r["world"] for r in solved} == set(by_name)  # every world solved by someone: paths were checked
     for record in solved:
         assert check_path(by_name[record["world"]], record["path"]).valid
 
 
 def test_outputs_get_the_ordinary_file_mode(tmp_path):
     from toolkit.files import write_atomic
+
     target = tmp_path / "out.json"
     write_atomic(target, "{}")
     mask = os.umask(0)
@@ -259,10 +304,12 @@ def test_outputs_get_the_ordinary_file_mode(tmp_path):
 
 def test_the_api_works_from_a_script_read_on_stdin():
     # a worker must not try to re-run "<stdin>" as the main module's file
-    script = ("from toolkit.world import load_world\n"
-              "from toolkit.planner import Budget, Problem, make_planner\n"
-              f"world = load_world({str(WORLDS / 'single.json')!r})\n"
-              "print(make_planner('rrtconnect').plan(Problem(world), Budget(1.0), seed=1).status)\n")
+    script = (
+        "from toolkit.world import load_world\n"
+        "from toolkit.planner import Budget, Problem, make_planner\n"
+        f"world = load_world({str(WORLDS / 'single.json')!r})\n"
+        "print(make_planner('rrtconnect').plan(Problem(world), Budget(1.0), seed=1).status)\n"
+    )
     done = subprocess.run([sys.executable, "-"], input=script, cwd=REPO, capture_output=True, text=True, timeout=120)
     assert done.stdout.strip() == "exact", done.stderr
     assert "Traceback" not in done.stderr

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import make_world
 
 from toolkit import geometry
 from toolkit.metrics import path_clearance, path_length
 from toolkit.validity import ValidityChecker
-
-from conftest import make_world
 
 # One obstacle of radius 1 at the origin, rim 0.5: grown radius exactly 1.5.
 ONE = make_world([((0.0, 0.0, 0.0), 1.0)], rim=0.5)
@@ -32,32 +31,38 @@ def both_motions(world, p, q):
     return grid.motion_valid(p, q), geometry.motion_valid(world, p, q)
 
 
-@pytest.mark.parametrize("point, expected", [
-    ((1.5, 0.0, 0.0), False),            # exactly on the rim: the rule is strict
-    ((1.5 + 1e-9, 0.0, 0.0), True),      # a hair outside
-    ((1.5 - 1e-9, 0.0, 0.0), False),
-    ((0.0, 0.0, 1.0), False),            # on the real surface, inside the rim
-    ((0.0, 0.9, 1.2), False),            # |p| = 1.5 exactly (0.81 + 1.44 = 2.25)
-    ((9.5, 0.0, 0.0), True),             # exactly on the shrunk wall: the wall rule is <=
-    ((9.5 + 1e-9, 0.0, 0.0), False),
-    ((-6.0, 6.0, 5.0), False),           # |p| = sqrt(97) = 9.85 > 10 - 0.5
-])
+@pytest.mark.parametrize(
+    "point, expected",
+    [
+        ((1.5, 0.0, 0.0), False),  # exactly on the rim: the rule is strict
+        ((1.5 + 1e-9, 0.0, 0.0), True),  # a hair outside
+        ((1.5 - 1e-9, 0.0, 0.0), False),
+        ((0.0, 0.0, 1.0), False),  # on the real surface, inside the rim
+        ((0.0, 0.9, 1.2), False),  # |p| = 1.5 exactly (0.81 + 1.44 = 2.25)
+        ((9.5, 0.0, 0.0), True),  # exactly on the shrunk wall: the wall rule is <=
+        ((9.5 + 1e-9, 0.0, 0.0), False),
+        ((-6.0, 6.0, 5.0), False),  # |p| = sqrt(97) = 9.85 > 10 - 0.5
+    ],
+)
 def test_points_on_and_near_the_rim_and_wall(point, expected):
     assert both_points(ONE, point) == (expected, expected)
 
 
-@pytest.mark.parametrize("p, q, expected", [
-    ((-3, 1.5, 0), (3, 1.5, 0), False),                  # tangent to the grown sphere: distance exactly 1.5
-    ((-3, 1.5 + 1e-9, 0), (3, 1.5 + 1e-9, 0), True),    # grazing it from outside
-    ((-3, 1.5 - 1e-9, 0), (3, 1.5 - 1e-9, 0), False),   # grazing it from inside
-    ((-3, 1.0, 0), (3, 1.0, 0), False),                  # both ends valid, the middle is not
-    ((-3, 0, 0), (3, 0, 0), False),                      # straight through the centre
-    ((2, 2, 0), (3, 3, 0), True),                        # moving away: closest point is the start
-    ((2, 0, 0), (5, 0, 0), True),                        # radial, outside
-    ((-3, 3, 0), (3, -3, 0), False),                     # through the centre diagonally
-    ((-2, 0.0, 1.2), (2, 0.0, 1.2), False),              # distance 1.2 < 1.5
-    ((1.2, 0.9, 0), (0.9, 1.2, 0), False),               # starts inside the rim (|p| = 1.5)
-])
+@pytest.mark.parametrize(
+    "p, q, expected",
+    [
+        ((-3, 1.5, 0), (3, 1.5, 0), False),  # tangent to the grown sphere: distance exactly 1.5
+        ((-3, 1.5 + 1e-9, 0), (3, 1.5 + 1e-9, 0), True),  # grazing it from outside
+        ((-3, 1.5 - 1e-9, 0), (3, 1.5 - 1e-9, 0), False),  # grazing it from inside
+        ((-3, 1.0, 0), (3, 1.0, 0), False),  # both ends valid, the middle is not
+        ((-3, 0, 0), (3, 0, 0), False),  # straight through the centre
+        ((2, 2, 0), (3, 3, 0), True),  # moving away: closest point is the start
+        ((2, 0, 0), (5, 0, 0), True),  # radial, outside
+        ((-3, 3, 0), (3, -3, 0), False),  # through the centre diagonally
+        ((-2, 0.0, 1.2), (2, 0.0, 1.2), False),  # distance 1.2 < 1.5
+        ((1.2, 0.9, 0), (0.9, 1.2, 0), False),  # starts inside the rim (|p| = 1.5)
+    ],
+)
 def test_motions_against_closed_form(p, q, expected):
     assert both_motions(ONE, p, q) == (expected, expected)
 
@@ -86,10 +91,10 @@ def test_checker_matches_reference_on_random_queries():
 
 
 def test_clearance_is_exact_and_ignores_the_rim(checker):
-    assert checker.clearance((3.0, 0.0, 0.0)) == pytest.approx(2.0, abs=1e-9)      # to the surface, not the rim
-    assert checker.clearance((0.0, 0.0, 8.0)) == pytest.approx(2.0, abs=1e-9)      # to the wall (10 - 8)
-    assert checker.clearance((0.0, 0.5, 0.0)) == pytest.approx(-0.5, abs=1e-9)     # inside the obstacle
-    assert checker.clearance((0.0, 0.0, 6.0)) == pytest.approx(4.0, abs=1e-9)      # equidistant: 5 to obstacle, 4 to wall
+    assert checker.clearance((3.0, 0.0, 0.0)) == pytest.approx(2.0, abs=1e-9)  # to the surface, not the rim
+    assert checker.clearance((0.0, 0.0, 8.0)) == pytest.approx(2.0, abs=1e-9)  # to the wall (10 - 8)
+    assert checker.clearance((0.0, 0.5, 0.0)) == pytest.approx(-0.5, abs=1e-9)  # inside the obstacle
+    assert checker.clearance((0.0, 0.0, 6.0)) == pytest.approx(4.0, abs=1e-9)  # equidistant: 5 to obstacle, 4 to wall
 
 
 def test_checker_counts_the_checks_it_answers(checker):
@@ -113,7 +118,7 @@ def test_candidates_are_a_superset_of_what_matters():
     nearest = np.clip(centers, lo, hi)
     must = set(np.flatnonzero(np.linalg.norm(centers - nearest, axis=1) <= 0.5).tolist())
     assert must <= found
-    assert len(found) < len(centers) / 4   # and the broad phase actually prunes
+    assert len(found) < len(centers) / 4  # and the broad phase actually prunes
 
 
 def test_empty_world_checker():
@@ -145,8 +150,10 @@ def test_check_path_reasons():
 
 @pytest.mark.parametrize("world_name", ["crowded", "wall", "cup", "pocket"])
 def test_fcl_and_grid_broad_phases_give_the_same_answers_and_counts(world_name):
-    from toolkit.world import load_world
     from conftest import WORLDS
+
+    from toolkit.world import load_world
+
     world = load_world(WORLDS / f"{world_name}.json")
     grid, tree = ValidityChecker(world), ValidityChecker(world, broad_phase="fcl")
     rng = np.random.default_rng(8)

@@ -6,11 +6,10 @@ import json
 import math
 
 import pytest
+from conftest import WORLDS
 
 from toolkit.errors import WorldError
 from toolkit.world import load_world, world_from_dict
-
-from conftest import WORLDS
 
 BASE = {
     "boundary": {"center": [0, 0, 0], "radius": 10.0},
@@ -62,6 +61,7 @@ def test_shipped_worlds_load(name):
 @pytest.mark.parametrize("name", ["single", "multi", "crowded"])
 def test_shipped_worlds_block_the_straight_line(name):
     from toolkit.geometry import motion_valid
+
     world = load_world(WORLDS / f"{name}.json")
     assert not motion_valid(world, world.start, world.goal)
 
@@ -76,8 +76,10 @@ BAD = [
     (with_(start=[0, 0, True]), "start[2]: must be a number, got boolean true"),
     (with_(goal=[1, 2]), "goal: must be a list of 3 numbers"),
     (with_(obstacles=[{"center": [5, 5, 5], "radius": 0}]), "obstacles[0].radius: must be > 0"),
-    (with_(obstacles=[{"center": [5, 5, 5], "radius": 1}, {"center": [5, 5], "radius": 1}]),
-     "obstacles[1].center: must be a list of 3 numbers"),
+    (
+        with_(obstacles=[{"center": [5, 5, 5], "radius": 1}, {"center": [5, 5], "radius": 1}]),
+        "obstacles[1].center: must be a list of 3 numbers",
+    ),
     (with_(obstacles=[{"center": [5, 5, 5], "radius": 1, "colour": "red"}]), "obstacles[0].colour: unknown key"),
     (with_(obstacles={"center": [5, 5, 5]}), "obstacles: must be a list"),
     (with_(safety_rim=-0.1), "safety_rim: must be >= 0"),
@@ -104,13 +106,16 @@ def test_bad_fields_name_file_and_field(tmp_path, data, expected):
     assert "\n" not in message
 
 
-@pytest.mark.parametrize("text, expected", [
-    ('{"boundary": ', "not valid JSON"),
-    (json.dumps(BASE).replace("10.0", "NaN"), "not valid JSON (NaN is not a number JSON allows"),
-    (json.dumps(BASE).replace("10.0", "Infinity"), "Infinity is not a number JSON allows"),
-    (json.dumps(BASE).replace("10.0", "1e999"), "boundary.radius: must be a finite number"),
-    ("", "not valid JSON"),
-])
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ('{"boundary": ', "not valid JSON"),
+        (json.dumps(BASE).replace("10.0", "NaN"), "not valid JSON (NaN is not a number JSON allows"),
+        (json.dumps(BASE).replace("10.0", "Infinity"), "Infinity is not a number JSON allows"),
+        (json.dumps(BASE).replace("10.0", "1e999"), "boundary.radius: must be a finite number"),
+        ("", "not valid JSON"),
+    ],
+)
 def test_bad_json(tmp_path, text, expected):
     path = write(tmp_path, text)
     with pytest.raises(WorldError, match=None) as caught:

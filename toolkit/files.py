@@ -93,6 +93,7 @@ def format_of(path: str | Path, formats, what: str, kind: str) -> str:
     """
     suffix = Path(path).suffix.lower()
     if suffix not in formats:
-        raise UsageError(f"{what} {path}: unknown {kind} format {suffix or '(no extension)'!r}; "
-                         f"use one of {', '.join(formats)}")
+        raise UsageError(
+            f"{what} {path}: unknown {kind} format {suffix or '(no extension)'!r}; use one of {', '.join(formats)}"
+        )
     return suffix

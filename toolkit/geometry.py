@@ -108,6 +108,9 @@ def check_path(world: World, path, *, goal_tolerance: float | None = None) -> Pa
             return PathCheck(False, f"waypoint {i} {p.tolist()} is not a valid point")
     for i in range(len(points) - 1):
         if not motion_valid(world, points[i], points[i + 1]):
-            return PathCheck(False, f"segment {i} ({points[i].tolist()} -> {points[i + 1].tolist()}) "
-                                    f"passes through an obstacle grown by the rim")
+            return PathCheck(
+                False,
+                f"segment {i} ({points[i].tolist()} -> {points[i + 1].tolist()}) "
+                f"passes through an obstacle grown by the rim",
+            )
     return PathCheck(True)

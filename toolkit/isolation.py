@@ -63,7 +63,7 @@ RUNS_PER_WORKER = 50
 READY_TIMEOUT_S = 120.0
 _in_worker = False
 _context = None
-_idle: list["Worker"] = []
+_idle: list[Worker] = []
 
 
 def preload(*modules: str) -> None:
@@ -148,7 +148,9 @@ def _imported_files() -> dict[str, str | None]:
 def _main_module_hidden():
     """Hide ``__main__``'s file and spec, so a new worker never re-imports the user's script."""
     main = sys.modules.get("__main__")
-    saved = {name: main.__dict__[name] for name in ("__file__", "__spec__") if main is not None and name in main.__dict__}
+    saved = {
+        name: main.__dict__[name] for name in ("__file__", "__spec__") if main is not None and name in main.__dict__
+    }
     for name in saved:
         if name == "__file__":
             del main.__file__
@@ -170,7 +172,7 @@ class Worker:
     runs: int = 0
 
     @classmethod
-    def start(cls) -> "Worker":
+    def start(cls) -> Worker:
         """A new worker, ready to plan: raises WorkerStartError if it cannot import what it needs."""
         context = _get_context()
         ours, theirs = context.Pipe(duplex=True)
@@ -198,22 +200,27 @@ class Worker:
         deadline = time.monotonic() + READY_TIMEOUT_S
         while not self.connection.poll(0.05):
             if not self.process.is_alive():
-                raise WorkerStartError(f"a worker process exited with code {self.process.exitcode} before it "
-                                       "could plan (see the lines above for why)")
+                raise WorkerStartError(
+                    f"a worker process exited with code {self.process.exitcode} before it "
+                    "could plan (see the lines above for why)"
+                )
             if time.monotonic() > deadline:
                 raise WorkerStartError(f"a worker process was not ready after {READY_TIMEOUT_S:g} s")
         try:
             kind, detail = self.connection.recv()
         except (EOFError, OSError):
-            raise WorkerStartError("a worker process closed its pipe before it could plan "
-                                   "(see the lines above for why)") from None
+            raise WorkerStartError(
+                "a worker process closed its pipe before it could plan (see the lines above for why)"
+            ) from None
         if kind == "failed":
             raise WorkerStartError(f"a worker process cannot import the planners: {detail}")
         for name, ours in _imported_files().items():
             theirs = detail.get(name)
             if theirs != ours:
-                raise WorkerStartError(f"a worker process has {name} = {theirs}, this process {ours}: "
-                                       "workers must import what this process imports")
+                raise WorkerStartError(
+                    f"a worker process has {name} = {theirs}, this process {ours}: "
+                    "workers must import what this process imports"
+                )
 
     def kill(self) -> None:
         if self.process.is_alive():
@@ -287,8 +294,11 @@ class RunningPlan:
             self.process.join(2)  # the pipe closed without an answer: the worker is dying
         if self.process.is_alive():
             self.kill()
-            return PlanResult(Status.TIMEOUT, time_s=self.limit_s,
-                              message=f"killed at the hard limit of {self.limit_s:g} s: the planner did not stop itself")
+            return PlanResult(
+                Status.TIMEOUT,
+                time_s=self.limit_s,
+                message=f"killed at the hard limit of {self.limit_s:g} s: the planner did not stop itself",
+            )
         self.kill()
         return PlanResult(Status.ERROR, message=f"worker process died with exit code {self.process.exitcode}")
 
@@ -297,7 +307,7 @@ class RunningPlan:
         self.worker.kill()
 
 
-def start_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: int | None) -> RunningPlan:
+def start_isolated(planner: Planner, problem: Problem, budget: Budget, seed: int | None) -> RunningPlan:
     """Start ``planner.plan(problem, budget, seed=seed)`` in a worker."""
     _check_sendable(planner)
     worker = _take_worker()
@@ -312,15 +322,17 @@ def start_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: i
     return RunningPlan(worker, time.monotonic(), hard_limit_s(budget))
 
 
-def _check_sendable(planner: "Planner") -> None:
+def _check_sendable(planner: Planner) -> None:
     """Refuse a planner whose class a worker could not import (workers never run the user's script)."""
     for obj in (planner, getattr(planner, "planner", None)):
         if obj is not None and type(obj).__module__ == "__main__":
-            raise UsageError(f"planner class {type(obj).__name__} is defined in the script being run (__main__); "
-                             "worker processes do not import it: define the class in a module and import it")
+            raise UsageError(
+                f"planner class {type(obj).__name__} is defined in the script being run (__main__); "
+                "worker processes do not import it: define the class in a module and import it"
+            )
 
 
-def run_isolated(planner: "Planner", problem: Problem, budget: Budget, seed: int | None) -> PlanResult:
+def run_isolated(planner: Planner, problem: Problem, budget: Budget, seed: int | None) -> PlanResult:
     """``planner.plan`` in a worker; waits for it (killing it at the hard limit)."""
     running = start_isolated(planner, problem, budget, seed)
     try:
@@ -348,8 +360,9 @@ def _worker_main(connection: Connection, modules: list[str]) -> None:
         except (EOFError, OSError):
             job = None
         except Exception as exc:  # a job that cannot be unpickled here (e.g. a class this process lacks)
-            connection.send(PlanResult(Status.ERROR, message=f"the worker could not read the run: "
-                                                             f"{type(exc).__name__}: {exc}"))
+            connection.send(
+                PlanResult(Status.ERROR, message=f"the worker could not read the run: {type(exc).__name__}: {exc}")
+            )
             continue
         if job is None:
             # Skip interpreter teardown: a run's OMPL objects are kept alive on purpose, and
@@ -359,8 +372,9 @@ def _worker_main(connection: Connection, modules: list[str]) -> None:
         try:
             result = planner.plan(problem, budget, seed=seed)
         except Exception as exc:  # a planner that raises is a result ("error"), not a crash
-            result = PlanResult(Status.ERROR, message=f"{type(exc).__name__}: {exc}",
-                                traceback=traceback.format_exc(limit=8))
+            result = PlanResult(
+                Status.ERROR, message=f"{type(exc).__name__}: {exc}", traceback=traceback.format_exc(limit=8)
+            )
         try:
             connection.send(result)
         except (OSError, ValueError):

@@ -39,21 +39,21 @@ import base64
 import io
 import json
 import struct
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable, Iterable, cast
+from typing import Any, cast
 
 import numpy as np
 import trimesh
 
 from toolkit.errors import UsageError
 from toolkit.files import format_of, write_atomic
-from toolkit.palette import (BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, RIM_COLOR, START_COLOR,
-                             planner_colors)
+from toolkit.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, RIM_COLOR, START_COLOR, planner_colors
 from toolkit.world import World
 
 # Sizes relative to the boundary radius R, so every world looks alike.
-TUBE_RADIUS_FRACTION = 0.01    # 0.1 in a world of radius 10: thinner than the usual 0.3 rim
+TUBE_RADIUS_FRACTION = 0.01  # 0.1 in a world of radius 10: thinner than the usual 0.3 rim
 MARKER_RADIUS_FRACTION = 0.03
 TUBE_SIDES = 12
 # A turn sharper than this (degrees) would make a mitred joint spike out, so
@@ -61,20 +61,22 @@ TUBE_SIDES = 12
 MAX_MITRE_TURN_DEG = 120.0
 
 # glTF is +Y up, the worlds are +Z up: turn +Z into +Y (a -90 degree turn about X).
-Z_UP_TO_Y_UP = np.array([[1.0, 0.0, 0.0, 0.0],
-                         [0.0, 0.0, 1.0, 0.0],
-                         [0.0, -1.0, 0.0, 0.0],
-                         [0.0, 0.0, 0.0, 1.0]])
+Z_UP_TO_Y_UP = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, -1.0, 0.0, 0.0], [0.0, 0.0, 0.0, 1.0]])
 
 
 # --------------------------------------------------------------------------- geometry
+
 
 def sphere_mesh(center, radius: float, subdivisions: int = 3) -> trimesh.Trimesh:
     """An icosphere of ``radius`` around ``center`` (3,)."""
     unit = trimesh.creation.icosphere(subdivisions=subdivisions, radius=1.0)
     # the exact normals of a ball (trimesh would need scipy to average them)
-    return trimesh.Trimesh(vertices=unit.vertices * float(radius) + np.asarray(center, dtype=float),
-                           faces=unit.faces, vertex_normals=unit.vertices, process=False)
+    return trimesh.Trimesh(
+        vertices=unit.vertices * float(radius) + np.asarray(center, dtype=float),
+        faces=unit.faces,
+        vertex_normals=unit.vertices,
+        process=False,
+    )
 
 
 def _smooth_normals(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -106,7 +108,7 @@ def path_tube(path, radius: float, *, sides: int = TUBE_SIDES) -> trimesh.Trimes
     cuts = [i + 1 for i, c in enumerate(turn_cos) if c < np.cos(np.radians(MAX_MITRE_TURN_DEG))]
     pieces = []
     for first, last in zip([0] + cuts, cuts + [len(points) - 1]):
-        pieces.append(_tube_piece(points[first:last + 1], radius, sides))
+        pieces.append(_tube_piece(points[first : last + 1], radius, sides))
     pieces.extend(sphere_mesh(points[i], radius, subdivisions=2) for i in cuts)
     return cast(trimesh.Trimesh, trimesh.util.concatenate(pieces)) if len(pieces) > 1 else pieces[0]
 
@@ -145,7 +147,7 @@ def _tube_piece(points: np.ndarray, radius: float, sides: int) -> trimesh.Trimes
     directions = np.diff(points, axis=0)
     directions /= np.linalg.norm(directions, axis=1)[:, None]
     angles = np.linspace(0.0, 2.0 * np.pi, sides, endpoint=False)
-    circle = np.stack([np.cos(angles), np.sin(angles)], axis=1) * radius   # (sides, 2)
+    circle = np.stack([np.cos(angles), np.sin(angles)], axis=1) * radius  # (sides, 2)
 
     # one frame vector per segment, each carried from the last by the turn between them
     frames = [_perpendicular(directions[0])]
@@ -158,7 +160,7 @@ def _tube_piece(points: np.ndarray, radius: float, sides: int) -> trimesh.Trimes
         segment = max(i - 1, 0)  # each ring is built in the frame of the segment arriving at it
         incoming, u = directions[segment], frames[segment]
         v = np.cross(incoming, u)
-        offsets = circle[:, :1] * u + circle[:, 1:] * v                    # ring perpendicular to incoming
+        offsets = circle[:, :1] * u + circle[:, 1:] * v  # ring perpendicular to incoming
         if 0 < i < len(points) - 1:
             # slide each ring point along the incoming direction onto the mitre plane
             mitre = incoming + directions[i]
@@ -179,11 +181,13 @@ def _tube_piece(points: np.ndarray, radius: float, sides: int) -> trimesh.Trimes
         faces.append((start_center, (k + 1) % sides, k))
         faces.append((end_center, last + k, last + (k + 1) % sides))
     triangles = np.array(faces)
-    return trimesh.Trimesh(vertices=vertices, faces=triangles, vertex_normals=_smooth_normals(vertices, triangles),
-                           process=False)
+    return trimesh.Trimesh(
+        vertices=vertices, faces=triangles, vertex_normals=_smooth_normals(vertices, triangles), process=False
+    )
 
 
 # --------------------------------------------------------------------------- the scene
+
 
 @dataclass(frozen=True)
 class ScenePart:
@@ -196,8 +200,9 @@ class ScenePart:
     double_sided: bool = False
 
 
-def scene_parts(world: World, records: Iterable[dict[str, Any]] = (), *, rim_shells: bool = False,
-                tube_radius: float | None = None) -> list[ScenePart]:
+def scene_parts(
+    world: World, records: Iterable[dict[str, Any]] = (), *, rim_shells: bool = False, tube_radius: float | None = None
+) -> list[ScenePart]:
     """Every piece of ``world``'s scene, paths from the solved ``records`` of this world.
 
     records : contract run records (``world``, ``planner``, ``run``, ``path``);
@@ -208,14 +213,28 @@ def scene_parts(world: World, records: Iterable[dict[str, Any]] = (), *, rim_she
     if not (radius > 0 and np.isfinite(radius)):
         raise UsageError(f"tube radius must be a finite number > 0, got {tube_radius!r}")
     root = root_node(world.name)
-    parts = [ScenePart("boundary", sphere_mesh(world.boundary.center, world.boundary.radius, 4),
-                       BOUNDARY_COLOR, root, double_sided=True)]
+    parts = [
+        ScenePart(
+            "boundary",
+            sphere_mesh(world.boundary.center, world.boundary.radius, 4),
+            BOUNDARY_COLOR,
+            root,
+            double_sided=True,
+        )
+    ]
     for k, obstacle in enumerate(world.obstacles):
         label = f"obstacle {k}" + (f" {obstacle.name}" if obstacle.name else "")
         parts.append(ScenePart(label, sphere_mesh(obstacle.center, obstacle.radius), OBSTACLE_COLOR, root))
         if rim_shells and world.safety_rim > 0:
-            parts.append(ScenePart(f"rim shell {k}", sphere_mesh(obstacle.center, obstacle.radius + world.safety_rim),
-                                   RIM_COLOR, root, double_sided=True))
+            parts.append(
+                ScenePart(
+                    f"rim shell {k}",
+                    sphere_mesh(obstacle.center, obstacle.radius + world.safety_rim),
+                    RIM_COLOR,
+                    root,
+                    double_sided=True,
+                )
+            )
     marker = MARKER_RADIUS_FRACTION * scale
     parts.append(ScenePart("start", sphere_mesh(world.start, marker, 2), START_COLOR, root))
     parts.append(ScenePart("goal", sphere_mesh(world.goal, marker, 2), GOAL_COLOR, root))
@@ -226,8 +245,14 @@ def scene_parts(world: World, records: Iterable[dict[str, Any]] = (), *, rim_she
     solved = [r for r in records if r.get("path")]
     for record in solved:
         planner = record["planner"]
-        parts.append(ScenePart(f"path {planner} run {record['run']}", path_tube(record["path"], radius),
-                               colors[planner], f"paths {planner}"))
+        parts.append(
+            ScenePart(
+                f"path {planner} run {record['run']}",
+                path_tube(record["path"], radius),
+                colors[planner],
+                f"paths {planner}",
+            )
+        )
     names = [p.name for p in parts]
     if len(set(names)) != len(names):
         duplicate = next(n for n in names if names.count(n) > 1)
@@ -240,48 +265,68 @@ def root_node(world_name: str) -> str:
     return f"world {world_name}"
 
 
-def world_scene(world: World, records: Iterable[dict[str, Any]] = (), *, rim_shells: bool = False,
-                tube_radius: float | None = None, y_up: bool = False) -> trimesh.Scene:
+def world_scene(
+    world: World,
+    records: Iterable[dict[str, Any]] = (),
+    *,
+    rim_shells: bool = False,
+    tube_radius: float | None = None,
+    y_up: bool = False,
+) -> trimesh.Scene:
     """The scene as a ``trimesh.Scene`` with one node per piece, materials set for glTF.
 
     ``y_up`` gives the root node the +Z to +Y turn glTF expects.
     """
-    return _gltf_scene(scene_parts(world, records, rim_shells=rim_shells, tube_radius=tube_radius),
-                       root_node(world.name), y_up=y_up)
+    return _gltf_scene(
+        scene_parts(world, records, rim_shells=rim_shells, tube_radius=tube_radius), root_node(world.name), y_up=y_up
+    )
 
 
 def _gltf_scene(parts: list[ScenePart], root: str, *, y_up: bool) -> trimesh.Scene:
     scene = trimesh.Scene()
-    scene.graph.update(frame_from=scene.graph.base_frame, frame_to=root,
-                       matrix=Z_UP_TO_Y_UP if y_up else np.eye(4))
+    scene.graph.update(frame_from=scene.graph.base_frame, frame_to=root, matrix=Z_UP_TO_Y_UP if y_up else np.eye(4))
     for group in dict.fromkeys(p.group for p in parts):
         if group != root:
             scene.graph.update(frame_from=root, frame_to=group, matrix=np.eye(4))
     for part in parts:
         translucent = part.color[3] < 1.0
         material = trimesh.visual.material.PBRMaterial(
-            name=part.name, baseColorFactor=[float(c) for c in part.color], metallicFactor=0.0,
-            roughnessFactor=0.8, alphaMode="BLEND" if translucent else "OPAQUE",
-            doubleSided=part.double_sided)
+            name=part.name,
+            baseColorFactor=[float(c) for c in part.color],
+            metallicFactor=0.0,
+            roughnessFactor=0.8,
+            alphaMode="BLEND" if translucent else "OPAQUE",
+            doubleSided=part.double_sided,
+        )
         # a new mesh rather than a copy: copy() drops the normals computed here
-        mesh = trimesh.Trimesh(vertices=part.mesh.vertices, faces=part.mesh.faces,
-                               vertex_normals=part.mesh.vertex_normals,
-                               visual=trimesh.visual.TextureVisuals(material=material), process=False)
+        mesh = trimesh.Trimesh(
+            vertices=part.mesh.vertices,
+            faces=part.mesh.faces,
+            vertex_normals=part.mesh.vertex_normals,
+            visual=trimesh.visual.TextureVisuals(material=material),
+            process=False,
+        )
         scene.add_geometry(mesh, node_name=part.name, geom_name=part.name, parent_node_name=part.group)
     return scene
 
 
 def _colored(part: ScenePart) -> trimesh.Trimesh:
     rgba = np.round(np.asarray(part.color) * 255).astype(np.uint8)
-    return trimesh.Trimesh(vertices=part.mesh.vertices, faces=part.mesh.faces,
-                           vertex_colors=np.tile(rgba, (len(part.mesh.vertices), 1)), process=False)
+    return trimesh.Trimesh(
+        vertices=part.mesh.vertices,
+        faces=part.mesh.faces,
+        vertex_colors=np.tile(rgba, (len(part.mesh.vertices), 1)),
+        process=False,
+    )
 
 
 # --------------------------------------------------------------------------- exporters
 
+
 def _glb(parts: list[ScenePart], root: str) -> bytes:
-    return trimesh.exchange.gltf.export_glb(_gltf_scene(parts, root, y_up=True), include_normals=True,
-                                            tree_postprocessor=_set_buffer_view_targets)
+    return trimesh.exchange.gltf.export_glb(
+        _gltf_scene(parts, root, y_up=True), include_normals=True, tree_postprocessor=_set_buffer_view_targets
+    )
 
 
 def _gltf(parts: list[ScenePart], root: str) -> bytes:
@@ -289,12 +334,16 @@ def _gltf(parts: list[ScenePart], root: str) -> bytes:
     glb = _glb(parts, root)
     header_length, chunk_header = 12, 8
     json_length = struct.unpack_from("<I", glb, header_length)[0]
-    tree = json.loads(glb[header_length + chunk_header:header_length + chunk_header + json_length])
+    tree = json.loads(glb[header_length + chunk_header : header_length + chunk_header + json_length])
     binary_start = header_length + chunk_header + json_length
     binary_length = struct.unpack_from("<I", glb, binary_start)[0]
-    binary = glb[binary_start + chunk_header:binary_start + chunk_header + binary_length]
-    tree["buffers"] = [{"byteLength": len(binary),
-                        "uri": "data:application/octet-stream;base64," + base64.b64encode(binary).decode("ascii")}]
+    binary = glb[binary_start + chunk_header : binary_start + chunk_header + binary_length]
+    tree["buffers"] = [
+        {
+            "byteLength": len(binary),
+            "uri": "data:application/octet-stream;base64," + base64.b64encode(binary).decode("ascii"),
+        }
+    ]
     return json.dumps(tree, separators=(",", ":")).encode("utf-8")
 
 
@@ -317,8 +366,9 @@ def _obj(parts: list[ScenePart], root: str) -> bytes:
     scene = trimesh.Scene()
     for part in parts:
         scene.add_geometry(_colored(part), node_name=part.name, geom_name=part.name)
-    text = trimesh.exchange.obj.export_obj(scene, include_normals=False, include_texture=False,
-                                           header=f"spherebench {root}")
+    text = trimesh.exchange.obj.export_obj(
+        scene, include_normals=False, include_texture=False, header=f"spherebench {root}"
+    )
     return text.encode("utf-8")
 
 
@@ -346,8 +396,14 @@ def mesh_format(path: str | Path, what: str = "mesh file") -> str:
     return format_of(path, EXPORTERS, what, "mesh")
 
 
-def scene_bytes(world: World, records: Iterable[dict[str, Any]] = (), *, file_format: str = ".glb",
-                rim_shells: bool = False, tube_radius: float | None = None) -> bytes:
+def scene_bytes(
+    world: World,
+    records: Iterable[dict[str, Any]] = (),
+    *,
+    file_format: str = ".glb",
+    rim_shells: bool = False,
+    tube_radius: float | None = None,
+) -> bytes:
     """The scene encoded in ``file_format`` (a key of ``EXPORTERS``)."""
     if file_format not in EXPORTERS:
         raise UsageError(f"unknown mesh format {file_format!r}; use one of {', '.join(EXPORTERS)}")
@@ -355,11 +411,16 @@ def scene_bytes(world: World, records: Iterable[dict[str, Any]] = (), *, file_fo
     return EXPORTERS[file_format](parts, root_node(world.name))
 
 
-def write_mesh(path: str | Path, world: World, records: Iterable[dict[str, Any]] = (), *,
-               rim_shells: bool = False, tube_radius: float | None = None) -> None:
+def write_mesh(
+    path: str | Path,
+    world: World,
+    records: Iterable[dict[str, Any]] = (),
+    *,
+    rim_shells: bool = False,
+    tube_radius: float | None = None,
+) -> None:
     """Write the scene to ``path``, its format from the extension, atomically."""
-    data = scene_bytes(world, records, file_format=mesh_format(path), rim_shells=rim_shells,
-                       tube_radius=tube_radius)
+    data = scene_bytes(world, records, file_format=mesh_format(path), rim_shells=rim_shells, tube_radius=tube_radius)
     write_atomic(path, data)
 
 

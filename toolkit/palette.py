@@ -15,7 +15,7 @@ colour-blind viewers.
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 
 def _hex(code: str, alpha: float = 1.0) -> tuple[float, float, float, float]:
@@ -30,28 +30,31 @@ def _hex(code: str, alpha: float = 1.0) -> tuple[float, float, float, float]:
 # in brackets), keeping each entry with CIELAB L* <= 75 (a thin line stays
 # visible on white) that is CIEDE2000 >= 17 from every colour kept before it
 # and >= 20 from START_COLOR, GOAL_COLOR and OBSTACLE_COLOR.
-PLANNER_PALETTE = tuple(_hex(c) for c in (
-    "#0072B2",  # Okabe-Ito blue
-    "#E69F00",  # Okabe-Ito orange
-    "#CC79A7",  # Okabe-Ito reddish purple
-    "#56B4E9",  # Okabe-Ito sky blue
-    "#B600FF",  # glasbey [2] violet
-    "#79525F",  # glasbey [7] mauve brown
-    "#B0A5FF",  # glasbey [9] lavender
-    "#376A62",  # glasbey [12] dark teal
-    "#D3008C",  # glasbey [13] magenta
-    "#B8BB02",  # glasbey [19] olive yellow
-    "#56652B",  # glasbey [25] moss
-    "#FF3465",  # glasbey [28] rose red
-    "#AE093F",  # glasbey [32] crimson
-    "#14CBD2",  # glasbey [129] turquoise
-    "#EEA591",  # glasbey [195] salmon
-    "#8C7800",  # glasbey [206] ochre
-))
+PLANNER_PALETTE = tuple(
+    _hex(c)
+    for c in (
+        "#0072B2",  # Okabe-Ito blue
+        "#E69F00",  # Okabe-Ito orange
+        "#CC79A7",  # Okabe-Ito reddish purple
+        "#56B4E9",  # Okabe-Ito sky blue
+        "#B600FF",  # glasbey [2] violet
+        "#79525F",  # glasbey [7] mauve brown
+        "#B0A5FF",  # glasbey [9] lavender
+        "#376A62",  # glasbey [12] dark teal
+        "#D3008C",  # glasbey [13] magenta
+        "#B8BB02",  # glasbey [19] olive yellow
+        "#56652B",  # glasbey [25] moss
+        "#FF3465",  # glasbey [28] rose red
+        "#AE093F",  # glasbey [32] crimson
+        "#14CBD2",  # glasbey [129] turquoise
+        "#EEA591",  # glasbey [195] salmon
+        "#8C7800",  # glasbey [206] ochre
+    )
+)
 START_COLOR = _hex("#009E73")
 GOAL_COLOR = _hex("#D55E00")
 OBSTACLE_COLOR = _hex("#8F8F8F")
-RIM_COLOR = _hex("#C8C8C8", 0.25)      # translucent: the obstacle shows through its rim shell
+RIM_COLOR = _hex("#C8C8C8", 0.25)  # translucent: the obstacle shows through its rim shell
 BOUNDARY_COLOR = _hex("#9EC3E6", 0.12)  # translucent: everything inside shows through
 
 

@@ -23,8 +23,9 @@ True
 from __future__ import annotations
 
 import enum
+from collections.abc import Callable
 from dataclasses import KW_ONLY, dataclass, field
-from typing import Any, Callable, ClassVar
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -63,11 +64,13 @@ class Budget:
     iterations: int | None = None
 
     def __post_init__(self):
-        if not (isinstance(self.time_limit_s, (int, float)) and self.time_limit_s > 0
-                and np.isfinite(self.time_limit_s)):
+        if not (
+            isinstance(self.time_limit_s, (int, float)) and self.time_limit_s > 0 and np.isfinite(self.time_limit_s)
+        ):
             raise ParameterError(f"time limit must be a finite number of seconds > 0, got {self.time_limit_s!r}")
-        if self.iterations is not None and (isinstance(self.iterations, bool) or not isinstance(self.iterations, int)
-                                            or self.iterations < 1):
+        if self.iterations is not None and (
+            isinstance(self.iterations, bool) or not isinstance(self.iterations, int) or self.iterations < 1
+        ):
             raise ParameterError(f"iterations must be a whole number >= 1, got {self.iterations!r}")
 
 
@@ -90,7 +93,7 @@ class Problem:
         return self.world.goal_tolerance
 
 
-def invalid_endpoint(point_valid: Callable[[Any], bool], problem: "Problem") -> tuple[Status, str] | None:
+def invalid_endpoint(point_valid: Callable[[Any], bool], problem: Problem) -> tuple[Status, str] | None:
     """(status, message) if the problem's start or goal is not a valid point, else None.
 
     The check every planner makes before it plans, so that all of them answer an
@@ -202,7 +205,9 @@ class ParamSpec:
             if self.kind is int and isinstance(value, float) and not value.is_integer():
                 raise ValueError
         except (TypeError, ValueError):
-            raise ParameterError(f"{planner}: parameter {self.name} must be {self.kind.__name__}, got {value!r}") from None
+            raise ParameterError(
+                f"{planner}: parameter {self.name} must be {self.kind.__name__}, got {value!r}"
+            ) from None
         if isinstance(coerced, float) and not np.isfinite(coerced):
             raise ParameterError(f"{planner}: parameter {self.name} must be finite, got {value!r}")
         if self.low is not None and (coerced < self.low or (coerced == self.low and not self.low_inclusive)):

@@ -31,11 +31,11 @@ Python functions: everything works, slower.
 
 from __future__ import annotations
 
-import fcl
-import numpy as np
-
 import os
 from typing import Any
+
+import fcl
+import numpy as np
 
 from toolkit.geometry import norms
 from toolkit.world import World
@@ -56,9 +56,11 @@ CORE: Any = _compiled_core()
 """The compiled core module (``toolkit._core``), or None: the checker and the A* core in C."""
 COMPILED = CORE is not None
 """Whether the compiled core is in use."""
-MISSING_CORE_NOTE = ("note: the compiled core (toolkit._core) is not installed, so the checker runs on FCL's broad "
-                     "phase with numpy and the A* in plain Python: the same answers, slower (the A* 35-95x, "
-                     "OMPL's planners 4-13x); install with a C compiler to get it")
+MISSING_CORE_NOTE = (
+    "note: the compiled core (toolkit._core) is not installed, so the checker runs on FCL's broad "
+    "phase with numpy and the A* in plain Python: the same answers, slower (the A* 35-95x, "
+    "OMPL's planners 4-13x); install with a C compiler to get it"
+)
 
 # "grid": the compiled uniform grid (the default, fast); "fcl": FCL's dynamic AABB tree (the reference)
 BROAD_PHASES = ("grid", "fcl")
@@ -94,8 +96,9 @@ class CheckCounts:
 
     points = property(lambda self: self._core.points, lambda self, value: setattr(self._core, "points", value))
     motions = property(lambda self: self._core.motions, lambda self, value: setattr(self._core, "motions", value))
-    clearances = property(lambda self: self._core.clearances,
-                          lambda self, value: setattr(self._core, "clearances", value))
+    clearances = property(
+        lambda self: self._core.clearances, lambda self, value: setattr(self._core, "clearances", value)
+    )
 
     @property
     def total(self) -> int:
@@ -142,9 +145,14 @@ class ValidityChecker:
         self._margin = 1e-6 * max(1.0, world.boundary.radius)
         centre = world.boundary.center
         if COMPILED:
-            self._core: Any = CORE.Checker(world.obstacles, float(world.safety_rim),
-                                       (float(centre[0]), float(centre[1]), float(centre[2])),
-                                       float(world.boundary.radius), float(self._wall), self._margin)
+            self._core: Any = CORE.Checker(
+                world.obstacles,
+                float(world.safety_rim),
+                (float(centre[0]), float(centre[1]), float(centre[2])),
+                float(world.boundary.radius),
+                float(self._wall),
+                self._margin,
+            )
         else:
             self._core = _Counters()
         self.counts = CheckCounts(self._core)
@@ -205,8 +213,9 @@ class ValidityChecker:
         probe = fcl.CollisionObject(fcl.Box(*size), fcl.Transform((lo + hi) / 2))
         data = fcl.CollisionData(request=self._probe_request)
         self._manager.collide(probe, data, fcl.defaultCollisionCallback)
-        found = {self._index_of_geometry.get(id(c.o1), self._index_of_geometry.get(id(c.o2)))
-                 for c in data.result.contacts}
+        found = {
+            self._index_of_geometry.get(id(c.o1), self._index_of_geometry.get(id(c.o2))) for c in data.result.contacts
+        }
         return np.array(sorted(k for k in found if k is not None), dtype=np.intp)
 
     def _fcl_motions_valid_from(self, p: np.ndarray, targets: np.ndarray) -> np.ndarray:
@@ -219,16 +228,15 @@ class ValidityChecker:
         near = self.fcl_candidates(np.minimum(targets.min(axis=0), p), np.maximum(targets.max(axis=0), p))
         if not near.size:
             return ok
-        centers, grown = self._centers[near], self._grown[near]             # (m, 3), (m,)
+        centers, grown = self._centers[near], self._grown[near]  # (m, 3), (m,)
         ok &= bool(np.all(norms(centers - p) > grown))
-        d = targets - p                                                     # (n, 3)
-        dd = (d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]) + d[:, 2] * d[:, 2]    # (n,)
-        r = centers - p                                                     # (m, 3)
-        dot = ((d[:, None, 0] * r[None, :, 0] + d[:, None, 1] * r[None, :, 1])
-               + d[:, None, 2] * r[None, :, 2])                             # (n, m)
+        d = targets - p  # (n, 3)
+        dd = (d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]) + d[:, 2] * d[:, 2]  # (n,)
+        r = centers - p  # (m, 3)
+        dot = (d[:, None, 0] * r[None, :, 0] + d[:, None, 1] * r[None, :, 1]) + d[:, None, 2] * r[None, :, 2]  # (n, m)
         with np.errstate(invalid="ignore", divide="ignore"):
             t = np.clip(np.where(dd[:, None] != 0.0, dot / dd[:, None], 0.0), 0.0, 1.0)
-        closest = p + t[:, :, None] * d[:, None, :]                          # (n, m, 3)
+        closest = p + t[:, :, None] * d[:, None, :]  # (n, m, 3)
         shape = (len(targets), len(near))
         ok &= np.all(norms(centers[None, :, :] - targets[:, None, :]).reshape(shape) > grown, axis=1)
         ok &= np.all(norms(centers[None, :, :] - closest).reshape(shape) > grown, axis=1)

@@ -22,10 +22,11 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 import numpy as np
 
@@ -38,8 +39,17 @@ DEFAULT_SAFETY_RIM = 0.0
 # (or a hostile one) from exhausting memory while it is validated.
 MAX_OBSTACLES = 250_000
 
-TOP_LEVEL_KEYS = ("name", "description", "boundary", "safety_rim", "start", "goal",
-                  "goal_tolerance", "obstacles", "planners")
+TOP_LEVEL_KEYS = (
+    "name",
+    "description",
+    "boundary",
+    "safety_rim",
+    "start",
+    "goal",
+    "goal_tolerance",
+    "obstacles",
+    "planners",
+)
 BOUNDARY_KEYS = ("center", "radius")
 OBSTACLE_KEYS = ("center", "radius", "name")
 
@@ -113,6 +123,7 @@ class World:
 
 # --------------------------------------------------------------------------- loading
 
+
 def load_world(path: str | Path) -> World:
     """Read, validate and return the world in ``path``.
 
@@ -124,8 +135,9 @@ def load_world(path: str | Path) -> World:
     return world_from_dict(data, source=str(path), default_name=path.stem, check_points=True)
 
 
-def world_from_dict(data: Any, *, source: str = "<world>", default_name: str = "world",
-                    check_points: bool = True) -> World:
+def world_from_dict(
+    data: Any, *, source: str = "<world>", default_name: str = "world", check_points: bool = True
+) -> World:
     """Validate a contract-shaped dictionary and build a ``World``.
 
     ``check_points`` also refuses a start or goal outside the boundary or inside
@@ -141,8 +153,10 @@ def world_from_dict(data: Any, *, source: str = "<world>", default_name: str = "
     if not isinstance(boundary_data, dict):
         raise where.error("boundary", f"must be an object with {', '.join(BOUNDARY_KEYS)}, got {_kind(boundary_data)}")
     _refuse_unknown_keys(boundary_data, BOUNDARY_KEYS, where, "boundary.")
-    boundary = Sphere(_point(_required(boundary_data, "center", where, "boundary."), where, "boundary.center"),
-                      _positive(_required(boundary_data, "radius", where, "boundary."), where, "boundary.radius"))
+    boundary = Sphere(
+        _point(_required(boundary_data, "center", where, "boundary."), where, "boundary.center"),
+        _positive(_required(boundary_data, "radius", where, "boundary."), where, "boundary.radius"),
+    )
 
     rim = _number(data.get("safety_rim", DEFAULT_SAFETY_RIM), where, "safety_rim")
     if rim < 0:
@@ -171,11 +185,17 @@ def world_from_dict(data: Any, *, source: str = "<world>", default_name: str = "
     if not isinstance(planners, dict) or not all(isinstance(v, dict) for v in planners.values()):
         raise where.error("planners", "must be an object mapping planner names to parameter objects")
 
-    world = World(boundary=boundary, obstacles=obstacles,
-                  start=_point(_required(data, "start", where), where, "start"),
-                  goal=_point(_required(data, "goal", where), where, "goal"),
-                  safety_rim=rim, goal_tolerance=tolerance, name=name, description=description,
-                  planners={k: dict(v) for k, v in planners.items()})
+    world = World(
+        boundary=boundary,
+        obstacles=obstacles,
+        start=_point(_required(data, "start", where), where, "start"),
+        goal=_point(_required(data, "goal", where), where, "goal"),
+        safety_rim=rim,
+        goal_tolerance=tolerance,
+        name=name,
+        description=description,
+        planners={k: dict(v) for k, v in planners.items()},
+    )
     if check_points:
         for field_name in ("start", "goal"):
             problem = point_problem(world, getattr(world, field_name))
@@ -194,19 +214,24 @@ def point_problem(world: World, point) -> str:
     rim = world.safety_rim
     reach = float(np.linalg.norm(p - centre))
     if not reach <= world.boundary.radius - rim:
-        return (f"{list(point)} is outside the boundary: distance {reach:.6g} from its centre, "
-                f"more than radius {world.boundary.radius:g} - safety_rim {rim:g}")
+        return (
+            f"{list(point)} is outside the boundary: distance {reach:.6g} from its centre, "
+            f"more than radius {world.boundary.radius:g} - safety_rim {rim:g}"
+        )
     if world.obstacles:
         gaps = np.linalg.norm(world.obstacle_centers - p, axis=1) - (world.obstacle_radii + rim)
         inside = np.flatnonzero(~(gaps > 0))
         if inside.size:
             k = int(inside[0])
-            return (f"{list(point)} is inside obstacles[{k}] grown by the safety rim "
-                    f"(radius {world.obstacles[k].radius:g} + rim {rim:g})")
+            return (
+                f"{list(point)} is inside obstacles[{k}] grown by the safety rim "
+                f"(radius {world.obstacles[k].radius:g} + rim {rim:g})"
+            )
     return ""
 
 
 # --------------------------------------------------------------------------- field helpers
+
 
 class _Where:
     """Formats errors as ``file: field: problem``."""
@@ -278,8 +303,10 @@ def _refuse_duplicates(obstacles: tuple[Sphere, ...], where: _Where) -> None:
     for index, sphere in enumerate(obstacles):
         key = (sphere.center, sphere.radius)
         if key in first_seen:
-            raise where.error(f"obstacles[{index}]", f"duplicates obstacles[{first_seen[key]}] "
-                                                     "(same center and radius); remove one of them")
+            raise where.error(
+                f"obstacles[{index}]",
+                f"duplicates obstacles[{first_seen[key]}] (same center and radius); remove one of them",
+            )
         first_seen[key] = index
 
 
@@ -291,6 +318,8 @@ def _obstacle(entry: Any, index: int, where: _Where) -> Sphere:
     name = entry.get("name")
     if name is not None and not isinstance(name, str):
         raise where.error(f"{prefix}.name", f"must be a string, got {_kind(name)}")
-    return Sphere(_point(_required(entry, "center", where, f"{prefix}."), where, f"{prefix}.center"),
-                  _positive(_required(entry, "radius", where, f"{prefix}."), where, f"{prefix}.radius"),
-                  name)
+    return Sphere(
+        _point(_required(entry, "center", where, f"{prefix}."), where, f"{prefix}.center"),
+        _positive(_required(entry, "radius", where, f"{prefix}."), where, f"{prefix}.radius"),
+        name,
+    )

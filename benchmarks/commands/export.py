@@ -29,17 +29,32 @@ LOG_FORMATS = (".log",)
 
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
-        "export", help="write a world and its paths as a mesh, a picture or an OMPL log",
+        "export",
+        help="write a world and its paths as a mesh, a picture or an OMPL log",
         description="Write WORLD (and, with --results, the paths its runs found) in the format --out's "
-                    "extension names: " + ", ".join(MESH_FORMATS) + " (3D scene), "
-                    + ", ".join(PICTURE_FORMATS) + " (picture), .log (OMPL benchmark log, needs --results).")
-    parser.add_argument("world", metavar="WORLD", help="world file (JSON, see docs/world-format.md) or a bundled world's name")
+        "extension names: "
+        + ", ".join(MESH_FORMATS)
+        + " (3D scene), "
+        + ", ".join(PICTURE_FORMATS)
+        + " (picture), .log (OMPL benchmark log, needs --results).",
+    )
+    parser.add_argument(
+        "world", metavar="WORLD", help="world file (JSON, see docs/world-format.md) or a bundled world's name"
+    )
     parser.add_argument("--results", metavar="FILE", help="results file from bench run --json: draw its paths")
     parser.add_argument("--out", metavar="FILE", required=True, help="file to write; its extension picks the format")
-    parser.add_argument("--rim-shells", action="store_true",
-                        help="meshes: also show each obstacle grown by the safety rim (translucent)")
-    parser.add_argument("--tube-radius", type=options.positive_float, default=None, metavar="LENGTH",
-                        help="meshes: radius of the path tubes (default 1%% of the boundary radius)")
+    parser.add_argument(
+        "--rim-shells",
+        action="store_true",
+        help="meshes: also show each obstacle grown by the safety rim (translucent)",
+    )
+    parser.add_argument(
+        "--tube-radius",
+        type=options.positive_float,
+        default=None,
+        metavar="LENGTH",
+        help="meshes: radius of the path tubes (default 1%% of the boundary radius)",
+    )
     parser.set_defaults(handler=main)
 
 
@@ -47,7 +62,9 @@ def main(args: argparse.Namespace) -> int:
     suffix = Path(args.out).suffix.lower()
     known = MESH_FORMATS + PICTURE_FORMATS + LOG_FORMATS
     if suffix not in known:
-        raise UsageError(f"--out {args.out}: unknown format {suffix or '(no extension)'!r}; use one of {', '.join(known)}")
+        raise UsageError(
+            f"--out {args.out}: unknown format {suffix or '(no extension)'!r}; use one of {', '.join(known)}"
+        )
     if suffix in LOG_FORMATS and not args.results:
         raise UsageError(f"--out {args.out}: an OMPL log is made of runs; give them with --results FILE")
     world = load_world(resolve_world(args.world))
@@ -59,14 +76,17 @@ def main(args: argparse.Namespace) -> int:
         records = results.runs_of(world.name)
         if not records:
             names = sorted({r["world"] for r in results.runs})
-            raise UsageError(f"{args.results}: no runs of world {world.name!r} (it has runs of: "
-                             f"{', '.join(names) or 'none'})")
+            raise UsageError(
+                f"{args.results}: no runs of world {world.name!r} (it has runs of: {', '.join(names) or 'none'})"
+            )
 
     if suffix in MESH_FORMATS:
         from toolkit.mesh import write_mesh
+
         write_mesh(args.out, world, records, rim_shells=args.rim_shells, tube_radius=args.tube_radius)
     elif suffix in PICTURE_FORMATS:
         from toolkit.plot import write_world_picture
+
         write_world_picture(args.out, world, records)
     else:
         ompl_log.write_benchmark_log(args.out, results.document, world.name)

@@ -17,24 +17,45 @@ DEFAULT_SWEEP = ",".join(f"{w:g}" for w in paper.SWEEP_WEIGHTS)
 
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
-        "paper", help="reproduce the paper's Table 1: F against F* on its six scenarios",
+        "paper",
+        help="reproduce the paper's Table 1: F against F* on its six scenarios",
         description="Run astar-w1 (the original F) and astar (the paper's F*) on the worlds that model the "
-                    "paper's Fig. 1(a)-(c) and 2(a)-(c), print them beside the paper's Table 1 and judge "
-                    "the paper's claims.")
-    parser.add_argument("--repeats", type=options.positive_int, default=paper.DEFAULT_REPEATS,
-                        help=f"runs per planner and world; the time is their median (default {paper.DEFAULT_REPEATS})")
+        "paper's Fig. 1(a)-(c) and 2(a)-(c), print them beside the paper's Table 1 and judge "
+        "the paper's claims.",
+    )
+    parser.add_argument(
+        "--repeats",
+        type=options.positive_int,
+        default=paper.DEFAULT_REPEATS,
+        help=f"runs per planner and world; the time is their median (default {paper.DEFAULT_REPEATS})",
+    )
     parser.add_argument("--markdown", metavar="FILE", help="write the report (table, claims, sweep) as Markdown")
     parser.add_argument("--json", metavar="FILE", help="write the rows as JSON: a list, one row per figure")
-    parser.add_argument("--sweep", nargs="?", const=DEFAULT_SWEEP, default=None, metavar="WEIGHTS",
-                        help=f"also run astar at each weight (comma-separated, default {DEFAULT_SWEEP}) "
-                             "and show expansions and path length against the weight")
-    parser.add_argument("--figures", default=None, metavar="LIST",
-                        help="only these figures, e.g. 1-a,2-c (default: all six)")
-    parser.add_argument("--worlds", default=None, metavar="DIR",
-                        help="folder holding single, multi, crowded, cup, wall and pocket.json "
-                             "(default: the bundled worlds)")
-    parser.add_argument("--time-limit", type=options.positive_float, default=paper.DEFAULT_TIME_LIMIT_S,
-                        metavar="SECONDS", help=f"time limit of each run (default {paper.DEFAULT_TIME_LIMIT_S:g})")
+    parser.add_argument(
+        "--sweep",
+        nargs="?",
+        const=DEFAULT_SWEEP,
+        default=None,
+        metavar="WEIGHTS",
+        help=f"also run astar at each weight (comma-separated, default {DEFAULT_SWEEP}) "
+        "and show expansions and path length against the weight",
+    )
+    parser.add_argument(
+        "--figures", default=None, metavar="LIST", help="only these figures, e.g. 1-a,2-c (default: all six)"
+    )
+    parser.add_argument(
+        "--worlds",
+        default=None,
+        metavar="DIR",
+        help="folder holding single, multi, crowded, cup, wall and pocket.json (default: the bundled worlds)",
+    )
+    parser.add_argument(
+        "--time-limit",
+        type=options.positive_float,
+        default=paper.DEFAULT_TIME_LIMIT_S,
+        metavar="SECONDS",
+        help=f"time limit of each run (default {paper.DEFAULT_TIME_LIMIT_S:g})",
+    )
     parser.set_defaults(handler=main)
 
 
@@ -69,8 +90,9 @@ def main(args: argparse.Namespace) -> int:
 
     def on_row(row) -> None:
         if progress:
-            sys.stderr.write(f"{row['figure']} {row['world']}: F {row['F']['time_s']:.3g} s, "
-                             f"F* {row['F*']['time_s']:.3g} s\n")
+            sys.stderr.write(
+                f"{row['figure']} {row['world']}: F {row['F']['time_s']:.3g} s, F* {row['F*']['time_s']:.3g} s\n"
+            )
 
     rows = paper.paper_rows(cases, repeats=args.repeats, time_limit_s=args.time_limit, on_row=on_row)
     sweep = paper.weight_sweep(cases, weights, time_limit_s=args.time_limit) if weights else None

@@ -13,10 +13,12 @@ from toolkit.planner import make_planner, planner_names
 
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
-        "planners", help="list the planners, their capabilities and parameters",
+        "planners",
+        help="list the planners, their capabilities and parameters",
         description="List each registered planner: asymptotically optimal or not, anytime or not, whether the "
-                    "same seed gives the same path, and its parameters with defaults and ranges "
-                    "(set them with bench run --param PLANNER.NAME=VALUE or a world file's \"planners\" key).")
+        "same seed gives the same path, and its parameters with defaults and ranges "
+        '(set them with bench run --param PLANNER.NAME=VALUE or a world file\'s "planners" key).',
+    )
     parser.add_argument("names", nargs="*", metavar="NAME", help="planners to describe (default: all)")
     parser.add_argument("--json", action="store_true", help="print the description as JSON")
     parser.set_defaults(handler=main)
@@ -33,8 +35,16 @@ def describe(name: str) -> dict[str, Any]:
         "asymptotically_optimal": bool(planner.asymptotically_optimal),
         "anytime": bool(planner.anytime),
         "reproducible": planner.reproducible,
-        "params": [{"name": spec.name, "type": spec.kind.__name__, "default": spec.default,
-                    "range": spec.describe_range(), "doc": spec.doc} for spec in planner.PARAMS],
+        "params": [
+            {
+                "name": spec.name,
+                "type": spec.kind.__name__,
+                "default": spec.default,
+                "range": spec.describe_range(),
+                "doc": spec.doc,
+            }
+            for spec in planner.PARAMS
+        ],
     }
 
 
@@ -42,8 +52,9 @@ def planner_table(descriptions: list[dict[str, Any]]) -> str:
     """The overview: one row per planner."""
     rows = [("planner", "implementation", "asympt. optimal", "anytime", "same seed, same path")]
     for d in descriptions:
-        rows.append((d["name"], d["implementation"], _yes(d["asymptotically_optimal"]), _yes(d["anytime"]),
-                     d["reproducible"]))
+        rows.append(
+            (d["name"], d["implementation"], _yes(d["asymptotically_optimal"]), _yes(d["anytime"]), d["reproducible"])
+        )
     return report.columns(rows)
 
 

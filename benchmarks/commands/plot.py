@@ -16,13 +16,19 @@ from toolkit.files import check_writable
 
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
-        "plot", help="draw a results file: paths in 3D and box plots per planner",
+        "plot",
+        help="draw a results file: paths in 3D and box plots per planner",
         description="Draw RESULTS (from bench run --json): per world, the paths in 3D, box plots of time, "
-                    "path length and clearance per planner, and the best cost over time of anytime planners.")
+        "path length and clearance per planner, and the best cost over time of anytime planners.",
+    )
     parser.add_argument("results", metavar="RESULTS", help="results file from bench run --json")
     parser.add_argument("--out", metavar="FILE", required=True, help="picture to write: .png, .svg or .pdf")
-    parser.add_argument("--worlds", metavar="NAMES", default=None,
-                        help="comma-separated world names to draw (default: every world in RESULTS)")
+    parser.add_argument(
+        "--worlds",
+        metavar="NAMES",
+        default=None,
+        help="comma-separated world names to draw (default: every world in RESULTS)",
+    )
     parser.set_defaults(handler=main)
 
 
@@ -38,7 +44,9 @@ def main(args: argparse.Namespace) -> int:
         known = {w.name: w for w in worlds}
         for name in wanted:
             if name not in known:
-                raise UsageError(f"--worlds: {args.results} has no world {name!r} (it has: {', '.join(known) or 'none'})")
+                raise UsageError(
+                    f"--worlds: {args.results} has no world {name!r} (it has: {', '.join(known) or 'none'})"
+                )
         worlds = [known[n] for n in wanted]
     if not worlds:
         raise UsageError(f"{args.results}: holds no worlds to draw")

@@ -12,8 +12,15 @@ from typing import Any
 from benchmarks import journal, options, report
 from benchmarks import outputs as extra_outputs
 from benchmarks.progress import ProgressBar, wanted
-from benchmarks.runner import (DEFAULT_PLANNERS, SimplifyOptions, WorldEntry, objective_spec, plan_runs,
-                               planner_params, run_benchmark)
+from benchmarks.runner import (
+    DEFAULT_PLANNERS,
+    SimplifyOptions,
+    WorldEntry,
+    objective_spec,
+    plan_runs,
+    planner_params,
+    run_benchmark,
+)
 from toolkit.errors import UsageError
 from toolkit.files import check_writable, write_atomic
 from toolkit.planner import Problem, make_planner
@@ -22,36 +29,75 @@ from toolkit.validity import COMPILED, MISSING_CORE_NOTE
 
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
-        "run", help="benchmark planners on world files",
-        description="Run each planner --runs times on each world and print a comparison table.")
-    parser.add_argument("worlds", nargs="+", metavar="WORLD", help="world files (JSON, see docs/world-format.md), or bundled worlds' names (bench worlds)")
-    parser.add_argument("--planners", default=None,
-                        help=f"comma-separated planner names, or 'all' (default: {','.join(DEFAULT_PLANNERS)})")
+        "run",
+        help="benchmark planners on world files",
+        description="Run each planner --runs times on each world and print a comparison table.",
+    )
+    parser.add_argument(
+        "worlds",
+        nargs="+",
+        metavar="WORLD",
+        help="world files (JSON, see docs/world-format.md), or bundled worlds' names (bench worlds)",
+    )
+    parser.add_argument(
+        "--planners",
+        default=None,
+        help=f"comma-separated planner names, or 'all' (default: {','.join(DEFAULT_PLANNERS)})",
+    )
     parser.add_argument("--runs", type=options.positive_int, default=10, help="runs per planner and world (default 10)")
-    parser.add_argument("--time-limit", type=options.positive_float, default=1.0, metavar="SECONDS",
-                        help="time limit of each run in seconds (default 1)")
-    parser.add_argument("--seed", type=options.positive_int, default=1,
-                        help="seed of run 0; run r uses seed+r (default 1)")
-    parser.add_argument("--iterations", type=options.positive_int, default=None, metavar="N",
-                        help="anytime planners stop improving after N more iterations (or at the time limit): "
-                             "makes their paths reproducible for a seed; PRM and PRM* are multi-threaded and "
-                             "keep using the time limit")
-    parser.add_argument("--jobs", type=options.positive_int, default=1, help="runs at once, in that many worker processes (default 1)")
-    parser.add_argument("--param", action="append", metavar="PLANNER.NAME=VALUE",
-                        help="set a planner parameter, e.g. astar.step=0.25 (repeatable; overrides the world file)")
-    parser.add_argument("--objective", choices=("length", "clearance"), default=None,
-                        help="what optimizing planners optimize: path length (default) or minimum clearance; "
-                             "the A* and planners that stop at their first path ignore it")
-    parser.add_argument("--simplify", action="store_true",
-                        help="run OMPL's PathSimplifier on every planner's path (the A*'s too) and report raw and "
-                             "simplified length and clearance")
+    parser.add_argument(
+        "--time-limit",
+        type=options.positive_float,
+        default=1.0,
+        metavar="SECONDS",
+        help="time limit of each run in seconds (default 1)",
+    )
+    parser.add_argument(
+        "--seed", type=options.positive_int, default=1, help="seed of run 0; run r uses seed+r (default 1)"
+    )
+    parser.add_argument(
+        "--iterations",
+        type=options.positive_int,
+        default=None,
+        metavar="N",
+        help="anytime planners stop improving after N more iterations (or at the time limit): "
+        "makes their paths reproducible for a seed; PRM and PRM* are multi-threaded and "
+        "keep using the time limit",
+    )
+    parser.add_argument(
+        "--jobs", type=options.positive_int, default=1, help="runs at once, in that many worker processes (default 1)"
+    )
+    parser.add_argument(
+        "--param",
+        action="append",
+        metavar="PLANNER.NAME=VALUE",
+        help="set a planner parameter, e.g. astar.step=0.25 (repeatable; overrides the world file)",
+    )
+    parser.add_argument(
+        "--objective",
+        choices=("length", "clearance"),
+        default=None,
+        help="what optimizing planners optimize: path length (default) or minimum clearance; "
+        "the A* and planners that stop at their first path ignore it",
+    )
+    parser.add_argument(
+        "--simplify",
+        action="store_true",
+        help="run OMPL's PathSimplifier on every planner's path (the A*'s too) and report raw and "
+        "simplified length and clearance",
+    )
     parser.add_argument("--smooth", action="store_true", help="with --simplify: add B-spline smoothing")
     parser.add_argument("--json", metavar="FILE", help="write the results file (spherebench-results/1)")
     parser.add_argument("--csv", metavar="FILE", help="write one CSV row per run")
-    parser.add_argument("--resume", action="store_true",
-                        help="continue an interrupted benchmark: skip the runs already in --json FILE (or its journal)")
+    parser.add_argument(
+        "--resume",
+        action="store_true",
+        help="continue an interrupted benchmark: skip the runs already in --json FILE (or its journal)",
+    )
     extra_outputs.add_arguments(parser)
-    parser.add_argument("--quiet", action="store_true", help="no progress bar (it is also off when stderr is not a terminal)")
+    parser.add_argument(
+        "--quiet", action="store_true", help="no progress bar (it is also off when stderr is not a terminal)"
+    )
     parser.set_defaults(handler=main)
 
 
@@ -90,10 +136,17 @@ class RunRequest:
     @property
     def settings(self) -> dict[str, Any]:
         """The settings recorded in the results file and journal (and compared by --resume)."""
-        return {"runs": self.runs, "time_limit_s": self.time_limit_s, "seed": self.seed, "planners": self.planners,
-                "jobs": self.jobs, "iterations": self.iterations, "overrides": self.overrides,
-                "objective": self.objective or "length",
-                "simplify": None if self.simplify is None else {"smooth": self.simplify.smooth}}
+        return {
+            "runs": self.runs,
+            "time_limit_s": self.time_limit_s,
+            "seed": self.seed,
+            "planners": self.planners,
+            "jobs": self.jobs,
+            "iterations": self.iterations,
+            "overrides": self.overrides,
+            "objective": self.objective or "length",
+            "simplify": None if self.simplify is None else {"smooth": self.simplify.smooth},
+        }
 
 
 @dataclass
@@ -118,14 +171,28 @@ def build_request(args: argparse.Namespace) -> RunRequest:
     for flag, path in {"--json": args.json, "--csv": args.csv}.items():
         if path:
             check_writable(path, flag)
-    extra = extra_outputs.plan_outputs(mesh=args.mesh, picture=args.plot, log=args.ompl_log,
-                                       world_names=[e.world.name for e in worlds])
+    extra = extra_outputs.plan_outputs(
+        mesh=args.mesh, picture=args.plot, log=args.ompl_log, world_names=[e.world.name for e in worlds]
+    )
     if args.resume and not args.json:
         raise UsageError("--resume needs --json FILE: the results file (or its journal) to continue")
-    return RunRequest(worlds=worlds, planners=planners, overrides=overrides, runs=args.runs,
-                      time_limit_s=args.time_limit, seed=args.seed, jobs=args.jobs, iterations=args.iterations,
-                      objective=args.objective, simplify=SimplifyOptions(smooth=args.smooth) if args.simplify else None,
-                      json_path=args.json, csv_path=args.csv, extra=extra, resume=args.resume, quiet=args.quiet)
+    return RunRequest(
+        worlds=worlds,
+        planners=planners,
+        overrides=overrides,
+        runs=args.runs,
+        time_limit_s=args.time_limit,
+        seed=args.seed,
+        jobs=args.jobs,
+        iterations=args.iterations,
+        objective=args.objective,
+        simplify=SimplifyOptions(smooth=args.smooth) if args.simplify else None,
+        json_path=args.json,
+        csv_path=args.csv,
+        extra=extra,
+        resume=args.resume,
+        quiet=args.quiet,
+    )
 
 
 def notices(request: RunRequest) -> list[str]:
@@ -135,8 +202,10 @@ def notices(request: RunRequest) -> list[str]:
         lines += objective_notes(request.planners, request.objective)
     threaded = [name for name in request.planners if make_planner(name).threaded]
     if request.iterations is not None and threaded:
-        lines.append(f"--iterations: {', '.join(threaded)} grow their roadmap in a second thread and keep "
-                     "using the time limit; their paths are not reproducible")
+        lines.append(
+            f"--iterations: {', '.join(threaded)} grow their roadmap in a second thread and keep "
+            "using the time limit; their paths are not reproducible"
+        )
     lines += safety_warnings(request.worlds, request.planners, request.overrides)
     if not COMPILED:
         lines.append(MISSING_CORE_NOTE)
@@ -150,41 +219,64 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
     skip = {journal.run_key(r) for r in previous}
     run_journal = None
     if request.json_path:
-        run_journal = journal.Journal(journal.journal_path(request.json_path), settings,
-                                      [{"name": e.world.name, "file": e.file} for e in request.worlds], previous)
-    order = [(s.world.world.name, s.planner)
-             for s in plan_runs(request.worlds, request.planners, runs=request.runs, seed=request.seed)
-             if s.key not in skip]
+        run_journal = journal.Journal(
+            journal.journal_path(request.json_path),
+            settings,
+            [{"name": e.world.name, "file": e.file} for e in request.worlds],
+            previous,
+        )
+    order = [
+        (s.world.world.name, s.planner)
+        for s in plan_runs(request.worlds, request.planners, runs=request.runs, seed=request.seed)
+        if s.key not in skip
+    ]
     saved = False
     try:
         started, clock = datetime.now(), time.monotonic()
         with ProgressBar(order, enabled=show_progress) as progress:
+
             def on_record(record, done, total):
                 if run_journal is not None:
                     run_journal.append(record)
                 progress.update(record, done, total)
 
-            result = run_benchmark(request.worlds, request.planners, runs=request.runs,
-                                   time_limit_s=request.time_limit_s, seed=request.seed, jobs=request.jobs,
-                                   overrides=request.overrides, objective=request.objective,
-                                   simplify=request.simplify, iterations=request.iterations, skip=skip,
-                                   on_record=on_record)
+            result = run_benchmark(
+                request.worlds,
+                request.planners,
+                runs=request.runs,
+                time_limit_s=request.time_limit_s,
+                seed=request.seed,
+                jobs=request.jobs,
+                overrides=request.overrides,
+                objective=request.objective,
+                simplify=request.simplify,
+                iterations=request.iterations,
+                skip=skip,
+                on_record=on_record,
+            )
         records = _in_plan_order(previous + result.records, request.worlds, request.planners)
-        document = report.results_document(records, request.worlds, settings,
-                                           interrupted=result.interrupted, not_run=result.not_run)
+        document = report.results_document(
+            records, request.worlds, settings, interrupted=result.interrupted, not_run=result.not_run
+        )
         if request.json_path:
             write_atomic(request.json_path, report.results_json(document))
             saved = True
         if request.csv_path:
             write_atomic(request.csv_path, report.results_csv(records))
-        extra_outputs.write_outputs(request.extra, document, [e.world for e in request.worlds], started=started,
-                                    total_time_s=time.monotonic() - clock)
+        extra_outputs.write_outputs(
+            request.extra,
+            document,
+            [e.world for e in request.worlds],
+            started=started,
+            total_time_s=time.monotonic() - clock,
+        )
     finally:
         if run_journal is not None:
             # the results file now holds every finished run; the journal is only needed after a crash
             run_journal.close(remove=saved)
-    return RunOutcome(records, reused=len(previous), ran=len(result.records), interrupted=result.interrupted,
-                      not_run=result.not_run)
+    return RunOutcome(
+        records, reused=len(previous), ran=len(result.records), interrupted=result.interrupted, not_run=result.not_run
+    )
 
 
 def summary(request: RunRequest, outcome: RunOutcome) -> list[str]:
@@ -206,8 +298,14 @@ def summary(request: RunRequest, outcome: RunOutcome) -> list[str]:
 def _in_plan_order(records: list[dict], worlds, planners: list[str]) -> list[dict]:
     world_rank = {e.world.name: i for i, e in enumerate(worlds)}
     planner_rank = {name: i for i, name in enumerate(planners)}
-    return sorted(records, key=lambda r: (world_rank.get(r["world"], len(world_rank)),
-                                          planner_rank.get(r["planner"], len(planner_rank)), r["run"]))
+    return sorted(
+        records,
+        key=lambda r: (
+            world_rank.get(r["world"], len(world_rank)),
+            planner_rank.get(r["planner"], len(planner_rank)),
+            r["run"],
+        ),
+    )
 
 
 def safety_warnings(worlds: list[WorldEntry], planners: list[str], overrides=None) -> list[str]:
@@ -232,8 +330,11 @@ def safety_warnings(worlds: list[WorldEntry], planners: list[str], overrides=Non
 def objective_notes(planners: list[str], objective: str) -> list[str]:
     """Which planners do not optimize ``objective`` (they are still run)."""
     ignoring = [name for name in planners if objective_spec(name) is None]
-    length_only = [name for name in planners if name not in ignoring
-                   and objective not in getattr(objective_spec(name), "choices", (objective,))]
+    length_only = [
+        name
+        for name in planners
+        if name not in ignoring and objective not in getattr(objective_spec(name), "choices", (objective,))
+    ]
     lines = []
     if ignoring:
         lines.append(f"--objective {objective}: {', '.join(ignoring)} optimize no objective (ignored)")
@@ -254,12 +355,30 @@ def simplification_table(records: list[dict]) -> str:
     for record in records:
         if record["solved"]:
             groups.setdefault((record["world"], record["planner"]), []).append(record)
-    lines = [("world", "planner", "simplified", "length raw", "length simpl", "clearance raw", "clearance simpl",
-              "simplify ms")]
+    lines = [
+        (
+            "world",
+            "planner",
+            "simplified",
+            "length raw",
+            "length simpl",
+            "clearance raw",
+            "clearance simpl",
+            "simplify ms",
+        )
+    ]
     for (world, planner), group in groups.items():
         done = [r for r in group if r.get("simplified_path_length") is not None]
-        lines.append((world, planner, f"{len(done)}/{len(group)}", median(r["path_length"] for r in group),
-                      median(r["simplified_path_length"] for r in done), median(r["min_clearance"] for r in group),
-                      median(r["simplified_min_clearance"] for r in done),
-                      median((r["simplify_time_s"] or 0) * 1000 for r in done)))
+        lines.append(
+            (
+                world,
+                planner,
+                f"{len(done)}/{len(group)}",
+                median(r["path_length"] for r in group),
+                median(r["simplified_path_length"] for r in done),
+                median(r["min_clearance"] for r in group),
+                median(r["simplified_min_clearance"] for r in done),
+                median((r["simplify_time_s"] or 0) * 1000 for r in done),
+            )
+        )
     return report.columns(lines, left=2)

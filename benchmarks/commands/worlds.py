@@ -11,8 +11,10 @@ from toolkit.world import load_world
 
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
-        "worlds", help="list the bundled worlds (bench run NAME runs one)",
-        description="List the worlds installed with Spherebench: bench run NAME uses one when no file NAME exists.")
+        "worlds",
+        help="list the bundled worlds (bench run NAME runs one)",
+        description="List the worlds installed with Spherebench: bench run NAME uses one when no file NAME exists.",
+    )
     parser.set_defaults(handler=main)
 
 
