@@ -1,0 +1,38 @@
+"""``bench report RESULTS.json ...``: statistics over one or more results files."""
+
+from __future__ import annotations
+
+import argparse
+
+from benchmarks import aggregate, report, report_text
+from benchmarks.results import load_results
+from toolkit.files import check_writable, write_atomic
+
+
+def add_parser(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "report", help="aggregate results files: success, times and lengths with intervals, paired tests",
+        description="Group the runs of one or more results files (bench run --json) by family and planner: "
+                    "success rate with its 95%% Wilson interval, median times and length ratio with 95%% bootstrap "
+                    "intervals, median clearance, and a paired Wilcoxon test of every planner against --against.")
+    parser.add_argument("results", nargs="+", metavar="RESULTS", help="results files (spherebench-results/1)")
+    parser.add_argument("--against", default="astar", metavar="PLANNER",
+                        help="the reference planner of the paired comparisons (default astar)")
+    parser.add_argument("--markdown", metavar="FILE", help="also write the report as Markdown")
+    parser.add_argument("--json", metavar="FILE", help="also write the report as JSON (spherebench-report/1)")
+    parser.set_defaults(handler=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    outputs = {"--markdown": args.markdown, "--json": args.json}
+    for flag, path in outputs.items():
+        if path:
+            check_writable(path, flag)
+    results = [load_results(path) for path in args.results]
+    document = aggregate.report_document(results, against=args.against)
+    if args.json:
+        write_atomic(args.json, aggregate.report_json(document))
+    if args.markdown:
+        write_atomic(args.markdown, report_text.markdown(document))
+    report.write_stdout(report_text.terminal_tables(document))
+    return 0
