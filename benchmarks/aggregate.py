@@ -45,8 +45,10 @@ def world_data(results: Sequence[Results]) -> dict[str, dict[str, Any]]:
         for entry in result.document["worlds"]:
             name, data = entry["name"], entry["data"]
             if name in worlds and worlds[name] != data:
-                raise UsageError(f"{result.source}: world {name!r} differs from the world of that name in "
-                                 f"{seen_in[name]}; a report compares runs on the same worlds only")
+                raise UsageError(
+                    f"{result.source}: world {name!r} differs from the world of that name in "
+                    f"{seen_in[name]}; a report compares runs on the same worlds only"
+                )
             worlds.setdefault(name, data)
             seen_in.setdefault(name, result.source)
     return worlds
@@ -87,8 +89,15 @@ def median_block(values: Sequence[float]) -> dict[str, Any]:
     median = float(np.median(data))
     if data.size < 2 or np.all(data == data[0]):
         return {"median": median, "ci": [median, median] if data.size >= 2 else None}
-    result = stats.bootstrap((data,), np.median, confidence_level=CONFIDENCE, n_resamples=BOOTSTRAP_RESAMPLES,
-                             batch=BOOTSTRAP_BATCH, method="percentile", rng=np.random.default_rng(BOOTSTRAP_SEED))
+    result = stats.bootstrap(
+        (data,),
+        np.median,
+        confidence_level=CONFIDENCE,
+        n_resamples=BOOTSTRAP_RESAMPLES,
+        batch=BOOTSTRAP_BATCH,
+        method="percentile",
+        rng=np.random.default_rng(BOOTSTRAP_SEED),
+    )
     return {"median": median, "ci": [float(result.confidence_interval.low), float(result.confidence_interval.high)]}
 
 
@@ -107,18 +116,20 @@ def group_rows(records: Sequence[dict[str, Any]], worlds: dict[str, dict[str, An
     rows = []
     for (family, planner), group in groups.items():
         solved = [r for r in group if r.get("solved")]
-        rows.append({
-            "family": family,
-            "planner": planner,
-            "worlds": len({r["world"] for r in group}),
-            "runs": len(group),
-            "success_rate": len(solved) / len(group),
-            "success_ci": wilson_interval(len(solved), len(group)),
-            "time_s": median_block([r.get("time_s") for r in group]),
-            "first_solution_s": median_block([r.get("first_solution_s") for r in solved]),
-            "length_ratio": median_block([_length_ratio(r, yardstick) for r in solved]),
-            "clearance": median_block([r.get("min_clearance") for r in solved]),
-        })
+        rows.append(
+            {
+                "family": family,
+                "planner": planner,
+                "worlds": len({r["world"] for r in group}),
+                "runs": len(group),
+                "success_rate": len(solved) / len(group),
+                "success_ci": wilson_interval(len(solved), len(group)),
+                "time_s": median_block([r.get("time_s") for r in group]),
+                "first_solution_s": median_block([r.get("first_solution_s") for r in solved]),
+                "length_ratio": median_block([_length_ratio(r, yardstick) for r in solved]),
+                "clearance": median_block([r.get("min_clearance") for r in solved]),
+            }
+        )
     return rows
 
 
@@ -131,8 +142,10 @@ def _per_world_medians(records: Sequence[dict[str, Any]], yardstick: dict[str, f
     medians = {}
     for world, solved in by_world.items():
         ratios = [_length_ratio(r, yardstick) for r in solved]
-        medians[world] = {"time_s": float(np.median([r["time_s"] for r in solved])),
-                          "length_ratio": float(np.median([x for x in ratios if x is not None]))}
+        medians[world] = {
+            "time_s": float(np.median([r["time_s"] for r in solved])),
+            "length_ratio": float(np.median([x for x in ratios if x is not None])),
+        }
     return medians
 
 
@@ -150,8 +163,9 @@ def paired_test(ours: Sequence[float], theirs: Sequence[float]) -> float | None:
         return float(stats.wilcoxon(ours, theirs).pvalue)
 
 
-def comparison_rows(records: Sequence[dict[str, Any]], worlds: dict[str, dict[str, Any]],
-                    against: str) -> list[dict[str, Any]]:
+def comparison_rows(
+    records: Sequence[dict[str, Any]], worlds: dict[str, dict[str, Any]], against: str
+) -> list[dict[str, Any]]:
     """Every planner against ``against``, per family and metric, on the worlds both solved."""
     yardstick = reference_lengths(records, worlds)
     by_group: dict[tuple[str, str], list[dict[str, Any]]] = defaultdict(list)
@@ -171,9 +185,18 @@ def comparison_rows(records: Sequence[dict[str, Any]], worlds: dict[str, dict[st
                 x = [ours[w][metric] for w in shared]
                 y = [reference[w][metric] for w in shared]
                 ratios = [a / b for a, b in zip(x, y) if b > 0]
-                block.append({"family": family, "planner": planner, "against": against, "metric": metric,
-                              "n": len(shared), "median_ratio": float(np.median(ratios)) if ratios else None,
-                              "p_value": paired_test(x, y), "p_holm": None})
+                block.append(
+                    {
+                        "family": family,
+                        "planner": planner,
+                        "against": against,
+                        "metric": metric,
+                        "n": len(shared),
+                        "median_ratio": float(np.median(ratios)) if ratios else None,
+                        "p_value": paired_test(x, y),
+                        "p_holm": None,
+                    }
+                )
             tested = [row for row in block if row["p_value"] is not None]
             if tested:
                 corrected = multipletests([row["p_value"] for row in tested], method="holm")[1]
@@ -187,12 +210,14 @@ def report_document(results: Sequence[Results], *, against: str = "astar") -> di
     """The ``spherebench-report/1`` document of one or more loaded results files."""
     worlds = world_data(results)
     records = [record for result in results for record in result.runs]
-    return {"format": REPORT_FORMAT,
-            "sources": [result.source for result in results],
-            "against": against,
-            "confidence": CONFIDENCE,
-            "groups": group_rows(records, worlds),
-            "comparisons": comparison_rows(records, worlds, against)}
+    return {
+        "format": REPORT_FORMAT,
+        "sources": [result.source for result in results],
+        "against": against,
+        "confidence": CONFIDENCE,
+        "groups": group_rows(records, worlds),
+        "comparisons": comparison_rows(records, worlds, against),
+    }
 
 
 def report_json(document: dict[str, Any]) -> str:

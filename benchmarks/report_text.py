@@ -6,8 +6,17 @@ from typing import Any
 
 from benchmarks.report import columns
 
-GROUP_HEADER = ("family", "planner", "worlds", "runs", "success [95% CI]", "time ms [CI]", "first sol ms [CI]",
-                "length ratio [CI]", "clearance med")
+GROUP_HEADER = (
+    "family",
+    "planner",
+    "worlds",
+    "runs",
+    "success [95% CI]",
+    "time ms [CI]",
+    "first sol ms [CI]",
+    "length ratio [CI]",
+    "clearance med",
+)
 COMPARISON_HEADER = ("family", "planner", "against", "metric", "n", "median ratio", "p", "p (Holm)")
 
 
@@ -31,14 +40,30 @@ def _success(row: dict[str, Any]) -> str:
 
 
 def group_cells(row: dict[str, Any]) -> tuple:
-    return (row["family"], row["planner"], row["worlds"], row["runs"], _success(row), _block(row["time_s"], 1000),
-            _block(row["first_solution_s"], 1000), _block(row["length_ratio"], 1, 4),
-            _number(row["clearance"]["median"]))
+    return (
+        row["family"],
+        row["planner"],
+        row["worlds"],
+        row["runs"],
+        _success(row),
+        _block(row["time_s"], 1000),
+        _block(row["first_solution_s"], 1000),
+        _block(row["length_ratio"], 1, 4),
+        _number(row["clearance"]["median"]),
+    )
 
 
 def comparison_cells(row: dict[str, Any]) -> tuple:
-    return (row["family"], row["planner"], row["against"], row["metric"], row["n"],
-            _number(row["median_ratio"], 1, 4), _number(row["p_value"]), _number(row["p_holm"]))
+    return (
+        row["family"],
+        row["planner"],
+        row["against"],
+        row["metric"],
+        row["n"],
+        _number(row["median_ratio"], 1, 4),
+        _number(row["p_value"]),
+        _number(row["p_holm"]),
+    )
 
 
 def terminal_tables(document: dict[str, Any]) -> str:
@@ -52,8 +77,10 @@ def terminal_tables(document: dict[str, Any]) -> str:
 
 
 def _markdown_table(header: tuple, rows: list[tuple], numeric_from: int) -> str:
-    lines = ["| " + " | ".join(header) + " |",
-             "|" + "|".join("---" if i < numeric_from else "---:" for i in range(len(header))) + "|"]
+    lines = [
+        "| " + " | ".join(header) + " |",
+        "|" + "|".join("---" if i < numeric_from else "---:" for i in range(len(header))) + "|",
+    ]
     lines += ["| " + " | ".join(str(cell).replace("|", "\\|") for cell in row) + " |" for row in rows]
     return "\n".join(lines)
 
@@ -73,6 +100,7 @@ def markdown(document: dict[str, Any]) -> str:
         "median ratio = median over those worlds of this planner's median over the reference's; "
         "p (Holm) corrects for testing every planner of a family on the same metric.",
         _markdown_table(COMPARISON_HEADER, [comparison_cells(r) for r in document["comparisons"]], numeric_from=4)
-        if document["comparisons"] else "No family has runs of the reference planner.",
+        if document["comparisons"]
+        else "No family has runs of the reference planner.",
     ]
     return "\n\n".join(parts) + "\n"

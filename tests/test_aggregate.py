@@ -8,12 +8,11 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import WORLDS
 
 from benchmarks import aggregate
 from benchmarks.results import Results
 from toolkit.errors import UsageError
-
-from conftest import WORLDS
 
 SINGLE = json.loads((WORLDS / "single.json").read_text())
 
@@ -28,20 +27,31 @@ def world(name, family=None, reference=None):
 
 
 def record(world_name, planner, run, *, solved=True, time_s=0.01, length=20.0, clearance=0.5):
-    return {"world": world_name, "planner": planner, "run": run, "status": "exact" if solved else "timeout",
-            "solved": solved, "time_s": time_s, "first_solution_s": time_s if solved else None,
-            "path_length": length if solved else None, "min_clearance": clearance if solved else None}
+    return {
+        "world": world_name,
+        "planner": planner,
+        "run": run,
+        "status": "exact" if solved else "timeout",
+        "solved": solved,
+        "time_s": time_s,
+        "first_solution_s": time_s if solved else None,
+        "path_length": length if solved else None,
+        "min_clearance": clearance if solved else None,
+    }
 
 
 def results(worlds, runs, source="r.json"):
-    document = {"format": "spherebench-results/1", "worlds": [{"name": w["name"], "file": None, "data": w}
-                                                                for w in worlds], "runs": runs}
+    document = {
+        "format": "spherebench-results/1",
+        "worlds": [{"name": w["name"], "file": None, "data": w} for w in worlds],
+        "runs": runs,
+    }
     return Results(document=document, worlds=[], source=source)
 
 
 def test_wilson_interval_matches_the_published_value():
     low, high = aggregate.wilson_interval(7, 10)
-    assert (round(low, 4), round(high, 4)) == (0.3968, 0.8922)   # Wilson (1927) score interval, z = 1.96
+    assert (round(low, 4), round(high, 4)) == (0.3968, 0.8922)  # Wilson (1927) score interval, z = 1.96
     assert aggregate.wilson_interval(0, 0) is None
     assert aggregate.wilson_interval(10, 10)[1] == pytest.approx(1.0)
 
@@ -58,17 +68,26 @@ def test_median_blocks_are_deterministic_and_bracket_the_median():
 
 
 def test_groups_by_family_and_length_ratio_to_the_best_or_the_reference():
-    worlds = [world("g1", family="narrow"), world("g2", family="narrow"), world("plain"),
-              world("fixed", reference=10.0)]
-    runs = [record("g1", "a", 0, length=20.0), record("g1", "b", 0, length=30.0),
-            record("g2", "a", 0, length=12.0), record("g2", "b", 0, solved=False),
-            record("plain", "a", 0, length=5.0), record("fixed", "a", 0, length=11.0)]
+    worlds = [
+        world("g1", family="narrow"),
+        world("g2", family="narrow"),
+        world("plain"),
+        world("fixed", reference=10.0),
+    ]
+    runs = [
+        record("g1", "a", 0, length=20.0),
+        record("g1", "b", 0, length=30.0),
+        record("g2", "a", 0, length=12.0),
+        record("g2", "b", 0, solved=False),
+        record("plain", "a", 0, length=5.0),
+        record("fixed", "a", 0, length=11.0),
+    ]
     groups = {(g["family"], g["planner"]): g for g in aggregate.report_document([results(worlds, runs)])["groups"]}
     assert set(groups) == {("narrow", "a"), ("narrow", "b"), ("plain", "a"), ("fixed", "a")}
     assert groups[("narrow", "a")]["worlds"] == 2 and groups[("narrow", "a")]["length_ratio"]["median"] == 1.0
     assert groups[("narrow", "b")]["length_ratio"]["median"] == pytest.approx(1.5)
     assert groups[("narrow", "b")]["success_rate"] == 0.5
-    assert groups[("fixed", "a")]["length_ratio"]["median"] == pytest.approx(1.1)   # to the stored reference
+    assert groups[("fixed", "a")]["length_ratio"]["median"] == pytest.approx(1.1)  # to the stored reference
 
 
 def test_paired_comparison_values_and_holm():
@@ -77,19 +96,22 @@ def test_paired_comparison_values_and_holm():
     runs = []
     for i, name in enumerate(names):
         base = 0.01 * (i + 1)
-        runs += [record(name, "astar", 0, time_s=base), record(name, "slow", 0, time_s=2 * base),
-                 record(name, "mixed", 0, time_s=base * (1.1 if i % 2 else 0.9))]
+        runs += [
+            record(name, "astar", 0, time_s=base),
+            record(name, "slow", 0, time_s=2 * base),
+            record(name, "mixed", 0, time_s=base * (1.1 if i % 2 else 0.9)),
+        ]
     document = aggregate.report_document([results(worlds, runs)], against="astar")
     rows = {(c["planner"], c["metric"]): c for c in document["comparisons"]}
     slow = rows[("slow", "time_s")]
     assert slow["n"] == 10 and slow["median_ratio"] == pytest.approx(2.0)
-    assert slow["p_value"] == pytest.approx(2 / 2**10)              # exact: all ten differences positive
+    assert slow["p_value"] == pytest.approx(2 / 2**10)  # exact: all ten differences positive
     mixed = rows[("mixed", "time_s")]
     assert mixed["p_value"] > 0.5
     # Holm over the two planners: the smaller p doubled, the larger kept (never below the first)
     assert slow["p_holm"] == pytest.approx(2 * slow["p_value"])
     assert mixed["p_holm"] == pytest.approx(max(mixed["p_value"], slow["p_holm"]))
-    assert rows[("slow", "length_ratio")]["p_value"] is None       # equal lengths: nothing to test
+    assert rows[("slow", "length_ratio")]["p_value"] is None  # equal lengths: nothing to test
 
 
 def test_worlds_that_disagree_under_one_name_are_refused():
@@ -102,32 +124,66 @@ def test_worlds_that_disagree_under_one_name_are_refused():
 
 
 def bench(*args, cwd):
-    return subprocess.run([sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True, text=True,
-                          timeout=300)
+    return subprocess.run(
+        [sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
+    )
 
 
 def test_bench_report_prints_and_writes_the_documented_fields(tmp_path):
     out = tmp_path / "r.json"
-    done = bench("run", str(WORLDS / "single.json"), str(WORLDS / "multi.json"), "--planners", "astar,astar-w1",
-                 "--runs", "2", "--json", str(out), "--quiet", cwd=tmp_path)
+    done = bench(
+        "run",
+        str(WORLDS / "single.json"),
+        str(WORLDS / "multi.json"),
+        "--planners",
+        "astar,astar-w1",
+        "--runs",
+        "2",
+        "--json",
+        str(out),
+        "--quiet",
+        cwd=tmp_path,
+    )
     assert done.returncode == 0, done.stderr
-    done = bench("report", str(out), "--json", str(tmp_path / "rep.json"), "--markdown", str(tmp_path / "rep.md"),
-                 cwd=tmp_path)
+    done = bench(
+        "report", str(out), "--json", str(tmp_path / "rep.json"), "--markdown", str(tmp_path / "rep.md"), cwd=tmp_path
+    )
     assert done.returncode == 0, done.stderr
     assert "length ratio" in done.stdout and "astar-w1" in done.stdout
     document = json.loads((tmp_path / "rep.json").read_text())
     assert document["format"] == "spherebench-report/1"
-    assert set(document["groups"][0]) == {"family", "planner", "worlds", "runs", "success_rate", "success_ci",
-                                          "time_s", "first_solution_s", "length_ratio", "clearance"}
-    assert set(document["comparisons"][0]) == {"family", "planner", "against", "metric", "n", "median_ratio",
-                                               "p_value", "p_holm"}
+    assert set(document["groups"][0]) == {
+        "family",
+        "planner",
+        "worlds",
+        "runs",
+        "success_rate",
+        "success_ci",
+        "time_s",
+        "first_solution_s",
+        "length_ratio",
+        "clearance",
+    }
+    assert set(document["comparisons"][0]) == {
+        "family",
+        "planner",
+        "against",
+        "metric",
+        "n",
+        "median_ratio",
+        "p_value",
+        "p_holm",
+    }
     assert "| single | astar |" in (tmp_path / "rep.md").read_text()
 
 
-@pytest.mark.parametrize("content, expected", [
-    ({"format": "spherebench-results/2", "worlds": [], "runs": []}, "format: expected 'spherebench-results/1'"),
-    ([1, 2], "not a results file"),
-])
+@pytest.mark.parametrize(
+    "content, expected",
+    [
+        ({"format": "spherebench-results/2", "worlds": [], "runs": []}, "format: expected 'spherebench-results/1'"),
+        ([1, 2], "not a results file"),
+    ],
+)
 def test_bench_report_refuses_other_files_with_one_line(tmp_path, content, expected):
     path = tmp_path / "other.json"
     path.write_text(json.dumps(content))

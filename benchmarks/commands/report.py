@@ -11,13 +11,19 @@ from toolkit.files import check_writable, write_atomic
 
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
-        "report", help="aggregate results files: success, times and lengths with intervals, paired tests",
+        "report",
+        help="aggregate results files: success, times and lengths with intervals, paired tests",
         description="Group the runs of one or more results files (bench run --json) by family and planner: "
-                    "success rate with its 95%% Wilson interval, median times and length ratio with 95%% bootstrap "
-                    "intervals, median clearance, and a paired Wilcoxon test of every planner against --against.")
+        "success rate with its 95%% Wilson interval, median times and length ratio with 95%% bootstrap "
+        "intervals, median clearance, and a paired Wilcoxon test of every planner against --against.",
+    )
     parser.add_argument("results", nargs="+", metavar="RESULTS", help="results files (spherebench-results/1)")
-    parser.add_argument("--against", default="astar", metavar="PLANNER",
-                        help="the reference planner of the paired comparisons (default astar)")
+    parser.add_argument(
+        "--against",
+        default="astar",
+        metavar="PLANNER",
+        help="the reference planner of the paired comparisons (default astar)",
+    )
     parser.add_argument("--markdown", metavar="FILE", help="also write the report as Markdown")
     parser.add_argument("--json", metavar="FILE", help="also write the report as JSON (spherebench-report/1)")
     parser.set_defaults(handler=main)
