@@ -113,8 +113,10 @@ def results_csv(records: Iterable[dict[str, Any]]) -> str:
 # --------------------------------------------------------------------------- the table
 
 
-def _median(values: list[float]) -> float | None:
-    return statistics.median(values) if values else None
+def _median(values: list[float | None]) -> float | None:
+    """The median of the values that are there (a planner may leave a field None)."""
+    present = [v for v in values if v is not None]
+    return statistics.median(present) if present else None
 
 
 def summarize(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -140,8 +142,8 @@ def summarize(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
                 "length_median": _median([r["path_length"] for r in solved]),
                 "length_best": min((r["path_length"] for r in solved), default=None),
                 "clearance_median": _median([r["min_clearance"] for r in solved]),
-                "expanded": _median([r["expanded"] for r in group if r["expanded"] is not None]),
-                "graph_states": _median([r["graph_states"] for r in group if r["graph_states"] is not None]),
+                "expanded": _median([r["expanded"] for r in group]),
+                "graph_states": _median([r["graph_states"] for r in group]),
                 "collision_checks": _median([r["collision_checks"] for r in group]),
             }
         )
