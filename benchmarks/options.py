@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
+from pathlib import Path
 from typing import Any
 
 from benchmarks.bundled import resolve_world
 from benchmarks.runner import WorldEntry
-from toolkit.errors import ParameterError, UsageError
+from toolkit.errors import ParameterError, UsageError, WorldError
 from toolkit.planner import Problem, make_planner, planner_names
 from toolkit.world import load_world
 
@@ -95,10 +96,28 @@ def check_planner_params(worlds: list[WorldEntry], planners: list[str], override
                 raise UsageError(f"{source}: {error}") from None
 
 
+def world_arguments(arguments: list[str]) -> list[str]:
+    """The arguments with each directory replaced by its world files (``*.json``, sorted by name)."""
+    expanded = []
+    for argument in arguments:
+        folder = Path(argument)
+        if folder.is_dir():
+            files = sorted(str(path) for path in folder.glob("*.json") if path.is_file())
+            if not files:
+                raise WorldError(f"{argument}: a folder with no world files (*.json) in it")
+            expanded.extend(files)
+        else:
+            expanded.append(argument)
+    return expanded
+
+
 def load_worlds(paths: list[str]) -> list[WorldEntry]:
-    """Load every world file or bundled world (WorldError on the first bad one); names must be unique."""
+    """Load every world file, folder of world files or bundled world (WorldError on the first bad one).
+
+    Names must be unique: results are keyed by them.
+    """
     entries = []
-    for argument in paths:
+    for argument in world_arguments(paths):
         path = resolve_world(argument)
         entries.append(WorldEntry(load_world(path), argument if str(path) == argument else str(path)))
     seen: dict[str, str] = {}

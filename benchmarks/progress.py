@@ -1,9 +1,10 @@
 """A one-line progress bar on stderr for benchmarks that take more than a moment.
 
-    [##########..........]  12/50 runs  crowded  rrtstar  7s
+    [##########..........]  12/50 runs  world 2/5 crowded  rrtstar  7s, 22s left
 
-It shows runs done out of the total and the world and planner running now
-(with several jobs, the earliest of those running), appears only once the
+It shows runs done out of the total, the world (its number among the
+benchmark's worlds) and planner running now (with several jobs, the earliest
+of those running), the time so far and an estimate of the time left, appears only once the
 benchmark has run for ``DELAY_S`` (a quick run never flickers), redraws in
 place and erases itself at the end, so the table printed afterwards is clean.
 It stays off with ``--quiet`` and whenever stderr is not a terminal (a log
@@ -35,19 +36,33 @@ def wanted(stream: TextIO, *, quiet: bool) -> bool:
 
 
 def progress_line(
-    done: int, total: int, world: str | None, planner: str | None, elapsed_s: float, width: int = 80
+    done: int,
+    total: int,
+    world: str | None,
+    planner: str | None,
+    elapsed_s: float,
+    width: int = 80,
+    *,
+    world_number: int | None = None,
+    worlds: int | None = None,
 ) -> str:
     """The bar's text, cut to ``width`` characters.
 
-    >>> progress_line(5, 20, "crowded", "rrtstar", 3.2)
-    '[#####...............]   5/20 runs  crowded  rrtstar  3s'
+    ``world_number`` of ``worlds`` says which world the run in progress is on;
+    the time left is the time so far per finished run times the runs to go.
+
+    >>> progress_line(5, 20, "crowded", "rrtstar", 3.2, world_number=2, worlds=4)
+    '[#####...............]   5/20 runs  world 2/4 crowded  rrtstar  3s, 10s left'
     """
     filled = int(BAR_WIDTH * done / total) if total else BAR_WIDTH
     digits = len(str(total))
     text = f"[{'#' * filled}{'.' * (BAR_WIDTH - filled)}] {done:>{digits + 1}}/{total} runs"
     if world is not None and planner is not None:
-        text += f"  {world}  {planner}"
+        where = f"world {world_number}/{worlds} {world}" if world_number is not None and worlds else world
+        text += f"  {where}  {planner}"
     text += f"  {elapsed_s:.0f}s"
+    if 0 < done < total:
+        text += f", {elapsed_s / done * (total - done):.0f}s left"
     return text[: max(10, width - 1)]
 
 
@@ -68,6 +83,10 @@ class ProgressBar:
         delay_s: float = DELAY_S,
     ):
         self.order = list(order)
+        # each run's world as a number: 1 for the first world in the order, 2 for the next...
+        numbers: dict[str, int] = {}
+        self._world_numbers = [numbers.setdefault(world, len(numbers) + 1) for world, _ in self.order]
+        self._worlds = len(numbers)
         self.stream = stream if stream is not None else sys.stderr
         self.enabled = enabled and bool(self.order)
         self.delay_s = delay_s
@@ -102,8 +121,18 @@ class ProgressBar:
                 return
             total = len(self.order)
             world, planner = self.order[self.done] if self.done < total else (None, None)
+            number = self._world_numbers[self.done] if self.done < total else None
             width = shutil.get_terminal_size((80, 24)).columns
-            line = progress_line(self.done, total, world, planner, time.monotonic() - self._started, width)
+            line = progress_line(
+                self.done,
+                total,
+                world,
+                planner,
+                time.monotonic() - self._started,
+                width,
+                world_number=number,
+                worlds=self._worlds,
+            )
             self.stream.write("\r" + line + "\033[K")
             self.stream.flush()
             self.shown = True
