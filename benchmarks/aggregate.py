@@ -30,8 +30,8 @@ from toolkit.errors import UsageError
 REPORT_FORMAT = "spherebench-report/1"
 CONFIDENCE = 0.95
 BOOTSTRAP_RESAMPLES = 1000
-# resamples drawn at once: bounds the bootstrap's memory to a few tens of MB on large groups
-BOOTSTRAP_BATCH = 100
+# values resampled at once (resamples x group size): bounds the bootstrap's memory to ~16 MB
+BOOTSTRAP_VALUES_AT_ONCE = 2_000_000
 # the bootstrap's own seed: the same results files always give the same intervals
 BOOTSTRAP_SEED = 0
 METRICS = ("time_s", "length_ratio")
@@ -81,12 +81,19 @@ def wilson_interval(successes: int, trials: int) -> list[float] | None:
     return [float(interval.low), float(interval.high)]
 
 
-def median_block(values: Sequence[float]) -> dict[str, Any]:
-    """``{"median", "ci"}``: the median and its 95% percentile-bootstrap interval (None below 2 values)."""
+def median_block(values: Sequence[float | None], *, interval: bool = True) -> dict[str, Any]:
+    """``{"median", "ci"}``: the median and its 95% percentile-bootstrap interval.
+
+    The interval is None below two values, and when ``interval`` is False (the
+    report gives clearance as a median only: its bootstrap would be a quarter
+    of the report's time on a large sweep).
+    """
     data = np.asarray([v for v in values if v is not None], dtype=float)
     if data.size == 0:
         return {"median": None, "ci": None}
     median = float(np.median(data))
+    if not interval:
+        return {"median": median, "ci": None}
     if data.size < 2 or np.all(data == data[0]):
         return {"median": median, "ci": [median, median] if data.size >= 2 else None}
     result = stats.bootstrap(
@@ -94,7 +101,7 @@ def median_block(values: Sequence[float]) -> dict[str, Any]:
         np.median,
         confidence_level=CONFIDENCE,
         n_resamples=BOOTSTRAP_RESAMPLES,
-        batch=BOOTSTRAP_BATCH,
+        batch=max(1, BOOTSTRAP_VALUES_AT_ONCE // data.size),
         method="percentile",
         rng=np.random.default_rng(BOOTSTRAP_SEED),
     )
@@ -127,7 +134,7 @@ def group_rows(records: Sequence[dict[str, Any]], worlds: dict[str, dict[str, An
                 "time_s": median_block([r.get("time_s") for r in group]),
                 "first_solution_s": median_block([r.get("first_solution_s") for r in solved]),
                 "length_ratio": median_block([_length_ratio(r, yardstick) for r in solved]),
-                "clearance": median_block([r.get("min_clearance") for r in solved]),
+                "clearance": median_block([r.get("min_clearance") for r in solved], interval=False),
             }
         )
     return rows
