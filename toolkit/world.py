@@ -49,9 +49,12 @@ TOP_LEVEL_KEYS = (
     "goal_tolerance",
     "obstacles",
     "planners",
+    "generator",
 )
 BOUNDARY_KEYS = ("center", "radius")
 OBSTACLE_KEYS = ("center", "radius", "name")
+# what ``bench generate`` records about how a world was made (docs/families.md)
+GENERATOR_KEYS = ("family", "params", "seed", "index", "solvable")
 
 
 @dataclass(frozen=True)
@@ -69,6 +72,8 @@ class World:
 
     ``obstacles`` are the real spheres; the safety rim is added when validity
     is decided (see ``toolkit.geometry``), never stored in the radii.
+    ``generator`` is how ``bench generate`` made the world (family, params,
+    seed, index, solvable), or None for a world written by hand.
     """
 
     boundary: Sphere
@@ -80,6 +85,7 @@ class World:
     name: str = "world"
     description: str = ""
     planners: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
+    generator: Mapping[str, Any] | None = None
 
     @cached_property
     def obstacle_centers(self) -> np.ndarray:
@@ -111,6 +117,8 @@ class World:
         }
         if self.planners:
             data["planners"] = {k: dict(v) for k, v in self.planners.items()}
+        if self.generator is not None:
+            data["generator"] = {**self.generator, "params": dict(self.generator["params"])}
         return data
 
     def __getstate__(self):
@@ -184,6 +192,7 @@ def world_from_dict(
     planners = data.get("planners", {})
     if not isinstance(planners, dict) or not all(isinstance(v, dict) for v in planners.values()):
         raise where.error("planners", "must be an object mapping planner names to parameter objects")
+    generator = _generator(data["generator"], where) if "generator" in data else None
 
     world = World(
         boundary=boundary,
@@ -195,6 +204,7 @@ def world_from_dict(
         name=name,
         description=description,
         planners={k: dict(v) for k, v in planners.items()},
+        generator=generator,
     )
     if check_points:
         for field_name in ("start", "goal"):
@@ -294,6 +304,36 @@ def _point(value: Any, where: _Where, field_name: str) -> tuple[float, float, fl
     if not isinstance(value, list) or len(value) != 3:
         raise where.error(field_name, f"must be a list of 3 numbers [x, y, z], got {_kind(value)}")
     return tuple(_number(v, where, f"{field_name}[{i}]") for i, v in enumerate(value))  # type: ignore[return-value]
+
+
+def _whole(value: Any, where: _Where, field_name: str) -> int:
+    # bool is an int subclass in Python; true/false are never counts
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise where.error(field_name, f"must be a whole number >= 0, got {_kind(value)}")
+    return value
+
+
+def _generator(value: Any, where: _Where) -> dict[str, Any]:
+    """The ``generator`` record: which family, parameters, seed and index made the world, and if it is solvable."""
+    if not isinstance(value, dict):
+        raise where.error("generator", f"must be an object with {', '.join(GENERATOR_KEYS)}, got {_kind(value)}")
+    _refuse_unknown_keys(value, GENERATOR_KEYS, where, "generator.")
+    for key in GENERATOR_KEYS:
+        _required(value, key, where, "generator.")
+    family = value["family"]
+    if not isinstance(family, str) or not family.strip():
+        raise where.error("generator.family", f"must be a non-empty string, got {_kind(family)}")
+    if not isinstance(value["params"], dict):
+        raise where.error("generator.params", f"must be an object of parameter values, got {_kind(value['params'])}")
+    if not isinstance(value["solvable"], bool):
+        raise where.error("generator.solvable", f"must be true or false, got {_kind(value['solvable'])}")
+    return {
+        "family": family,
+        "params": dict(value["params"]),
+        "seed": _whole(value["seed"], where, "generator.seed"),
+        "index": _whole(value["index"], where, "generator.index"),
+        "solvable": value["solvable"],
+    }
 
 
 def _refuse_duplicates(obstacles: tuple[Sphere, ...], where: _Where) -> None:
