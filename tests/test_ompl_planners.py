@@ -18,8 +18,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planners.ompl import (FIRST_SOLUTION_REPRODUCIBLE, OMPL_PLANNERS, PROGRESS_INTERVAL_S, REPRODUCIBLE,
-                           ompl_seed, progress_grid)
+from planners.ompl import (
+    FIRST_SOLUTION_REPRODUCIBLE,
+    OMPL_PLANNERS,
+    PHASES,
+    PROGRESS_INTERVAL_S,
+    REPRODUCIBLE,
+    THREADED,
+    ompl_seed,
+    progress_grid,
+)
 from toolkit.errors import ParameterError
 from toolkit.geometry import check_path
 from toolkit.metrics import path_clearance, path_length
@@ -27,12 +35,26 @@ from toolkit.planner import Budget, Problem, Status, make_planner, planner_names
 from toolkit.world import load_world, world_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
-SINGLE = load_world(ROOT / "worlds" / "single.json")   # one sphere across the straight line
+SINGLE = load_world(ROOT / "worlds" / "single.json")  # one sphere across the straight line
 CROWDED = load_world(ROOT / "worlds" / "crowded.json")
 
 # every geometric planner OMPL 2.0.1's bindings offer
-EXPECTED = {"rrt", "rrtconnect", "rrtstar", "informedrrtstar", "sorrtstar", "prm", "prmstar", "bitstar", "fmt",
-            "bfmt", "kpiece1", "bkpiece1", "lbkpiece1", "aorrtc"}
+EXPECTED = {
+    "rrt",
+    "rrtconnect",
+    "rrtstar",
+    "informedrrtstar",
+    "sorrtstar",
+    "prm",
+    "prmstar",
+    "bitstar",
+    "fmt",
+    "bfmt",
+    "kpiece1",
+    "bkpiece1",
+    "lbkpiece1",
+    "aorrtc",
+}
 
 
 def run_script(body: str) -> dict:
@@ -49,11 +71,28 @@ def plan(name: str, world=SINGLE, limit: float = 0.5, seed: int = 3, **params):
 
 # --------------------------------------------------------------------------- the table
 
+
 def test_every_geometric_planner_is_registered_by_lower_case_name():
     assert set(OMPL_PLANNERS) == EXPECTED
     assert EXPECTED <= set(planner_names())
     for name, info in OMPL_PLANNERS.items():
         assert info.class_name.lower() == name
+
+
+def test_capability_flags_are_the_tables_and_every_planner_reads_them():
+    assert THREADED == ("prm", "prmstar")
+    assert REPRODUCIBLE == ("rrt", "rrtconnect", "fmt", "bfmt", "kpiece1", "bkpiece1", "lbkpiece1")
+    assert FIRST_SOLUTION_REPRODUCIBLE == ("rrtstar", "informedrrtstar", "sorrtstar", "bitstar", "aorrtc")
+    for name, info in OMPL_PLANNERS.items():
+        planner = make_planner(name)
+        assert (planner.threaded, planner.reproducible, planner.anytime) == (
+            info.threaded,
+            info.reproducible,
+            info.anytime,
+        )
+        # a planner that stops at its first path is reproducible; a threaded one is not
+        assert info.reproducible == ("no" if info.threaded else "first solution" if info.anytime else "yes")
+    assert make_planner("astar").threaded is False and make_planner("astar").reproducible == "yes"
 
 
 def test_declared_defaults_are_what_ompl_reports():
@@ -80,14 +119,17 @@ def test_parameters_reach_ompl_and_are_read_back():
     assert auto == pytest.approx(0.2 * math.sqrt(3) * 20.0)  # OMPL's automatic range, read back
 
 
-@pytest.mark.parametrize("params, words", [
-    ({"nonsense": 1}, "unknown parameter"),
-    ({"goal_bias": 1.5}, "<= 1"),
-    ({"informed_sampling": True, "sample_rejection": True}, "cannot both"),
-    ({"ordered_sampling": True}, "ordered_sampling needs"),
-    ({"pruned_measure": True}, "pruned_measure needs"),
-    ({"objective": "speed"}, "must be one of"),
-])
+@pytest.mark.parametrize(
+    "params, words",
+    [
+        ({"nonsense": 1}, "unknown parameter"),
+        ({"goal_bias": 1.5}, "<= 1"),
+        ({"informed_sampling": True, "sample_rejection": True}, "cannot both"),
+        ({"ordered_sampling": True}, "ordered_sampling needs"),
+        ({"pruned_measure": True}, "pruned_measure needs"),
+        ({"objective": "speed"}, "must be one of"),
+    ],
+)
 def test_bad_parameters_are_refused_before_planning(params, words):
     with pytest.raises(ParameterError, match=words):
         make_planner("rrtstar", **params).plan(Problem(SINGLE), Budget(0.1))
@@ -100,6 +142,7 @@ def test_planners_that_cannot_optimize_clearance_refuse_it(name):
 
 
 # --------------------------------------------------------------------------- runs
+
 
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_every_planner_solves_a_world_with_an_exactly_valid_path(name):
@@ -126,9 +169,16 @@ def test_same_seed_same_first_solution_for_anytime_planners(name):
 
 
 def test_invalid_start_is_reported_not_raised():
-    world = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10}, "safety_rim": 0.3,
-                             "obstacles": [{"center": [0, 0, 0], "radius": 2}],
-                             "start": [0.5, 0, 0], "goal": [5, 0, 0]}, check_points=False)
+    world = world_from_dict(
+        {
+            "boundary": {"center": [0, 0, 0], "radius": 10},
+            "safety_rim": 0.3,
+            "obstacles": [{"center": [0, 0, 0], "radius": 2}],
+            "start": [0.5, 0, 0],
+            "goal": [5, 0, 0],
+        },
+        check_points=False,
+    )
     for name in ("rrtconnect", "rrtstar", "aorrtc"):
         result = make_planner(name).plan(Problem(world), Budget(0.2), seed=1)
         assert result.status is Status.INVALID_START and result.path is None
@@ -137,8 +187,9 @@ def test_invalid_start_is_reported_not_raised():
 def test_aorrtc_never_returns_a_path_the_check_rejects():
     # AORRTC's own simplifier turns a straight-line path into [goal, goal] and answers
     # "invalid goal"; whatever it does, only an exact status with a valid path counts.
-    free = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10}, "obstacles": [],
-                            "start": [-5, 0, 0], "goal": [5, 0, 0]})
+    free = world_from_dict(
+        {"boundary": {"center": [0, 0, 0], "radius": 10}, "obstacles": [], "start": [-5, 0, 0], "goal": [5, 0, 0]}
+    )
     result = plan("aorrtc", world=free, limit=0.3)
     if result.status is Status.EXACT:
         assert check_path(free, result.path).valid
@@ -152,6 +203,7 @@ def test_seed_zero_and_negative_seeds_are_valid_ompl_seeds():
 
 
 # --------------------------------------------------------------------------- best cost over time
+
 
 def test_progress_grid_is_fixed():
     assert progress_grid(0.2) == [0.05, 0.1, 0.15, 0.2]
@@ -182,6 +234,7 @@ def test_planners_that_stop_at_the_first_path_have_no_history():
 
 
 # --------------------------------------------------------------------------- OMPL objects themselves
+
 
 def test_ported_clearance_objective_behaves_like_ompls():
     got = run_script("""
@@ -263,7 +316,36 @@ def test_kpiece_trees_hold_only_states_and_motions_the_checker_accepted():
         assert tree["motions"] > tree["edges"] > 0, (name, tree)  # some motions were rejected, none kept in part
 
 
+def test_solve_here_is_the_workers_code_path_and_times_its_phases():
+    got = run_script("""
+        from planners.ompl import PHASES, solve_here
+        from planners.ompl_scene import make_validators
+        from toolkit.planner import Budget, Problem, make_planner
+        from toolkit.world import load_world
+        problem = Problem(load_world("worlds/crowded.json"))
+        spent, calls = {}, []
+        result = solve_here(make_planner("rrtconnect"), problem, Budget(5.0), seed=11, phases=spent)
+
+        def validators(ob, si, checker):
+            calls.append(1)
+            return make_validators(ob, si, checker)
+
+        again = solve_here(make_planner("rrtconnect"), problem, Budget(5.0), seed=11, validators=validators)
+        print(json.dumps({"phases": list(spent), "to_first": sum(spent[p] for p in PHASES[:8]),
+                          "to_end": sum(spent[p] for p in PHASES[:9]), "first_solution_s": result.first_solution_s,
+                          "time_s": result.time_s, "path": result.path.tolist(), "again": again.path.tolist(),
+                          "calls": len(calls)}))
+    """)
+    assert got["phases"] == list(PHASES)
+    assert got["to_first"] == pytest.approx(got["first_solution_s"], abs=1e-9)
+    assert got["to_end"] == pytest.approx(got["time_s"], abs=1e-9)
+    assert got["calls"] == 1 and got["again"] == got["path"]  # the validators hook replaces the callbacks only
+    # the same path as a worker's run of the same seed
+    assert np.array_equal(plan("rrtconnect", world=CROWDED, limit=5.0, seed=11).path, np.array(got["path"]))
+
+
 # --------------------------------------------------------------------------- simplification
+
 
 def test_simplifier_shortens_any_planners_path_and_keeps_it_valid():
     from benchmarks.runner import SimplifyingPlanner
@@ -283,8 +365,10 @@ def test_simplifier_is_deterministic_for_a_seed_and_smoothing_stays_valid():
     from benchmarks.runner import SimplifyingPlanner
 
     astar = make_planner("astar")
-    runs = [SimplifyingPlanner(astar, smooth=smooth).plan(Problem(CROWDED), Budget(1.0), seed=4)
-            for smooth in (False, False, True)]
+    runs = [
+        SimplifyingPlanner(astar, smooth=smooth).plan(Problem(CROWDED), Budget(1.0), seed=4)
+        for smooth in (False, False, True)
+    ]
     assert np.array_equal(runs[0].simplified.path, runs[1].simplified.path)
     assert check_path(CROWDED, runs[2].simplified.path).valid
     assert runs[2].simplified.smooth is True

@@ -1,87 +1,38 @@
 """Where an RRTConnect run's time goes, phase by phase, fresh and warm.
 
-``python -m benchmarks.perf.ompl_phases WORLD.json RUNS`` replays the steps of
-``planners.ompl._solve_here`` up to the first solution (the span
-``first_solution_s`` covers), timing each, in two settings: in children
-forked from a process that has imported everything but built no planner
-(what toolkit.isolation's forkserver hands each run), and in one warm process.
-It uses the adapter's own callback factories, so the callback costs are the
-real ones.  Prints one JSON object: phase -> median seconds, per setting, and
-the median number of validity callbacks.
+``python -m benchmarks.perf.ompl_phases WORLD.json RUNS`` runs the adapter's
+own code path (``planners.ompl.solve_here``, which times the phases of
+``planners.ompl.PHASES``) and keeps the phases up to the first solution (the
+span ``first_solution_s`` covers), in two settings: in children forked from a
+process that has imported and prepared what toolkit.isolation's fork server
+does (``planners.ompl.preload_ompl``) but built no planner, which is what a
+fresh worker gets, and in one warm process.  Prints one JSON object: phase ->
+median seconds, per setting, and the median number of validity callbacks.
 """
 
 from __future__ import annotations
 
 import json
-import math
 import os
 import pickle
 import statistics
 import sys
-import time
 
-PHASES = ("checker", "start and goal checks", "state space and SpaceInformation", "callback classes",
-          "si.setup", "problem definition and objective", "planner and its setup", "solve")
+from planners.ompl import PHASES
+
+# the phases that make up first_solution_s (what follows is the improvement and the records)
+FIRST_SOLUTION_PHASES = PHASES[: PHASES.index("solve") + 1]
 
 
 def one_run(world, seed: int) -> tuple[dict, int]:
-    from ompl import base as ob, geometric as og, util as ou
+    """(phase -> seconds, validity callbacks) of one rrtconnect run in this process."""
+    from planners.ompl import solve_here
+    from toolkit.planner import Budget, Problem, make_planner
 
-    import planners.ompl as adapter
-    from toolkit.validity import ValidityChecker
-
-    ou.setLogLevel(ou.LOG_NONE)
-    ou.RNG.setSeed(seed)
-    spent = {}
-    clock = time.perf_counter()
-
-    def phase(name):
-        nonlocal clock
-        now = time.perf_counter()
-        spent[name] = now - clock
-        clock = now
-
-    checker = ValidityChecker(world)
-    phase("checker")
-    checker.point_valid(world.start)
-    checker.point_valid(world.goal)
-    phase("start and goal checks")
-    space = ob.RealVectorStateSpace(3)
-    bounds = ob.RealVectorBounds(3)
-    for axis in range(3):
-        bounds.setLow(axis, world.boundary.center[axis] - world.boundary.radius)
-        bounds.setHigh(axis, world.boundary.center[axis] + world.boundary.radius)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-    phase("state space and SpaceInformation")
-    state_checker = adapter._make_state_checker(ob, si, checker)
-    motion_checker = adapter._make_motion_checker(ob, si, checker)
-    phase("callback classes")
-    si.setStateValidityChecker(state_checker)
-    si.setMotionValidator(motion_checker)
-    si.setup()
-    phase("si.setup")
-    pdef = ob.ProblemDefinition(si)
-    start, goal = space.allocState(), space.allocState()
-    for axis in range(3):
-        start[axis] = float(world.start[axis])
-        goal[axis] = float(world.goal[axis])
-    pdef.setStartAndGoalStates(start, goal, float(world.goal_tolerance))
-    objective = ob.PathLengthOptimizationObjective(si)
-    objective.setCostThreshold(ob.Cost(math.inf))
-    pdef.setOptimizationObjective(objective)
-    phase("problem definition and objective")
-    planner = og.RRTConnect(si)
-    planner.setProblemDefinition(pdef)
-    planner.setup()
-    planner.getRange()
-    phase("planner and its setup")
-    planner.solve(ob.timedPlannerTerminationCondition(5.0))
-    pdef.hasExactSolution()
-    phase("solve")
-    checks = checker.counts.total - 2
-    del planner, pdef, objective, si, state_checker, motion_checker, space
-    return spent, checks
+    spent: dict[str, float] = {}
+    result = solve_here(make_planner("rrtconnect"), Problem(world), Budget(5.0), seed=seed, phases=spent)
+    # the callbacks OMPL made: every check but the start and goal checks before planning
+    return {name: spent[name] for name in FIRST_SOLUTION_PHASES}, result.collision_checks - 2
 
 
 def fresh_runs(world, runs: int) -> list[tuple[dict, int]]:
@@ -105,20 +56,21 @@ def fresh_runs(world, runs: int) -> list[tuple[dict, int]]:
 
 
 def summary(rows) -> dict:
-    phases = {name: statistics.median(r[0][name] for r in rows) for name in PHASES}
+    phases = {name: statistics.median(r[0][name] for r in rows) for name in FIRST_SOLUTION_PHASES}
     return {"phases_s": phases, "total_s": sum(phases.values()), "callbacks": statistics.median(r[1] for r in rows)}
 
 
 def main(argv: list[str]) -> None:
-    # what the forkserver preloads (toolkit.isolation), and nothing built yet
+    # what the fork server holds before it forks a worker (toolkit.isolation), nothing built yet
     import fcl  # noqa: F401
     import numpy  # noqa: F401
-    from ompl import base, geometric, util  # noqa: F401
 
+    import planners  # noqa: F401  (registers the planners)
     import planners.astar  # noqa: F401
-    import planners.ompl  # noqa: F401
+    from planners.ompl import preload_ompl
     from toolkit.world import load_world
 
+    preload_ompl()
     world = load_world(argv[0])
     runs = int(argv[1])
     fresh = summary(fresh_runs(world, runs))
