@@ -1,9 +1,11 @@
 """Pictures of worlds, paths and benchmark results, as PNG, SVG or PDF.
 
-This is the only module that imports ``matplotlib``.  It never touches
-``pyplot`` or the global backend: every figure is a ``matplotlib.figure.Figure``
-on its own Agg canvas, so rendering works headless (no display, no GUI
-toolkit) and does not disturb a notebook that uses pyplot itself.
+This is the only module of the package that imports ``matplotlib`` (the speed
+suite, which is not installed, draws its own in benchmarks/perf/figure.py).  It
+never touches ``pyplot`` or the global backend: every figure is a
+``matplotlib.figure.Figure`` on its own Agg canvas, so rendering works
+headless (no display, no GUI toolkit) and does not disturb a notebook that
+uses pyplot itself.
 
 * ``world_figure``: the world in 3D (obstacles as spheres, the boundary as a
   faint wire ball, start and goal marked, equal axis scaling) with each
@@ -38,7 +40,6 @@ from matplotlib.figure import Figure
 from matplotlib.font_manager import FontProperties
 from matplotlib.layout_engine import ConstrainedLayoutEngine
 from matplotlib.lines import Line2D
-from matplotlib.ticker import NullFormatter
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" projection)
 
 from toolkit.errors import UsageError
@@ -349,89 +350,3 @@ def write_benchmark_plot(path: str | Path, worlds: list[World], records: list[di
     """``benchmark_figure`` written to ``path`` (format from the extension), atomically."""
     plot_format(path)
     write_figure(path, benchmark_figure(worlds, records, dpi=dpi))
-
-
-# --------------------------------------------------------------------------- the speed suite
-
-def write_perf_plot(results: dict, path: str | Path) -> None:
-    """The speed suite's figure (benchmarks/perf): log-log scaling panels and the end-to-end comparison."""
-    panels = [p for p in ("scale_radius", "scale_obstacles", "end_to_end", "ompl") if _perf_has(results, p)]
-    if not panels:
-        return
-    columns = 2 if len(panels) > 1 else 1
-    rows = (len(panels) + columns - 1) // columns
-    figure = Figure(figsize=(6.4 * columns, 4.8 * rows))
-    FigureCanvasAgg(figure)
-    axes = figure.subplots(rows, columns, squeeze=False)
-    for axis, panel in zip(axes.flat, panels):
-        _PERF_PANELS[panel](axis, results)
-    for axis in list(axes.flat)[len(panels):]:
-        axis.set_visible(False)
-    figure.tight_layout()
-    figure.savefig(path, dpi=110)
-
-
-def _perf_has(results: dict, panel: str) -> bool:
-    if panel.startswith("scale"):
-        return bool(results.get("scale"))
-    return bool(results.get(panel if panel != "ompl" else "ompl", None))
-
-
-def _perf_scale_radius(axis, results):
-    section = results["scale"]
-    for name, marker in (("step_sweep", "o"), ("arena_sweep", "s")):
-        rows = [r for r in section[name] if r.get("time_s")]
-        label = "R 100, step 100/x" if name == "step_sweep" else "step 1, R = x, same density (set-up grows with spheres)"
-        axis.plot([r["radius_over_step"] for r in rows], [1e3 * r["time_s"] for r in rows], marker + "-",
-                  label=f"time (ms), {label}")
-        axis.plot([r["radius_over_step"] for r in rows], [max(r["process_peak_mb"], 1e-3) for r in rows],
-                  marker + "--", label=f"process peak (MB), {label}")
-    axis.set(xscale="log", yscale="log", xlabel="arena radius / step", title="astar: time and memory vs lattice size")
-    ticks = sorted({r["radius_over_step"] for name in ("step_sweep", "arena_sweep") for r in section[name]})
-    axis.set_xticks(ticks, [f"{t:g}" for t in ticks])
-    axis.xaxis.set_minor_formatter(NullFormatter())
-    axis.legend(fontsize=7)
-    axis.grid(True, which="both", alpha=0.3)
-
-
-def _perf_scale_obstacles(axis, results):
-    rows = results["scale"]["obstacle_sweep"]
-    counts = [r["obstacles"] for r in rows]
-    axis.plot(counts, [r["ns_per_motion_check"] for r in rows], "o-", label="ns per motion check")
-    axis.plot(counts, [1e3 * r["time_s"] for r in rows if r.get("time_s")], "s-", label="astar plan (ms)")
-    axis.plot(counts, [max(r["candidates_per_query"], 1e-2) for r in rows], "^-", label="candidates per query")
-    axis.set(xscale="log", yscale="log", xlabel="obstacles (radius 100, step 1)", title="cost vs obstacle count")
-    axis.legend(fontsize=7)
-    axis.grid(True, which="both", alpha=0.3)
-
-
-def _perf_end_to_end(axis, results):
-    rows = [r for r in results["end_to_end"] if r.get("total_s")]
-    methods = list(dict.fromkeys(r["method"] for r in rows))
-    worlds = list(dict.fromkeys(r["world"] for r in rows))
-    width = 0.8 / len(methods)
-    for m, method in enumerate(methods):
-        values = [next((1e3 * r["total_s"] for r in rows if r["world"] == w and r["method"] == method), 0) for w in worlds]
-        axis.bar([i + m * width for i in range(len(worlds))], values, width, label=method)
-    axis.set_xticks([i + 0.4 - width / 2 for i in range(len(worlds))], worlds, rotation=30, fontsize=7)
-    axis.set(yscale="log", ylabel="ms, end to end", title="load + set up + plan")
-    axis.legend(fontsize=7, ncol=2)
-
-
-def _perf_ompl(axis, results):
-    rows = results["ompl"]["worlds"]
-    worlds = [r["world"] for r in rows]
-    series = [("python_isolated_s", "Python, as bench runs it"), ("python_warm_s", "Python, warm"),
-              ("python_numpy_warm_s", "Python, numpy callbacks"), ("cpp_warm_s", "C++ warm"),
-              ("cpp_cold_s", "C++ first run")]
-    series = [(k, label) for k, label in series if any(r.get(k) for r in rows)]
-    width = 0.8 / len(series)
-    for s, (key, label) in enumerate(series):
-        axis.bar([i + s * width for i in range(len(worlds))], [1e6 * (r.get(key) or 0) for r in rows], width, label=label)
-    axis.set_xticks([i + 0.4 - width / 2 for i in range(len(worlds))], worlds, rotation=30, fontsize=7)
-    axis.set(yscale="log", ylabel="us to first solution", title="RRTConnect: Python vs C++")
-    axis.legend(fontsize=7, ncol=2)
-
-
-_PERF_PANELS = {"scale_radius": _perf_scale_radius, "scale_obstacles": _perf_scale_obstacles,
-                "end_to_end": _perf_end_to_end, "ompl": _perf_ompl}

@@ -36,6 +36,7 @@ import numpy as np
 
 from toolkit.world import World
 
+
 @dataclass
 class Outcome:
     """One alternative on one world: seconds spent building and searching."""
@@ -58,15 +59,16 @@ class Outcome:
 
 # ------------------------------------------------------------------ the lattice, vectorised
 
+
 @dataclass
 class Lattice:
     """Every lattice point in the boundary's bounding cube, and which are valid."""
 
     world: World
     step: float
-    low: np.ndarray        # (3,) int: smallest index per axis
-    shape: tuple           # points per axis
-    valid: np.ndarray      # shape bool: point rule
+    low: np.ndarray  # (3,) int: smallest index per axis
+    shape: tuple  # points per axis
+    valid: np.ndarray  # shape bool: point rule
 
     def index_of(self, point) -> tuple[int, int, int]:
         """Grid index of the lattice node nearest ``point``."""
@@ -85,8 +87,11 @@ def build_lattice(world: World, step: float) -> Lattice:
     shape = tuple(int(v) for v in high - low + 1)
     axes = [start[a] + step * (np.arange(shape[a]) + low[a]) for a in range(3)]
     # inside the shrunk boundary, one axis at a time (broadcast, never an (n, 3) array)
-    reach = ((axes[0] - centre[0]) ** 2)[:, None, None] + ((axes[1] - centre[1]) ** 2)[None, :, None] \
+    reach = (
+        ((axes[0] - centre[0]) ** 2)[:, None, None]
+        + ((axes[1] - centre[1]) ** 2)[None, :, None]
         + ((axes[2] - centre[2]) ** 2)[None, None, :]
+    )
     valid = np.sqrt(reach) <= radius - world.safety_rim
     grown = world.obstacle_radii + world.safety_rim
     for c, g in zip(world.obstacle_centers, grown):
@@ -95,8 +100,11 @@ def build_lattice(world: World, step: float) -> Lattice:
         if np.any(hi < lo):
             continue
         box = tuple(slice(lo[a], hi[a] + 1) for a in range(3))
-        gap = ((axes[0][box[0]] - c[0]) ** 2)[:, None, None] + ((axes[1][box[1]] - c[1]) ** 2)[None, :, None] \
+        gap = (
+            ((axes[0][box[0]] - c[0]) ** 2)[:, None, None]
+            + ((axes[1][box[1]] - c[1]) ** 2)[None, :, None]
             + ((axes[2][box[2]] - c[2]) ** 2)[None, None, :]
+        )
         valid[box] &= np.sqrt(gap) > g
     return Lattice(world, step, low, shape, valid)
 
@@ -111,6 +119,7 @@ def _endpoints(world: World, step: float) -> tuple[Lattice, tuple, tuple]:
 
 
 # ------------------------------------------------------------------ networkx
+
 
 def run_networkx(world: World, step: float) -> Outcome:
     import networkx as nx
@@ -140,17 +149,24 @@ def run_networkx(world: World, step: float) -> Outcome:
         return step * math.dist(coordinates(u), coordinates(v))
 
     try:
-        path = nx.astar_path(graph, int(flat(np.array(source))), int(flat(np.array(target))),
-                             heuristic=heuristic, weight="weight")
+        path = nx.astar_path(
+            graph, int(flat(np.array(source))), int(flat(np.array(target))), heuristic=heuristic, weight="weight"
+        )
         solved = len(path) > 0
     except (nx.NetworkXNoPath, nx.NodeNotFound):
         solved = False
     t2 = time.perf_counter()
-    return Outcome("networkx", build_s=t1 - t0, search_s=t2 - t1, solved=solved,
-                   extras={"nodes": graph.number_of_nodes(), "edges": graph.number_of_edges()})
+    return Outcome(
+        "networkx",
+        build_s=t1 - t0,
+        search_s=t2 - t1,
+        solved=solved,
+        extras={"nodes": graph.number_of_nodes(), "edges": graph.number_of_edges()},
+    )
 
 
 # ------------------------------------------------------------------ pathfinding3d
+
 
 def run_pathfinding3d(world: World, step: float) -> Outcome:
     from pathfinding3d.core.diagonal_movement import DiagonalMovement
@@ -168,6 +184,7 @@ def run_pathfinding3d(world: World, step: float) -> Outcome:
 
 
 # ------------------------------------------------------------------ python_motion_planning
+
 
 def run_python_motion_planning(world: World, step: float, *, repeats: int = 2) -> Outcome:
     from python_motion_planning.common import TYPES, Grid
@@ -189,11 +206,18 @@ def run_python_motion_planning(world: World, step: float, *, repeats: int = 2) -
     rest = [once() for _ in range(max(0, repeats - 1))]
     build_s = min([first[0]] + [r[0] for r in rest])
     search_s = min([r[1] for r in rest]) if rest else first[1]
-    return Outcome("python_motion_planning", build_s=build_s, search_s=search_s,
-                   warmup_s=max(0.0, first[0] + first[1] - build_s - search_s), solved=first[2], expansions=first[3])
+    return Outcome(
+        "python_motion_planning",
+        build_s=build_s,
+        search_s=search_s,
+        warmup_s=max(0.0, first[0] + first[1] - build_s - search_s),
+        solved=first[2],
+        expansions=first[3],
+    )
 
 
 # ------------------------------------------------------------------ plain heapq A*
+
 
 def run_heapq(world: World, step: float, *, time_limit_s: float = 60.0) -> Outcome:
     """A textbook heapq A* (weight 1) on the lattice, numpy-checking each node's 26 motions."""
@@ -249,8 +273,12 @@ RUNNERS = {
     "heapq": run_heapq,
 }
 
-PACKAGES = {"networkx": "networkx", "pathfinding3d": "pathfinding3d",
-            "python_motion_planning": "python_motion_planning", "heapq": None}
+PACKAGES = {
+    "networkx": "networkx",
+    "pathfinding3d": "pathfinding3d",
+    "python_motion_planning": "python_motion_planning",
+    "heapq": None,
+}
 
 
 def available(method: str) -> bool:

@@ -41,8 +41,13 @@ print(json.dumps(times))
 def measure(pure: bool) -> dict[str, float]:
     """Median time_s of each (world, planner) in a child process with or without the core."""
     env = {**os.environ, "SPHEREBENCH_PURE_PYTHON": "1" if pure else "0"}
-    done = subprocess.run([sys.executable, "-c", _CHILD, str(worlds_dir()), ",".join(WORLDS), ",".join(PLANNERS),
-                           str(REPEATS)], env=env, capture_output=True, text=True, check=True)
+    done = subprocess.run(
+        [sys.executable, "-c", _CHILD, str(worlds_dir()), ",".join(WORLDS), ",".join(PLANNERS), str(REPEATS)],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     return json.loads(done.stdout)
 
 

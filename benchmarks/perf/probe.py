@@ -42,15 +42,20 @@ def reset_peak_rss() -> None:
 
 def current_rss_mb() -> float:
     with open("/proc/self/statm") as statm:
-        return int(statm.read().split()[1]) * resource.getpagesize() / 2 ** 20
+        return int(statm.read().split()[1]) * resource.getpagesize() / 2**20
 
 
 def probe(spec: dict) -> dict:
     from benchmarks.perf.worlds import sphere_arena
     from toolkit.planner import Budget, Problem, make_planner
 
-    world = sphere_arena(spec["radius"], spec["count"], seed=spec["seed"],
-                         sphere_radii=tuple(spec.get("sphere_radii", (1.5, 4.0))), rim=spec.get("rim", 0.0))
+    world = sphere_arena(
+        spec["radius"],
+        spec["count"],
+        seed=spec["seed"],
+        sphere_radii=tuple(spec.get("sphere_radii", (1.5, 4.0))),
+        rim=spec.get("rim", 0.0),
+    )
     if "alternative" in spec:
         return alternative(spec, world)
     planner = make_planner(spec.get("planner", "astar"), step=spec["step"])
@@ -61,10 +66,16 @@ def probe(spec: dict) -> dict:
     first = planner.plan(Problem(world), budget)
     after = peak_rss_mb()
     times = [first.time_s] + [planner.plan(Problem(world), budget).time_s for _ in range(spec.get("repeats", 3) - 1)]
-    return {"status": first.status.value, "expanded": first.expanded, "generated": first.generated,
-            "collision_checks": first.collision_checks, "time_s": statistics.median(times),
-            "memory_mb": max(0.0, after - before), "process_peak_mb": max(process_peak, after),
-            "obstacles": len(world.obstacles)}
+    return {
+        "status": first.status.value,
+        "expanded": first.expanded,
+        "generated": first.generated,
+        "collision_checks": first.collision_checks,
+        "time_s": statistics.median(times),
+        "memory_mb": max(0.0, after - before),
+        "process_peak_mb": max(process_peak, after),
+        "obstacles": len(world.obstacles),
+    }
 
 
 def alternative(spec: dict, world) -> dict:

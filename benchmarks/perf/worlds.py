@@ -24,8 +24,15 @@ def paper_world(name: str) -> World:
     return load_world(WORLDS_DIR / f"{name}.json")
 
 
-def sphere_arena(radius: float, count: int, *, seed: int, sphere_radii: tuple[float, float],
-                 rim: float = 0.0, name: str | None = None) -> World:
+def sphere_arena(
+    radius: float,
+    count: int,
+    *,
+    seed: int,
+    sphere_radii: tuple[float, float],
+    rim: float = 0.0,
+    name: str | None = None,
+) -> World:
     """``count`` random spheres in a ball of ``radius``; start and goal near opposite sides.
 
     Start (-0.8R, -0.5R, -0.2R) and goal (0.8R, 0.5R, 0.3R) scale the paper's
@@ -39,13 +46,19 @@ def sphere_arena(radius: float, count: int, *, seed: int, sphere_radii: tuple[fl
     directions /= np.linalg.norm(directions, axis=1, keepdims=True)
     centres = directions * (radius * rng.uniform(0, 1, (count, 1)) ** (1 / 3))
     radii = rng.uniform(*sphere_radii, count)
-    keep = (np.linalg.norm(centres - start, axis=1) > radii + rim + 0.05 * radius / 10) & \
-           (np.linalg.norm(centres - goal, axis=1) > radii + rim + 0.05 * radius / 10)
-    data = {"name": name or f"arena-r{radius:g}-n{count}-s{seed}",
-            "boundary": {"center": [0.0, 0.0, 0.0], "radius": float(radius)}, "safety_rim": float(rim),
-            "start": start.round(6).tolist(), "goal": goal.round(6).tolist(),
-            "obstacles": [{"center": c.round(4).tolist(), "radius": round(float(r), 4)}
-                          for c, r in zip(centres[keep], radii[keep])]}
+    keep = (np.linalg.norm(centres - start, axis=1) > radii + rim + 0.05 * radius / 10) & (
+        np.linalg.norm(centres - goal, axis=1) > radii + rim + 0.05 * radius / 10
+    )
+    data = {
+        "name": name or f"arena-r{radius:g}-n{count}-s{seed}",
+        "boundary": {"center": [0.0, 0.0, 0.0], "radius": float(radius)},
+        "safety_rim": float(rim),
+        "start": start.round(6).tolist(),
+        "goal": goal.round(6).tolist(),
+        "obstacles": [
+            {"center": c.round(4).tolist(), "radius": round(float(r), 4)} for c, r in zip(centres[keep], radii[keep])
+        ],
+    }
     return world_from_dict(data)
 
 
@@ -56,8 +69,7 @@ def paper_sized(count: int, seed: int) -> World:
 
 def big_arena(count: int = 2000, radius: float = 100.0, seed: int = 7) -> World:
     """The issue's big arena: radius 100, 2000 spheres; at step 1 a 4-million-node lattice."""
-    return sphere_arena(radius, count, seed=seed, sphere_radii=(1.5, 4.0), rim=0.0,
-                        name=f"r{radius:g}-n{count}")
+    return sphere_arena(radius, count, seed=seed, sphere_radii=(1.5, 4.0), rim=0.0, name=f"r{radius:g}-n{count}")
 
 
 def write_world(world: World, directory: Path) -> Path:
