@@ -30,7 +30,7 @@ from toolkit.errors import UsageError
 REPORT_FORMAT = "spherebench-report/1"
 CONFIDENCE = 0.95
 BOOTSTRAP_RESAMPLES = 1000
-# values resampled at once (resamples x group size): bounds the bootstrap's memory to ~16 MB
+# values resampled at once (resamples x values): bounds the bootstrap's memory to ~16 MB
 BOOTSTRAP_VALUES_AT_ONCE = 2_000_000
 # the bootstrap's own seed: the same results files always give the same intervals
 BOOTSTRAP_SEED = 0
@@ -114,6 +114,24 @@ def _length_ratio(record: dict[str, Any], yardstick: dict[str, float]) -> float 
     return float(record["path_length"]) / yardstick[record["world"]]
 
 
+def units(records: Sequence[dict[str, Any]], value) -> list[float]:
+    """The values a group's median and its bootstrap are taken over.
+
+    With runs on two or more worlds the unit is the world: each world's median
+    of ``value`` over its records, because the runs of one world are not
+    independent draws from the family (the A*'s are identical).  On a single
+    world the unit is the run.
+    """
+    by_world: dict[str, list[float]] = defaultdict(list)
+    for record in records:
+        number = value(record)
+        if number is not None:
+            by_world[record["world"]].append(float(number))
+    if len(by_world) < 2:
+        return [v for values in by_world.values() for v in values]
+    return [float(np.median(values)) for values in by_world.values()]
+
+
 def group_rows(records: Sequence[dict[str, Any]], worlds: dict[str, dict[str, Any]]) -> list[dict[str, Any]]:
     """One row per (family, planner), in the order they first appear."""
     yardstick = reference_lengths(records, worlds)
@@ -131,10 +149,10 @@ def group_rows(records: Sequence[dict[str, Any]], worlds: dict[str, dict[str, An
                 "runs": len(group),
                 "success_rate": len(solved) / len(group),
                 "success_ci": wilson_interval(len(solved), len(group)),
-                "time_s": median_block([r.get("time_s") for r in group]),
-                "first_solution_s": median_block([r.get("first_solution_s") for r in solved]),
-                "length_ratio": median_block([_length_ratio(r, yardstick) for r in solved]),
-                "clearance": median_block([r.get("min_clearance") for r in solved], interval=False),
+                "time_s": median_block(units(group, lambda r: r.get("time_s"))),
+                "first_solution_s": median_block(units(solved, lambda r: r.get("first_solution_s"))),
+                "length_ratio": median_block(units(solved, lambda r: _length_ratio(r, yardstick))),
+                "clearance": median_block(units(solved, lambda r: r.get("min_clearance")), interval=False),
             }
         )
     return rows

@@ -190,3 +190,11 @@ def test_bench_report_refuses_other_files_with_one_line(tmp_path, content, expec
     done = bench("report", str(path), "--json", str(tmp_path / "rep.json"), cwd=tmp_path)
     assert done.returncode == 2 and done.stderr.count("\n") == 1 and expected in done.stderr
     assert not (tmp_path / "rep.json").exists()
+
+
+def test_on_several_worlds_the_world_is_the_unit():
+    runs = [record("a", "p", r, time_s=t) for r, t in enumerate([1.0, 1.0, 1.0, 9.0])]
+    runs += [record("b", "p", r, time_s=t) for r, t in enumerate([2.0, 2.0])]
+    # per-world medians 1.0 and 2.0; pooled runs would give 1.0
+    assert aggregate.units(runs, lambda r: r["time_s"]) == [1.0, 2.0]
+    assert aggregate.units(runs[:4], lambda r: r["time_s"]) == [1.0, 1.0, 1.0, 9.0]  # one world: the runs
