@@ -1,6 +1,6 @@
 """OMPL's planners behind the toolkit interface: the table, the runs, the objective, the simplifier.
 
-Every plan() here runs in its own child process (toolkit.isolation).  Checks
+Every plan() here runs in a worker process (toolkit.isolation).  Checks
 that need OMPL objects themselves (getter defaults, the ported objective, the
 KPIECE trees) run in a throwaway interpreter, so this process never builds an
 OMPL object.

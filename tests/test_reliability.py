@@ -239,7 +239,7 @@ HOSTILE = {
     "rim": "safety_rim: 12.0 leaves no free space",
     "outside": "start: [-12.0, 0.0, 0.0] is outside the boundary",
     "duplicate": "obstacles[1]: duplicates obstacles[0]",
-    "directory": "is a directory, not a world file",
+    "directory": "a folder with no world files (*.json) in it",  # a folder is read as a folder of worlds
     "unreadable": "cannot read",
     "not_utf8": "cannot read (UnicodeDecodeError",
     "deep": "not valid JSON",

@@ -30,8 +30,9 @@ b'\\x89PNG\\r\\n\\x1a\\n'
 from __future__ import annotations
 
 import io
+from collections.abc import Iterable
 from pathlib import Path
-from typing import Any, Iterable, Literal
+from typing import Any, Literal
 
 import numpy as np
 from matplotlib import rc_context
@@ -55,9 +56,9 @@ _METADATA = {"png": {"Software": None}, "svg": {"Date": None}, "pdf": {"Creation
 # milliseconds next to anytime planners using their whole second).
 LOG_TIME_RATIO = 50.0
 SPHERE_GRID = (18, 10)  # longitude x latitude lines of each drawn sphere
-VIEW_WIDTH = 2.0        # the benchmark figure's 3D view, in panel widths
+VIEW_WIDTH = 2.0  # the benchmark figure's 3D view, in panel widths
 CHART_IN_PER_PLANNER = 0.3  # a chart is at least this wide per planner (inches)
-CHART_MARGIN_IN = 0.5   # of a chart's width, what its y axis takes
+CHART_MARGIN_IN = 0.5  # of a chart's width, what its y axis takes
 TICK_FONT = 7
 LEGEND_FONT = 7
 # Constrained layout leaves a 3D axes' x/y/z labels out: this much room (inches) around it keeps them clear.
@@ -65,6 +66,7 @@ AXIS_LABEL_ROOM_IN = 0.15
 
 
 # --------------------------------------------------------------------------- formats and files
+
 
 def plot_format(path: str | Path, what: str = "picture") -> str:
     """The extension of ``path`` if it is a picture format, else UsageError naming the ones there are."""
@@ -95,6 +97,7 @@ def _new_figure(width_in: float, height_in: float, dpi: float, layout: Literal["
 
 # --------------------------------------------------------------------------- the 3D view
 
+
 def _sphere_grid(center, radius: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     longitude = np.linspace(0.0, 2.0 * np.pi, SPHERE_GRID[0])
     latitude = np.linspace(0.0, np.pi, SPHERE_GRID[1])
@@ -104,19 +107,32 @@ def _sphere_grid(center, radius: float) -> tuple[np.ndarray, np.ndarray, np.ndar
     return x, y, z
 
 
-def draw_world(axes, world: World, records: Iterable[dict[str, Any]] = (), *,
-               colors: dict[str, tuple] | None = None) -> list[str]:
+def draw_world(
+    axes, world: World, records: Iterable[dict[str, Any]] = (), *, colors: dict[str, tuple] | None = None
+) -> list[str]:
     """Draw ``world`` and the paths of its solved ``records`` into 3D ``axes``.
 
     Returns the planners whose paths were drawn, in order, for the legend the
     caller places outside the axes (``_outside_legend``).
     """
     for obstacle in world.obstacles:
-        axes.plot_surface(*_sphere_grid(obstacle.center, obstacle.radius), color=OBSTACLE_COLOR[:3],
-                          alpha=0.3, linewidth=0, edgecolor="none", shade=True)
+        axes.plot_surface(
+            *_sphere_grid(obstacle.center, obstacle.radius),
+            color=OBSTACLE_COLOR[:3],
+            alpha=0.3,
+            linewidth=0,
+            edgecolor="none",
+            shade=True,
+        )
     boundary = world.boundary
-    axes.plot_wireframe(*_sphere_grid(boundary.center, boundary.radius), color=BOUNDARY_COLOR[:3],
-                        alpha=0.5, linewidth=0.4, rstride=3, cstride=3)
+    axes.plot_wireframe(
+        *_sphere_grid(boundary.center, boundary.radius),
+        color=BOUNDARY_COLOR[:3],
+        alpha=0.5,
+        linewidth=0.4,
+        rstride=3,
+        cstride=3,
+    )
     records = [r for r in records if r.get("world", world.name) == world.name]
     solved = [r for r in records if r.get("path")]
     # colours from every run, solved or not, as in the mesh and the benchmark charts
@@ -125,13 +141,31 @@ def draw_world(axes, world: World, records: Iterable[dict[str, Any]] = (), *,
     for record in solved:
         path = np.asarray(record["path"], dtype=float).reshape(-1, 3)
         planner = record["planner"]
-        axes.plot(path[:, 0], path[:, 1], path[:, 2], color=colors[planner], linewidth=1.4,
-                  label=None if planner in labelled else planner)
+        axes.plot(
+            path[:, 0],
+            path[:, 1],
+            path[:, 2],
+            color=colors[planner],
+            linewidth=1.4,
+            label=None if planner in labelled else planner,
+        )
         labelled.add(planner)
-    for point, color, marker, label in ((world.start, START_COLOR, "o", "start"),
-                                        (world.goal, GOAL_COLOR, "*", "goal")):
-        axes.scatter([point[0]], [point[1]], [point[2]], color=color, marker=marker, s=60,
-                     depthshade=False, label=label, edgecolors="black", linewidths=0.5)
+    for point, color, marker, label in (
+        (world.start, START_COLOR, "o", "start"),
+        (world.goal, GOAL_COLOR, "*", "goal"),
+    ):
+        axes.scatter(
+            [point[0]],
+            [point[1]],
+            [point[2]],
+            color=color,
+            marker=marker,
+            s=60,
+            depthshade=False,
+            label=label,
+            edgecolors="black",
+            linewidths=0.5,
+        )
     centre, radius = np.asarray(boundary.center, dtype=float), boundary.radius
     axes.set_xlim(centre[0] - radius, centre[0] + radius)
     axes.set_ylim(centre[1] - radius, centre[1] + radius)
@@ -149,20 +183,37 @@ def _legend_entries(planners: Iterable[str], colors: dict[str, tuple]) -> tuple[
     planners = list(planners)
     handles = [Line2D([], [], color=colors[p], linewidth=2.5) for p in planners]
     for color, marker in ((START_COLOR, "o"), (GOAL_COLOR, "*")):
-        handles.append(Line2D([], [], color=color, marker=marker, markersize=7, linestyle="none",
-                              markeredgecolor="black", markeredgewidth=0.5))
+        handles.append(
+            Line2D(
+                [],
+                [],
+                color=color,
+                marker=marker,
+                markersize=7,
+                linestyle="none",
+                markeredgecolor="black",
+                markeredgewidth=0.5,
+            )
+        )
     return handles, planners + ["start", "goal"]
 
 
 def _outside_legend(figure: Figure, planners: Iterable[str], colors: dict[str, tuple], loc: str, ncols: int = 1):
     """A figure legend outside all axes (``loc`` is one of constrained layout's "outside ..." places)."""
     handles, labels = _legend_entries(planners, colors)
-    return figure.legend(handles, labels, loc=loc, ncols=ncols, fontsize=LEGEND_FONT,  # type: ignore[call-overload]
-                         frameon=False)  # loc: constrained layout's "outside ..." words, which the stubs list
+    # loc: one of constrained layout's "outside ..." words, which the stubs list as literals
+    options: dict[str, Any] = {"loc": loc, "ncols": ncols, "fontsize": LEGEND_FONT, "frameon": False}
+    return figure.legend(handles, labels, **options)
 
 
-def world_figure(world: World, records: Iterable[dict[str, Any]] = (), *, size_in: float = 6.0,
-                 dpi: float = 100, title: str | None = None) -> Figure:
+def world_figure(
+    world: World,
+    records: Iterable[dict[str, Any]] = (),
+    *,
+    size_in: float = 6.0,
+    dpi: float = 100,
+    title: str | None = None,
+) -> Figure:
     """One world in 3D with the paths of its solved ``records`` (if any)."""
     records = list(records)
     figure = _new_figure(size_in, size_in, dpi, layout="constrained")
@@ -177,8 +228,9 @@ def world_figure(world: World, records: Iterable[dict[str, Any]] = (), *, size_i
     return figure
 
 
-def write_world_picture(path: str | Path, world: World, records: Iterable[dict[str, Any]] = (), *,
-                        size_in: float = 5.0, dpi: float = 100) -> None:
+def write_world_picture(
+    path: str | Path, world: World, records: Iterable[dict[str, Any]] = (), *, size_in: float = 5.0, dpi: float = 100
+) -> None:
     """The picture of one world (e.g. for worlds/README.md), format from the extension."""
     plot_format(path)
     write_figure(path, world_figure(world, records, size_in=size_in, dpi=dpi))
@@ -186,26 +238,47 @@ def write_world_picture(path: str | Path, world: World, records: Iterable[dict[s
 
 # --------------------------------------------------------------------------- benchmark panels
 
+
 def _planner_order(records: list[dict[str, Any]]) -> list[str]:
     return list(dict.fromkeys(r["planner"] for r in records))
 
 
-def _box_panel(axes, planners: list[str], values: dict[str, list[float]], colors: dict[str, tuple],
-               *, ylabel: str, tick_labels: list[str], upright: bool) -> None:
+def _box_panel(
+    axes,
+    planners: list[str],
+    values: dict[str, list[float]],
+    colors: dict[str, tuple],
+    *,
+    ylabel: str,
+    tick_labels: list[str],
+    upright: bool,
+) -> None:
     positions = np.arange(1, len(planners) + 1)
     present = [i for i, p in enumerate(planners) if values[p]]
     if present:
-        boxes = axes.boxplot([values[planners[i]] for i in present], positions=positions[present],
-                             widths=0.6, patch_artist=True, showfliers=False,
-                             medianprops={"color": "black", "gid": "median"})
+        boxes = axes.boxplot(
+            [values[planners[i]] for i in present],
+            positions=positions[present],
+            widths=0.6,
+            patch_artist=True,
+            showfliers=False,
+            medianprops={"color": "black", "gid": "median"},
+        )
         for box, i in zip(boxes["boxes"], present):
             box.set_facecolor((*colors[planners[i]][:3], 0.55))
         for i in present:
             # every run as a dot, spread evenly so none hides another (Planner Arena-like boxes say little for few runs)
             points = values[planners[i]]
             offsets = np.linspace(-0.18, 0.18, len(points)) if len(points) > 1 else np.zeros(1)
-            axes.scatter(positions[i] + offsets, points, s=8, color=colors[planners[i]][:3],
-                         edgecolors="black", linewidths=0.3, zorder=3)
+            axes.scatter(
+                positions[i] + offsets,
+                points,
+                s=8,
+                color=colors[planners[i]][:3],
+                edgecolors="black",
+                linewidths=0.3,
+                zorder=3,
+            )
     axes.set_xticks(positions)
     axes.set_xticklabels(tick_labels, fontsize=TICK_FONT, rotation=90 if upright else 0)
     axes.set_xlim(0.4, len(planners) + 0.6)
@@ -223,8 +296,10 @@ def _upright(figure: Figure, planners: list[str], notes: list[str], chart_in: fl
     canvas = figure.canvas
     assert isinstance(canvas, FigureCanvasAgg)
     renderer, font = canvas.get_renderer(), FontProperties(size=TICK_FONT)
-    widths = [max(renderer.get_text_width_height_descent(text, font, ismath=False)[0] for text in (p, n))
-              / figure.dpi for p, n in zip(planners, notes)]
+    widths = [
+        max(renderer.get_text_width_height_descent(text, font, ismath=False)[0] for text in (p, n)) / figure.dpi
+        for p, n in zip(planners, notes)
+    ]
     slot = (chart_in - CHART_MARGIN_IN) / max(len(planners), 1)
     return any((a + b) / 2 > slot for a, b in zip(widths, widths[1:]))
 
@@ -240,14 +315,23 @@ def _run_counts(planners, runs) -> list[str]:
 
 
 def _solved_counts(planners, runs) -> list[str]:
-    return [f"{sum(1 for r in runs if r['planner'] == p and r.get('solved'))}/"
-            f"{sum(1 for r in runs if r['planner'] == p)}" for p in planners]
+    return [
+        f"{sum(1 for r in runs if r['planner'] == p and r.get('solved'))}/{sum(1 for r in runs if r['planner'] == p)}"
+        for p in planners
+    ]
 
 
 def _time_panel(axes, planners, runs, colors, upright: bool) -> None:
     values = {p: [r["time_s"] for r in runs if r["planner"] == p and r.get("time_s") is not None] for p in planners}
-    _box_panel(axes, planners, values, colors, ylabel="time (s), all runs",
-               tick_labels=_tick_labels(planners, _run_counts(planners, runs), upright), upright=upright)
+    _box_panel(
+        axes,
+        planners,
+        values,
+        colors,
+        ylabel="time (s), all runs",
+        tick_labels=_tick_labels(planners, _run_counts(planners, runs), upright),
+        upright=upright,
+    )
     every = [v for vs in values.values() for v in vs if v > 0]
     if every and max(every) / min(every) > LOG_TIME_RATIO:
         axes.set_yscale("log")
@@ -255,10 +339,19 @@ def _time_panel(axes, planners, runs, colors, upright: bool) -> None:
 
 
 def _solved_panel(axes, planners, runs, colors, field: str, ylabel: str, title: str, upright: bool) -> None:
-    values = {p: [r[field] for r in runs if r["planner"] == p and r.get("solved") and r.get(field) is not None]
-              for p in planners}
-    _box_panel(axes, planners, values, colors, ylabel=ylabel,
-               tick_labels=_tick_labels(planners, _solved_counts(planners, runs), upright), upright=upright)
+    values = {
+        p: [r[field] for r in runs if r["planner"] == p and r.get("solved") and r.get(field) is not None]
+        for p in planners
+    }
+    _box_panel(
+        axes,
+        planners,
+        values,
+        colors,
+        ylabel=ylabel,
+        tick_labels=_tick_labels(planners, _solved_counts(planners, runs), upright),
+        upright=upright,
+    )
     axes.set_xlabel("planner, solved/runs", fontsize=7)
     axes.set_title(title, fontsize=9)
 
@@ -276,13 +369,19 @@ def _cost_panel(axes, planners, runs, colors) -> None:
         if history:
             times, costs = np.asarray(history, dtype=float).reshape(-1, 2).T
             finite = np.isfinite(costs)
-            axes.step(times[finite], costs[finite], where="post", color=colors[planner], linewidth=1.0,
-                      alpha=0.8)
+            axes.step(times[finite], costs[finite], where="post", color=colors[planner], linewidth=1.0, alpha=0.8)
             every.extend(times[finite])
         elif record.get("solved") and record.get("path_length") is not None:
             when = record.get("first_solution_s") or record.get("time_s")
-            axes.scatter([when], [record["path_length"]], color=colors[planner], s=14, edgecolors="black",
-                         linewidths=0.3, zorder=3)
+            axes.scatter(
+                [when],
+                [record["path_length"]],
+                color=colors[planner],
+                s=14,
+                edgecolors="black",
+                linewidths=0.3,
+                zorder=3,
+            )
             if when is not None:
                 every.append(float(when))
     if every and min(every) > 0 and max(every) / min(every) > LOG_TIME_RATIO:
@@ -294,8 +393,9 @@ def _cost_panel(axes, planners, runs, colors) -> None:
     axes.set_title("best cost over time", fontsize=9)
 
 
-def benchmark_figure(worlds: list[World], records: list[dict[str, Any]], *, dpi: float = 100,
-                     panel_in: float = 3.2) -> Figure:
+def benchmark_figure(
+    worlds: list[World], records: list[dict[str, Any]], *, dpi: float = 100, panel_in: float = 3.2
+) -> Figure:
     """Per world: the 3D view (left, two panels tall), then time and path length above,
     clearance and the best cost over time (when runs carry ``cost_history``) below;
     one legend of every planner below it all.
@@ -321,23 +421,32 @@ def benchmark_figure(worlds: list[World], records: list[dict[str, Any]], *, dpi:
         planners = _planner_order(runs)
         view = figure.add_subplot(grid[:, 0], projection="3d")
         draw_world(view, world, runs, colors=colors)
-        view.set_title(world.name + (f": {world.description}" if world.description else ""), fontsize=9,
-                       wrap=True)
+        view.set_title(world.name + (f": {world.description}" if world.description else ""), fontsize=9, wrap=True)
         if not runs:
             continue
         # one orientation for the row's three charts: the widest notes decide
         notes = [max(pair, key=len) for pair in zip(_run_counts(planners, runs), _solved_counts(planners, runs))]
         upright = _upright(figure, planners, notes, chart_in)
         _time_panel(figure.add_subplot(grid[0, 1]), planners, runs, colors, upright)
-        _solved_panel(figure.add_subplot(grid[0, 2]), planners, runs, colors,
-                      "path_length", "path length, solved runs", "path length", upright)
+        _solved_panel(
+            figure.add_subplot(grid[0, 2]),
+            planners,
+            runs,
+            colors,
+            "path_length",
+            "path length, solved runs",
+            "path length",
+            upright,
+        )
         clearance = figure.add_subplot(grid[1, 1])
-        _solved_panel(clearance, planners, runs, colors, "min_clearance", "min clearance, solved runs",
-                      "clearance", upright)
+        _solved_panel(
+            clearance, planners, runs, colors, "min_clearance", "min clearance, solved runs", "clearance", upright
+        )
         if world.safety_rim > 0:
             clearance.axhline(world.safety_rim, color="black", linestyle="--", linewidth=0.8)
-            clearance.annotate("safety rim", (0.02, world.safety_rim), xycoords=("axes fraction", "data"),
-                               fontsize=6, va="bottom")
+            clearance.annotate(
+                "safety rim", (0.02, world.safety_rim), xycoords=("axes fraction", "data"), fontsize=6, va="bottom"
+            )
         if with_costs:
             _cost_panel(figure.add_subplot(grid[1, 2]), planners, runs, colors)
     if colors:
@@ -345,8 +454,9 @@ def benchmark_figure(worlds: list[World], records: list[dict[str, Any]], *, dpi:
     return figure
 
 
-def write_benchmark_plot(path: str | Path, worlds: list[World], records: list[dict[str, Any]], *,
-                         dpi: float = 100) -> None:
+def write_benchmark_plot(
+    path: str | Path, worlds: list[World], records: list[dict[str, Any]], *, dpi: float = 100
+) -> None:
     """``benchmark_figure`` written to ``path`` (format from the extension), atomically."""
     plot_format(path)
     write_figure(path, benchmark_figure(worlds, records, dpi=dpi))
