@@ -1,4 +1,4 @@
-"""One conformance suite over every registered planner (STYLE.md: no copy per planner).
+"""One conformance suite over every registered planner, as scikit-learn's check_estimator (no copy per planner).
 
 Each planner must: solve a free world, report an invalid start and goal as
 statuses, respect its time limit, give the same path for the same seed, and

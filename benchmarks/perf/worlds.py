@@ -35,7 +35,7 @@ def sphere_arena(
 ) -> World:
     """``count`` random spheres in a ball of ``radius``; start and goal near opposite sides.
 
-    Start (-0.8R, -0.5R, -0.2R) and goal (0.8R, 0.5R, 0.3R) scale the paper's
+    Start (-0.7R, -0.5R, -0.2R) and goal (0.7R, 0.5R, 0.3R) scale the paper's
     crowded world (R = 10) to any arena.
     """
     rng = np.random.default_rng(seed)
