@@ -26,11 +26,17 @@ def add_parser(subparsers) -> None:
     )
     parser.add_argument("--markdown", metavar="FILE", help="also write the report as Markdown")
     parser.add_argument("--json", metavar="FILE", help="also write the report as JSON (spherebench-report/1)")
+    parser.add_argument(
+        "--html",
+        metavar="FILE",
+        help="also write the report as one self-contained HTML page: the tables, charts and an interactive "
+        "3D view of every world with its paths (works offline, docs/report.md)",
+    )
     parser.set_defaults(handler=main)
 
 
 def main(args: argparse.Namespace) -> int:
-    outputs = {"--markdown": args.markdown, "--json": args.json}
+    outputs = {"--markdown": args.markdown, "--json": args.json, "--html": args.html}
     for flag, path in outputs.items():
         if path:
             check_writable(path, flag)
@@ -40,5 +46,9 @@ def main(args: argparse.Namespace) -> int:
         write_atomic(args.json, aggregate.report_json(document))
     if args.markdown:
         write_atomic(args.markdown, report_text.markdown(document))
+    if args.html:
+        from benchmarks import html_report  # imported here: plotly takes a moment to import
+
+        html_report.write_html_report(args.html, results, against=args.against, document=document)
     report.write_stdout(report_text.terminal_tables(document))
     return 0

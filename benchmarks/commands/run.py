@@ -7,6 +7,7 @@ import sys
 import time
 from dataclasses import dataclass
 from datetime import datetime
+from pathlib import Path
 from typing import Any
 
 from benchmarks import journal, options, report
@@ -22,7 +23,7 @@ from benchmarks.runner import (
     run_benchmark,
 )
 from toolkit.errors import UsageError
-from toolkit.files import check_writable, write_atomic
+from toolkit.files import check_writable, format_of, write_atomic
 from toolkit.planner import Problem, make_planner
 from toolkit.validity import COMPILED, MISSING_CORE_NOTE
 
@@ -90,6 +91,11 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--json", metavar="FILE", help="write the results file (spherebench-results/1)")
     parser.add_argument("--csv", metavar="FILE", help="write one CSV row per run")
     parser.add_argument(
+        "--report",
+        metavar="FILE.html",
+        help="write the report of the run's results (bench report --html) as one self-contained HTML page",
+    )
+    parser.add_argument(
         "--resume",
         action="store_true",
         help="continue an interrupted benchmark: skip the runs already in --json FILE (or its journal)",
@@ -132,6 +138,7 @@ class RunRequest:
     extra: extra_outputs.OutputPlan
     resume: bool
     quiet: bool
+    report_path: str | None = None
 
     @property
     def settings(self) -> dict[str, Any]:
@@ -174,6 +181,12 @@ def build_request(args: argparse.Namespace) -> RunRequest:
     extra = extra_outputs.plan_outputs(
         mesh=args.mesh, picture=args.plot, log=args.ompl_log, world_names=[e.world.name for e in worlds]
     )
+    if args.report:
+        format_of(args.report, (".html", ".htm"), "--report", "report")
+        check_writable(args.report, "--report")
+        others = [args.json, args.csv, extra.picture, *extra.meshes.values(), *extra.ompl_logs.values()]
+        if any(other is not None and Path(other) == Path(args.report) for other in others):
+            raise UsageError(f"--report {args.report}: names the same file as another output")
     if args.resume and not args.json:
         raise UsageError("--resume needs --json FILE: the results file (or its journal) to continue")
     return RunRequest(
@@ -192,6 +205,7 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         extra=extra,
         resume=args.resume,
         quiet=args.quiet,
+        report_path=args.report,
     )
 
 
@@ -270,6 +284,8 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
             started=started,
             total_time_s=time.monotonic() - clock,
         )
+        if request.report_path:
+            write_run_report(request, document)
     finally:
         if run_journal is not None:
             # the results file now holds every finished run; the journal is only needed after a crash
@@ -277,6 +293,16 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
     return RunOutcome(
         records, reused=len(previous), ran=len(result.records), interrupted=result.interrupted, not_run=result.not_run
     )
+
+
+def write_run_report(request: RunRequest, document: dict[str, Any]) -> None:
+    """``--report``: the HTML report of this run's results document (as ``bench report --html`` of its file)."""
+    # imported here: plotly takes a moment to import, and most runs ask for no report
+    from benchmarks.html_report import write_html_report
+    from benchmarks.results import Results
+
+    source = request.json_path or "this run (no --json file)"
+    write_html_report(request.report_path, [Results(document, [e.world for e in request.worlds], source)])
 
 
 def summary(request: RunRequest, outcome: RunOutcome) -> list[str]:
