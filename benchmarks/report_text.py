@@ -21,7 +21,11 @@ COMPARISON_HEADER = ("family", "planner", "against", "metric", "n", "median rati
 
 
 def _number(value: float | None, scale: float = 1.0, digits: int = 3) -> str:
-    return "-" if value is None else f"{value * scale:.{digits}g}"
+    """``digits`` significant digits, but never an exponent for a large number (1002, not 1e+03)."""
+    if value is None:
+        return "-"
+    scaled = value * scale
+    return f"{scaled:.0f}" if abs(scaled) >= 10**digits else f"{scaled:.{digits}g}"
 
 
 def _block(block: dict[str, Any], scale: float = 1.0, digits: int = 3) -> str:

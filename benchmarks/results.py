@@ -78,10 +78,15 @@ def _check_record(record: Any, where: str) -> None:
             raise UsageError(f"{where}.path: must be null or a non-empty list of [x, y, z] numbers")
     history = record.get("cost_history")
     if history is not None:
+        # a cost is null where no solution existed yet (or the cost is infinite)
         if not isinstance(history, list) or not all(
-            isinstance(s, list) and len(s) == 2 and all(isinstance(v, (int, float)) for v in s) for s in history
+            isinstance(s, list)
+            and len(s) == 2
+            and _finite(s[0])
+            and (s[1] is None or isinstance(s[1], (int, float)) and not isinstance(s[1], bool))
+            for s in history
         ):
-            raise UsageError(f"{where}.cost_history: must be null or a list of [seconds, cost] pairs")
+            raise UsageError(f"{where}.cost_history: must be null or a list of [seconds, cost or null] pairs")
 
 
 def _finite(value: Any) -> bool:

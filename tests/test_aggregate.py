@@ -198,3 +198,20 @@ def test_on_several_worlds_the_world_is_the_unit():
     # per-world medians 1.0 and 2.0; pooled runs would give 1.0
     assert aggregate.units(runs, lambda r: r["time_s"]) == [1.0, 2.0]
     assert aggregate.units(runs[:4], lambda r: r["time_s"]) == [1.0, 1.0, 1.0, 9.0]  # one world: the runs
+
+
+def test_a_cost_history_may_hold_null_before_the_first_solution(tmp_path):
+    from benchmarks.results import load_results
+
+    document = {
+        "format": "spherebench-results/1",
+        "worlds": [{"name": "single", "file": None, "data": SINGLE}],
+        "runs": [{**record("single", "rrtstar", 0), "cost_history": [[0.05, None], [0.1, 20.5]]}],
+    }
+    path = tmp_path / "r.json"
+    path.write_text(json.dumps(document))
+    assert load_results(path).runs[0]["cost_history"] == [[0.05, None], [0.1, 20.5]]
+    document["runs"][0]["cost_history"] = [[0.05, "soon"]]
+    path.write_text(json.dumps(document))
+    with pytest.raises(UsageError, match=r"runs\[0\]\.cost_history: must be null or a list of"):
+        load_results(path)
