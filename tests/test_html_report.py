@@ -22,7 +22,7 @@ from conftest import REPO, WORLDS
 from plotly.offline import get_plotlyjs
 from scipy import stats
 
-from benchmarks import aggregate, html_report
+from benchmarks import aggregate, html_charts, html_common, html_report, html_scene
 from benchmarks.results import load_results
 
 CHROMIUM = "/usr/bin/chromium"
@@ -189,7 +189,7 @@ def test_the_data_block_round_trips_and_holds_the_report_document(run):
 
 def test_data_json_escapes_what_could_end_a_script_and_round_trips():
     tricky = {"name": "</script><!--<script>&amp;\"'\u2028\u00e9", "n": [1.5, None, True]}
-    encoded = html_report.data_json(tricky)
+    encoded = html_common.data_json(tricky)
     assert not set(encoded) & set("<>&") and encoded.isascii()
     assert json.loads(encoded) == tricky
 
@@ -229,21 +229,21 @@ def test_bench_run_refuses_a_report_it_cannot_write(tmp_path):
 
 def test_step_values_hold_each_cost_until_the_next():
     grid = np.array([0.0, 0.05, 0.1, 0.12, 0.3, 1.0])
-    values = html_report.step_values([(0.1, 4.0), (0.05, 5.0), (0.3, 3.5)], grid)
+    values = html_charts.step_values([(0.1, 4.0), (0.05, 5.0), (0.3, 3.5)], grid)
     assert np.isnan(values[0]) and values[1:].tolist() == [5.0, 4.0, 4.0, 3.5, 3.5]
-    assert np.isnan(html_report.step_values([], grid)).all()
+    assert np.isnan(html_charts.step_values([], grid)).all()
 
 
 def test_mean_band_is_scipys_t_interval_over_the_runs_solved_so_far():
     values = np.array([[np.nan, 2.0, 2.0, 1.0], [np.nan, np.nan, 4.0, 3.0], [np.nan, np.nan, 3.0, 2.0]])
-    counts, means, low, high = html_report.mean_band(values, 0.95)
+    counts, means, low, high = html_charts.mean_band(values, 0.95)
     assert counts.tolist() == [0, 1, 3, 3]
     assert np.isnan(means[0]) and means[1:].tolist() == [2.0, 3.0, 2.0]
     assert np.isnan(low[:2]).all() and np.isnan(high[:2]).all()  # no band below two runs
     expected = stats.t.interval(0.95, 2, loc=3.0, scale=stats.sem([2.0, 4.0, 3.0]))
     assert (low[2], high[2]) == pytest.approx(expected)
     assert low[2] < 3.0 < high[2]
-    _, _, low, high = html_report.mean_band(np.array([[5.0], [5.0]]), 0.95)
+    _, _, low, high = html_charts.mean_band(np.array([[5.0], [5.0]]), 0.95)
     assert low[0] == high[0] == 5.0  # equal runs: a band of no width
 
 
@@ -253,7 +253,7 @@ def test_progress_chart_resamples_first_solution_and_history_relative_to_the_yar
     records = [copy.deepcopy(r) for r in results.runs if r["world"] == "single"]
     anytime = [r for r in records if r["planner"] == "rrtstar"]
     colors = {p: (0.0, 0.0, 0.0, 1.0) for p in PLANNERS}
-    (chart,) = html_report.progress_charts(records, worlds, colors, 0.95)
+    (chart,) = html_charts.progress_charts(records, worlds, colors, 0.95)
     band, mean = chart["figure"]["data"]
     yardstick = aggregate.reference_lengths(records, worlds)["single"]
     ends = [min(c for _, c in r["cost_history"] if c is not None) / yardstick for r in anytime]
@@ -270,7 +270,7 @@ def test_on_a_family_of_worlds_the_progress_band_is_over_worlds(run):
     for data in worlds.values():
         data["generator"] = {"family": "pair"}
     colors = {p: (0.0, 0.0, 0.0, 1.0) for p in PLANNERS}
-    (chart,) = html_report.progress_charts(results.runs, worlds, colors, 0.95)
+    (chart,) = html_charts.progress_charts(results.runs, worlds, colors, 0.95)
     assert chart["family"] == "pair"
     band, mean = chart["figure"]["data"]
     assert "of 2 worlds have a path" in mean["hovertemplate"]
@@ -316,13 +316,13 @@ def test_worlds_travel_as_spheres_the_page_builds_meshes_from(run):
         assert obstacles["radii"] == [o.radius for o in world.obstacles]
         traces = entry["figure"]["data"]
         assert [t["name"] for t in traces[:2]] == ["boundary", "obstacles"] and traces[1]["x"] == []
-    vertices, faces = html_report.sphere_mesh((0, 0, 0), 1.0, *html_report.OBSTACLE_MESH)
+    vertices, faces = html_scene.sphere_mesh((0, 0, 0), 1.0, *html_scene.OBSTACLE_MESH)
     assert data["meshes"]["obstacle"]["faces"] == faces.ravel().tolist()
     assert data["meshes"]["obstacle"]["vertices"] == pytest.approx(vertices.ravel().tolist(), abs=1e-6)
 
 
 def test_sphere_mesh_is_closed_and_inscribed():
-    vertices, faces = html_report.sphere_mesh((1.0, 2.0, 3.0), 2.5, *html_report.OBSTACLE_MESH)
+    vertices, faces = html_scene.sphere_mesh((1.0, 2.0, 3.0), 2.5, *html_scene.OBSTACLE_MESH)
     assert np.allclose(np.linalg.norm(vertices - (1.0, 2.0, 3.0), axis=1), 2.5)
     edges = np.sort(np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]]), axis=1)
     _, uses = np.unique(edges, axis=0, return_counts=True)
@@ -473,7 +473,7 @@ def test_the_3d_view_draws_the_world_and_its_paths_and_follows_the_list(opened, 
     assert changed > 0.002, f"choosing another world barely changed the view ({changed:.2%})"
     assert page.text_content("#world-view .gtitle") == "multi"
     # the view now holds multi's obstacle mesh, built by the page: its six spheres (single has one)
-    longitudes, bands = html_report.OBSTACLE_MESH
+    longitudes, bands = html_scene.OBSTACLE_MESH
     sizes = page.evaluate("['x', 'i'].map(a => document.getElementById('world-view').data[1][a].length)")
     assert sizes == [6 * (longitudes * (bands - 1) + 2), 6 * 2 * longitudes * (bands - 1)]
     corner = page.evaluate("Array.from(document.getElementById('world-view').data[1].z.slice(0, 1))")
