@@ -1,7 +1,8 @@
-/* toolkit._core: CPython bindings of the C checker and the lattice A*.
+/* toolkit._core: CPython bindings of the C checker, the lattice A*, Lazy Theta* and the shortcutting.
  *
  * Python code uses it only through toolkit/validity.py (the Checker) and
- * planners/astar.py (lattice_astar); see those modules for the contract.
+ * planners/astar.py (lattice_astar), planners/thetastar.py (lattice_thetastar) and
+ * planners/shortcut.py (shortcut); see those modules for the contract.
  * No numpy C API: arrays cross as buffers (float64 in, bool/uint8 out), so the
  * extension builds against nothing but Python's headers.
  */
@@ -10,6 +11,8 @@
 #include <structmember.h>
 
 #include "lattice_astar.h"
+#include "lattice_thetastar.h"
+#include "shortcut.h"
 #include "sphere_checker.h"
 
 typedef struct {
@@ -369,7 +372,7 @@ static PyTypeObject CheckerType = {
     .tp_getset = Checker_getset,
 };
 
-/* ------------------------------------------------------------------ lattice_astar */
+/* ------------------------------------------------------------------ lattice_astar, lattice_thetastar */
 
 static int check_signals(void *unused)
 {
@@ -397,7 +400,10 @@ static int read_vector(PyObject *obj, double *out, Py_ssize_t n, const char *wha
     return 0;
 }
 
-static PyObject *lattice_astar(PyObject *module, PyObject *args, PyObject *kwargs)
+typedef void (*lattice_search)(sc_world *, const la_params *, la_result *, int (*)(void *), void *);
+
+/* lattice_astar and lattice_thetastar: the same arguments, the same answer */
+static PyObject *run_lattice_search(lattice_search searcher, PyObject *args, PyObject *kwargs)
 {
     static char *keywords[] = {"checker", "start", "goal", "step", "weight", "convergence_radius", "tolerance",
                                "convergence", "h_start", "edge_costs", "time_left_s", NULL};
@@ -414,7 +420,7 @@ static PyObject *lattice_astar(PyObject *module, PyObject *args, PyObject *kwarg
         || read_vector(edge_costs, params.edge_cost, 26, "edge_costs") < 0)
         return NULL;
     la_result result;
-    la_search(&checker->world, &params, &result, check_signals, NULL);
+    searcher(&checker->world, &params, &result, check_signals, NULL);
     checker->points += result.point_checks;
     checker->motions += result.motion_checks;
     if (result.status == LA_INTERRUPTED) {
@@ -439,16 +445,62 @@ static PyObject *lattice_astar(PyObject *module, PyObject *args, PyObject *kwarg
     return Py_BuildValue("sNLLL", status, path, result.expanded, result.generated, result.convergence_steps);
 }
 
+static PyObject *lattice_astar(PyObject *module, PyObject *args, PyObject *kwargs)
+{
+    return run_lattice_search(la_search, args, kwargs);
+}
+
+static PyObject *lattice_thetastar(PyObject *module, PyObject *args, PyObject *kwargs)
+{
+    return run_lattice_search(lt_search, args, kwargs);
+}
+
+/* ------------------------------------------------------------------ shortcut */
+
+static PyObject *shortcut(PyObject *module, PyObject *args)
+{
+    CheckerObject *checker;
+    PyObject *path_obj;
+    sp_params params;
+    if (!PyArg_ParseTuple(args, "O!Oddiididiid", &CheckerType, &checker, &path_obj, &params.tolerance,
+                          &params.relax_resolution, &params.max_sweeps, &params.pass_sweeps, &params.min_sweep_gain,
+                          &params.cut_halvings, &params.corner_excess, &params.pull_window, &params.max_passes,
+                          &params.min_pass_gain))
+        return NULL;
+    if (!ready(checker))
+        return NULL;
+    Py_buffer path;
+    if (read_doubles(path_obj, &path, 3, "path") < 0)
+        return NULL;
+    double *out;
+    long long out_n, motions;
+    int status = sp_shortcut(&checker->world, &params, (const double *)path.buf, (long long)(path.len / 24), &out,
+                             &out_n, &motions);
+    PyBuffer_Release(&path);
+    checker->motions += motions;
+    if (status < 0)
+        return PyErr_NoMemory();
+    PyObject *result = PyByteArray_FromStringAndSize((const char *)out, (Py_ssize_t)(out_n * 3 * sizeof(double)));
+    free(out);
+    return result;
+}
+
 static PyMethodDef module_methods[] = {
     {"lattice_astar", (PyCFunction)(void (*)(void))lattice_astar, METH_VARARGS | METH_KEYWORDS,
      "lattice_astar(checker, start, goal, step, weight, convergence_radius, tolerance, convergence, h_start, edge_costs, "
      "time_left_s) -> (status, path bytes or None, expanded, generated, convergence_steps)."},
+    {"lattice_thetastar", (PyCFunction)(void (*)(void))lattice_thetastar, METH_VARARGS | METH_KEYWORDS,
+     "lattice_thetastar(...) -> the same as lattice_astar, for Lazy Theta* on the same lattice."},
+    {"shortcut", (PyCFunction)shortcut, METH_VARARGS,
+     "shortcut(checker, path, tolerance, relax_resolution, max_sweeps, pass_sweeps, min_sweep_gain, cut_halvings, "
+     "corner_excess, pull_window, max_passes, min_pass_gain) -> path bytes: planners/shortcut_reference.py in C."},
     {NULL}
 };
 
 static struct PyModuleDef core_module = {
     PyModuleDef_HEAD_INIT, "toolkit._core",
-    "The compiled core: the validity rule and the lattice A* (see toolkit/validity.py, planners/astar.py).",
+    "The compiled core: the validity rule, the lattice A*, Lazy Theta* and the shortcutting (see "
+    "toolkit/validity.py, planners/astar.py, planners/thetastar.py, planners/shortcut.py).",
     -1, module_methods,
 };
 

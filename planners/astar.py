@@ -41,6 +41,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from planners.shortcut import shortcut_path
 from toolkit.errors import ParameterError
 from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, invalid_endpoint
 from toolkit.validity import COMPILED, CORE, ValidityChecker
@@ -119,6 +120,10 @@ class ModifiedAStar(Planner):
     accurate_convergence : bool, default True
         False gives plain lattice A*: success only when an expanded node itself
         lies within the tolerance (used to compare with hand-computed costs).
+    shortcut : bool, default False
+        After the search, shorten the path by exact line of sight and relax it
+        toward the locally shortest path (``planners.shortcut``); its time and
+        checks are the planner's.  Off: the paper's planner.
 
     Examples
     --------
@@ -143,6 +148,7 @@ class ModifiedAStar(Planner):
             doc="final goal distance; default: the world's goal_tolerance",
         ),
         ParamSpec("accurate_convergence", True, kind=bool, doc="the paper's convergence phase on/off"),
+        ParamSpec("shortcut", False, kind=bool, doc="exact shortcutting after the search (planners/shortcut.py)"),
     )
     asymptotically_optimal = False
     anytime = False
@@ -181,13 +187,18 @@ class ModifiedAStar(Planner):
         else:
             from planners.astar_reference import ReferenceSearch as search_type
         search = search_type(problem, checker, params, tolerance, clock_start + budget.time_limit_s)
+        search_start = time.perf_counter()
         status, path, message = search.run()
+        solve_time_s = time.perf_counter() - search_start  # OMPL's measure: the search, without the set-up
+        if params["shortcut"] and status is Status.EXACT and path is not None:
+            path = shortcut_path(world, checker, path)
         elapsed = time.perf_counter() - clock_start
         solved = status is Status.EXACT
         return PlanResult(
             status=status,
             path=path,
             time_s=elapsed,
+            solve_time_s=solve_time_s,
             first_solution_s=elapsed if solved else None,
             expanded=search.expanded,
             graph_states=None,

@@ -1,0 +1,44 @@
+/* Exact, deterministic shortcutting of a valid path, in C.
+ *
+ * A step-for-step port of planners/shortcut_reference.py (the plain Python
+ * specification): string pulling by exact line of sight, relaxation of each
+ * interior vertex toward the point that makes its two segments shortest (the
+ * nearest point of its chord, or the apex over the grown ball the chord goes
+ * deepest into) with merges of neighbouring vertices, and refinement passes
+ * that cut every corner as deep as the exact check allows.  Every new segment
+ * is asked of the world's checker (sphere_checker.h) and counted; every
+ * distance is sqrt((x*x + y*y) + z*z) and every sum runs left to right, as in
+ * the specification, so both give the same path bit for bit.
+ */
+#ifndef SHORTCUT_H
+#define SHORTCUT_H
+
+#include "sphere_checker.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct {
+    double tolerance;         /* MOVE_TOLERANCE times the boundary radius */
+    double relax_resolution;  /* RELAX_RESOLUTION */
+    int max_sweeps;           /* MAX_SWEEPS */
+    int pass_sweeps;          /* PASS_SWEEPS */
+    double min_sweep_gain;    /* MIN_SWEEP_GAIN */
+    int cut_halvings;         /* CUT_HALVINGS */
+    double corner_excess;     /* CORNER_EXCESS */
+    int pull_window;          /* PULL_WINDOW */
+    int max_passes;           /* MAX_PASSES */
+    double min_pass_gain;     /* MIN_PASS_GAIN */
+} sp_params;
+
+/* Shortcut path (n rows of 3) in world w.  On success returns 0 and sets *out (malloc'd,
+ * *out_n rows of 3); -1 when out of memory.  *motions gets the motion checks asked. */
+int sp_shortcut(sc_world *w, const sp_params *params, const double *path, long long n, double **out,
+                long long *out_n, long long *motions);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
