@@ -73,17 +73,29 @@ def _segments(record: dict[str, Any]) -> int | None:
     return waypoints - 1 if record.get("solved") and waypoints else None
 
 
+def _solve_time(record: dict[str, Any]) -> Any:
+    """OMPL's "time": the seconds inside solve(); a run that never reached its search has none of its own."""
+    solve_time = record.get("solve_time_s")
+    return solve_time if solve_time is not None else record.get("time_s")
+
+
 # (name, SQL type, value from a contract record); names as OMPL spells the
-# ones it shares ("time", "solved", "solution length", "graph states", ...).
+# ones it shares ("time", "solved", "solution length", "graph states", ...),
+# with OMPL's meaning: "time" is the time inside solve() and "solution
+# clearance" the mean clearance of the path's states, as ompl.tools.Benchmark
+# writes them, so a Planner Arena database mixing both compares like with
+# like.  Spherebench's own measures go under their own names.
 RUN_PROPERTIES: tuple[tuple[str, str, Callable[[dict[str, Any]], Any]], ...] = (
-    ("time", "REAL", lambda r: r.get("time_s")),
+    ("time", "REAL", _solve_time),
+    ("setup and solve time", "REAL", lambda r: r.get("time_s")),
     ("solved", "BOOLEAN", lambda r: bool(r.get("solved"))),
     ("status", "ENUM", _status_code),
     ("approximate solution", "BOOLEAN", lambda r: r.get("status") == "approximate"),
     # every recorded solution was re-proven with the exact closed-form rule
     ("correct solution", "BOOLEAN", lambda r: True if r.get("solved") else None),
     ("solution length", "REAL", lambda r: _solved(r, r.get("path_length"))),
-    ("solution clearance", "REAL", lambda r: _solved(r, r.get("min_clearance"))),
+    ("solution clearance", "REAL", lambda r: _solved(r, r.get("mean_state_clearance"))),
+    ("minimum clearance", "REAL", lambda r: _solved(r, r.get("min_clearance"))),
     ("solution segments", "INTEGER", _segments),
     ("best cost", "REAL", lambda r: _solved(r, r.get("path_length"))),  # the objective is path length
     ("first solution time", "REAL", lambda r: r.get("first_solution_s")),

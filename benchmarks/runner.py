@@ -29,7 +29,7 @@ import planners as _shipped_planners  # noqa: F401  (importing it registers the 
 from toolkit.errors import UsageError
 from toolkit.geometry import check_path
 from toolkit.isolation import RunningPlan, in_worker, run_isolated, start_isolated
-from toolkit.metrics import goal_distance, path_clearance, path_length
+from toolkit.metrics import goal_distance, mean_state_clearance, path_clearance, path_length
 from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Simplification, Status, make_planner
 from toolkit.world import World
 
@@ -273,10 +273,12 @@ def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
         "status": status.value,
         "solved": solved,
         "time_s": plan.time_s,
+        "solve_time_s": plan.solve_time_s,
         "first_solution_s": plan.first_solution_s if solved else None,
         "first_solution_cost": _finite(plan.first_solution_cost) if solved else None,
         "path_length": path_length(path) if solved else None,
         "min_clearance": path_clearance(world, path) if solved else None,
+        "mean_state_clearance": mean_state_clearance(world, path) if solved else None,
         "goal_distance": goal_distance(world, path) if solved else None,
         "expanded": plan.expanded,
         "graph_states": plan.graph_states,

@@ -161,6 +161,7 @@ def solve_here(
     seed: int | None = None,
     phases: dict[str, float] | None = None,
     validators: Validators | None = None,
+    uninterrupted: bool = False,
 ) -> PlanResult:
     """Plan in this process, on the code path a worker runs for ``planner.plan()``.
 
@@ -175,12 +176,27 @@ def solve_here(
         used instead of the adapter's callbacks (which hand OMPL the
         checker's C functions), e.g. to time a naive integration; they
         should count their checks on ``checker.counts``.
+    uninterrupted : run the planner as a plain OMPL loop would, the reference
+        the tests compare the adapter's sampling with: under a time budget one
+        ``solve()`` for the whole budget, optimising from the start (no stop at
+        the first solution, no cost history, ``first_solution_s`` None); under
+        an iteration budget the first solution, then all the iterations in one
+        more ``solve()``.
 
     Every OMPL object of the run is kept to the end of the process (some
     cannot be destroyed): call it in a process that ends with ``os._exit``,
     as the workers do.
     """
-    return _solve_here(planner.info, planner.get_params(), problem, budget, seed, phases=phases, validators=validators)
+    return _solve_here(
+        planner.info,
+        planner.get_params(),
+        problem,
+        budget,
+        seed,
+        phases=phases,
+        validators=validators,
+        uninterrupted=uninterrupted,
+    )
 
 
 def ompl_seed(seed: int) -> int:
@@ -222,6 +238,7 @@ def _solve_here(
     *,
     phases: dict[str, float] | None = None,
     validators: Validators | None = None,
+    uninterrupted: bool = False,
 ) -> PlanResult:
     from ompl import geometric as og
     from ompl import util as ou
@@ -247,7 +264,8 @@ def _solve_here(
     first_threshold, never_threshold = (math.inf, 0.0) if objective_name == "length" else (-math.inf, math.inf)
     # A planner that ignores thresholds gets the unreachable one at once: its solutions are then
     # all "not optimized" and the problem keeps the cheapest first.
-    objective.setCostThreshold(ob.Cost(first_threshold if info.honours_threshold else never_threshold))
+    stop_at_first = info.honours_threshold and not (uninterrupted and budget.iterations is None)
+    objective.setCostThreshold(ob.Cost(first_threshold if stop_at_first else never_threshold))
 
     planner = getattr(og, info.class_name)(scene.si)
     _ALIVE.append(planner)  # AORRTC crashes if destroyed before setup(): never let it go
@@ -272,7 +290,10 @@ def _solve_here(
         ob.timedPlannerTerminationCondition(max(0.0, deadline - time.perf_counter())),
         ob.exactSolnPlannerTerminationCondition(pdef),
     )
-    status = status_of(ob, planner.solve(until_first))
+    if uninterrupted and budget.iterations is None:
+        until_first = ob.timedPlannerTerminationCondition(max(0.0, deadline - time.perf_counter()))
+    solving = SolveClock()
+    status = status_of(ob, solving.solve(planner, until_first))
     solved = status is Status.EXACT and pdef.hasExactSolution()
     solve_end = clock.mark("solve")
     first_solution_s = None
@@ -282,23 +303,28 @@ def _solve_here(
     stopped_by = "time"
     counted = budget.iterations is not None and not info.threaded
     if solved:
-        first_solution_s = solve_end - clock_start
+        whole_budget = uninterrupted and budget.iterations is None  # the one solve() is over
+        first_solution_s = None if whole_budget else solve_end - clock_start
         path = path_array(pdef.getSolutionPath())
         first_cost = cost(path)
-        if info.anytime:
+        if info.anytime and not whole_budget:
             objective.setCostThreshold(ob.Cost(never_threshold))  # optimise to the limit (AORRTC's already is)
             slices = schedule(
                 budget.iterations,
                 threaded=info.threaded,
-                resumable=info.resumable,
+                resumable=info.resumable and not uninterrupted,
                 clock_start=clock_start,
                 deadline=deadline,
-                first_solution_s=first_solution_s,
+                first_solution_s=solve_end - clock_start,
                 first_cost=first_cost,
             )
             better = (lambda a, b: a < b) if objective_name == "length" else (lambda a, b: a > b)
             path, history, stopped_by = improve(
-                slices, _resumer(planner, scene, cost, clear_between=info.honours_threshold), path, first_cost, better
+                slices,
+                _resumer(planner, scene, cost, solving, clear_between=info.honours_threshold),
+                path,
+                first_cost,
+                better,
             )
     elif status is Status.EXACT:
         status = Status.ERROR  # said "exact" but holds no exact solution: trust neither
@@ -325,6 +351,7 @@ def _solve_here(
         status=status,
         path=path if status is Status.EXACT else None,
         time_s=elapsed,
+        solve_time_s=solving.seconds,
         first_solution_s=first_solution_s,
         expanded=None,
         graph_states=graph_states,
@@ -354,7 +381,21 @@ def _solve_here(
 _ALIVE: list[Any] = []
 
 
-def _resumer(planner, scene: Scene, cost, *, clear_between: bool):
+class SolveClock:
+    """The seconds spent inside ``solve()`` calls: OMPL's own measure of a planner's time."""
+
+    def __init__(self):
+        self.seconds = 0.0
+
+    def solve(self, planner, condition):
+        began = time.perf_counter()
+        try:
+            return planner.solve(condition)
+        finally:
+            self.seconds += time.perf_counter() - began
+
+
+def _resumer(planner, scene: Scene, cost, solving: SolveClock, *, clear_between: bool):
     """``resume`` for ``planners.ompl_improve.improve``: one more solve() under a slice."""
     ob, pdef = scene.ob, scene.pdef
 
@@ -366,7 +407,7 @@ def _resumer(planner, scene: Scene, cost, *, clear_between: bool):
             # else the first solution, which met the threshold, keeps sorting first; AORRTC
             # needs its solutions kept (it crashes resuming without them)
             pdef.clearSolutionPaths()
-        status = status_of(ob, planner.solve(condition))
+        status = status_of(ob, solving.solve(planner, condition))
         if status is Status.EXACT and pdef.hasExactSolution():
             candidate = path_array(pdef.getSolutionPath())
             return candidate, cost(candidate)

@@ -15,7 +15,8 @@ are cut, what is recorded after each and when to stop:
   "iterations");
 * ``one_call``: one uninterrupted call to the time limit, for a planner that
   cannot be resumed twice (AORRTC crashes in a ``solve()`` that follows one
-  stopped mid-search): no cost history.
+  stopped mid-search) or that slices would change (PRM and PRM* re-enter
+  their roadmap-growing phase at every ``solve()``): no cost history.
 
 A slice is the seconds it may last (a timed condition) or a predicate "stop
 now?" (a Python condition, which deadlocks PRM and PRM*: they keep the clock
@@ -113,8 +114,20 @@ def schedule(
     first_solution_s: float,
     first_cost: Any,
 ) -> Schedule:
-    """The schedule of one planner's improvement (``iterations``: the run's ``Budget.iterations``)."""
-    if iterations is not None and not threaded:  # PRM and PRM* keep the clock
+    """The schedule of one planner's improvement (``iterations``: the run's ``Budget.iterations``).
+
+    Threaded planners (PRM, PRM*) get one uninterrupted call to the time limit:
+    each ``solve()`` re-enters their roadmap-growing phase, so slices would
+    change what they build (about 9% fewer roadmap states over a second in 0.05 s
+    slices); they keep no cost history, and the clock (a Python termination
+    condition deadlocks them).  Single-threaded planners are sliced: under an
+    iteration budget their slices give the very graph and path of one
+    uninterrupted call (tested), so slicing changes nothing but the clock time
+    it costs.
+    """
+    if threaded:
+        return one_call(deadline)
+    if iterations is not None:
         return iteration_slices(clock_start, deadline, iterations, ITERATION_SLICES if resumable else 1, first_cost)
     if not resumable:
         return one_call(deadline)

@@ -12,7 +12,7 @@ import pytest
 from conftest import REPO, WORLDS
 
 from toolkit.geometry import check_path
-from toolkit.metrics import path_clearance, path_length
+from toolkit.metrics import mean_state_clearance, path_clearance, path_length
 from toolkit.world import world_from_dict
 
 CROWDED = str(WORLDS / "crowded.json")
@@ -104,6 +104,10 @@ def test_results_file_has_the_contract_fields(crowded_run):
             assert record["min_clearance"] == pytest.approx(path_clearance(world, record["path"]))
             assert record["min_clearance"] >= world.safety_rim
             assert record["first_solution_s"] <= record["time_s"] + 1e-9
+            # OMPL's time (inside solve()) is part of the whole; OMPL's mean state clearance is >= the minimum
+            assert 0 < record["solve_time_s"] <= record["time_s"]
+            assert record["mean_state_clearance"] == pytest.approx(mean_state_clearance(world, record["path"]))
+            assert record["mean_state_clearance"] >= record["min_clearance"] - 1e-12
         else:
             assert record["path"] is None and record["path_length"] is None
     astar = [r for r in runs if r["planner"] == "astar"]
@@ -114,6 +118,7 @@ def test_results_file_has_the_contract_fields(crowded_run):
         "threshold": 1.0,
         "tolerance": 0.02,
         "accurate_convergence": True,
+        "shortcut": False,
     }
     assert all(r["graph_states"] > 0 and r["expanded"] is None for r in runs if r["planner"] == "rrtstar")
 

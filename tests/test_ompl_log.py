@@ -61,9 +61,11 @@ def _record(planner, run, **fields):
         "status": "exact",
         "solved": True,
         "time_s": 0.01,
+        "solve_time_s": 0.008,
         "first_solution_s": 0.01,
         "path_length": 11.66,
         "min_clearance": 0.9,
+        "mean_state_clearance": 1.7,
         "goal_distance": 0.0,
         "expanded": None,
         "graph_states": None,
@@ -102,6 +104,8 @@ def document():
             first_solution_s=None,
             path_length=None,
             min_clearance=None,
+            mean_state_clearance=None,
+            solve_time_s=None,
             goal_distance=None,
             waypoints=None,
             graph_states=1200,
@@ -148,10 +152,13 @@ def test_statistics_script_reads_every_value_back(tmp_path, document):
     assert len(rows) == len(records)
     for row, record in zip(rows, records):
         assert row["planner"] == record["planner"]
-        assert row["time"] == record["time_s"]
+        # OMPL's meanings under OMPL's names, Spherebench's under its own
+        assert row["time"] == (record["solve_time_s"] if record["solve_time_s"] is not None else record["time_s"])
+        assert row["setup_and_solve_time"] == record["time_s"]
         assert row["solved"] == int(record["solved"])
         assert row["solution_length"] == record["path_length"]
-        assert row["solution_clearance"] == record["min_clearance"]
+        assert row["solution_clearance"] == record["mean_state_clearance"]
+        assert row["minimum_clearance"] == record["min_clearance"]
         assert row["graph_states"] == record["graph_states"]
         assert row["expanded_states"] == record["expanded"]
         assert row["seed"] == record["seed"]
@@ -209,6 +216,10 @@ def test_real_benchmark_log_becomes_a_planner_arena_database(tmp_path):
     assert counts == {"astar": 2, "rrtstar": 2, "rrtconnect": 2}
     lengths = [row[0] for row in db.execute("SELECT solution_length FROM runs ORDER BY id")]
     assert lengths == [r["path_length"] for r in result.records]
+    times = db.execute("SELECT time, setup_and_solve_time, solution_clearance, minimum_clearance FROM runs ORDER BY id")
+    for (solve_time, total, mean_clearance, minimum), r in zip(times, result.records):
+        assert solve_time == pytest.approx(r["solve_time_s"]) and 0 < solve_time <= total == pytest.approx(r["time_s"])
+        assert minimum == pytest.approx(r["min_clearance"]) and mean_clearance >= minimum
     anytime = [r for r in result.records if r["cost_history"]]
     assert anytime, "RRT* should have recorded its best cost over time"
     progress_rows = db.execute("SELECT COUNT(*) FROM progress").fetchone()[0]

@@ -41,6 +41,24 @@ def path_clearance(world: World, path) -> float:
     return best
 
 
+def mean_state_clearance(world: World, path) -> float:
+    """The mean, over the waypoints of ``path`` (n, 3), of each one's clearance.
+
+    What OMPL's ``PathGeometric::clearance`` reports (and its benchmark logs
+    call "solution clearance"): the average of the state validity checker's
+    clearance over the path's states, here the distance of each waypoint to
+    the nearest obstacle surface or the wall, as the shared checker answers
+    OMPL.  Not a bound on the path: ``path_clearance`` is the exact minimum.
+    """
+    points = np.asarray(path, dtype=float).reshape(-1, 3)
+    centre = np.asarray(world.boundary.center, dtype=float)
+    each = world.boundary.radius - np.linalg.norm(points - centre, axis=1)
+    if world.obstacles:
+        gaps = np.linalg.norm(points[:, None, :] - world.obstacle_centers[None, :, :], axis=2) - world.obstacle_radii
+        each = np.minimum(each, gaps.min(axis=1))
+    return float(each.mean())
+
+
 def goal_distance(world: World, path) -> float:
     """Distance from the last point of ``path`` to the world's goal."""
     points = np.asarray(path, dtype=float).reshape(-1, 3)

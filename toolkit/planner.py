@@ -133,6 +133,9 @@ class PlanResult:
         point is exactly the start, the last is within the goal tolerance.
     time_s : wall-clock seconds of the planner's own work (checker and set-up
         included).
+    solve_time_s : seconds inside the search alone, OMPL's definition of a
+        planner's time (the sum of its ``solve()`` calls; the A*'s search
+        without building the checker), or None.
     first_solution_s : seconds from the same origin until the first valid
         solution existed, or None.
     expanded : lattice nodes expanded (A*) or None.
@@ -153,6 +156,7 @@ class PlanResult:
     status: Status
     path: np.ndarray | None = None
     time_s: float = 0.0
+    solve_time_s: float | None = None
     first_solution_s: float | None = None
     expanded: int | None = None
     graph_states: int | None = None
