@@ -210,6 +210,14 @@ def _hostile(tmp_path, name):
         base["obstacles"] = [{"center": [0.0, 0.0, 0.0], "radius": 1.0 + i * 1e-6} for i in range(250_001)]
     elif name == "rim":
         base["safety_rim"] = 12.0
+    elif name == "newline_name":
+        base["name"] = "single\ncrowded  astar  10/10"  # would forge a row of the table
+    elif name == "escape_name":
+        base["name"] = "single\x1b[2J"  # an ANSI escape: clears the user's terminal
+    elif name == "obstacle_name":
+        base["obstacles"][0]["name"] = "rock\r"
+    elif name == "bidi_description":
+        base["description"] = "looks fine \u202e"  # a right-to-left override
     elif name == "outside":
         base["start"] = [-12.0, 0.0, 0.0]
     elif name == "duplicate":
@@ -240,6 +248,10 @@ HOSTILE = {
     "outside": "start: [-12.0, 0.0, 0.0] is outside the boundary",
     "duplicate": "obstacles[1]: duplicates obstacles[0]",
     "directory": "a folder with no world files (*.json) in it",  # a folder is read as a folder of worlds
+    "newline_name": "name: must not hold control or invisible characters, found U+000A at position 6",
+    "escape_name": "name: must not hold control or invisible characters, found U+001B at position 6",
+    "obstacle_name": "obstacles[0].name: must not hold control or invisible characters, found U+000D",
+    "bidi_description": "description: must not hold control or invisible characters, found U+202E",
     "unreadable": "cannot read",
     "not_utf8": "cannot read (UnicodeDecodeError",
     "deep": "not valid JSON",

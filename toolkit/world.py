@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import json
 import math
+import unicodedata
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -186,9 +187,11 @@ def world_from_dict(
     name = data.get("name", default_name)
     if not isinstance(name, str) or not name.strip():
         raise where.error("name", f"must be a non-empty string, got {_kind(name)}")
+    _plain_text(name, where, "name")
     description = data.get("description", "")
     if not isinstance(description, str):
         raise where.error("description", f"must be a string, got {_kind(description)}")
+    _plain_text(description, where, "description")
     planners = data.get("planners", {})
     if not isinstance(planners, dict) or not all(isinstance(v, dict) for v in planners.values()):
         raise where.error("planners", "must be an object mapping planner names to parameter objects")
@@ -323,6 +326,7 @@ def _generator(value: Any, where: _Where) -> dict[str, Any]:
     family = value["family"]
     if not isinstance(family, str) or not family.strip():
         raise where.error("generator.family", f"must be a non-empty string, got {_kind(family)}")
+    _plain_text(family, where, "generator.family")
     if not isinstance(value["params"], dict):
         raise where.error("generator.params", f"must be an object of parameter values, got {_kind(value['params'])}")
     if not isinstance(value["solvable"], bool):
@@ -350,6 +354,22 @@ def _refuse_duplicates(obstacles: tuple[Sphere, ...], where: _Where) -> None:
         first_seen[key] = index
 
 
+def _plain_text(text: str, where: _Where, field_name: str) -> None:
+    """Refuse control and other invisible characters in a name or description.
+
+    A name reaches terminals, logs, CSV files, meshes and HTML pages: a
+    newline would break a table or a line-based log, an ANSI escape could
+    rewrite the user's terminal, a bidirectional override could disguise it.
+    Every Unicode "other" character (categories Cc, Cf, Cs, Co, Cn) is refused.
+    """
+    for position, character in enumerate(text):
+        if unicodedata.category(character).startswith("C"):
+            raise where.error(
+                field_name,
+                f"must not hold control or invisible characters, found U+{ord(character):04X} at position {position}",
+            )
+
+
 def _obstacle(entry: Any, index: int, where: _Where) -> Sphere:
     prefix = f"obstacles[{index}]"
     if not isinstance(entry, dict):
@@ -358,6 +378,8 @@ def _obstacle(entry: Any, index: int, where: _Where) -> Sphere:
     name = entry.get("name")
     if name is not None and not isinstance(name, str):
         raise where.error(f"{prefix}.name", f"must be a string, got {_kind(name)}")
+    if name is not None:
+        _plain_text(name, where, f"{prefix}.name")
     return Sphere(
         _point(_required(entry, "center", where, f"{prefix}."), where, f"{prefix}.center"),
         _positive(_required(entry, "radius", where, f"{prefix}."), where, f"{prefix}.radius"),
