@@ -152,6 +152,7 @@ class ModifiedAStar(Planner):
     )
     asymptotically_optimal = False
     anytime = False
+    uses_seed = False  # a lattice search: the same problem gives the same path, whatever the seed
 
     def check_problem(self, problem: Problem) -> dict[str, Any]:
         """The parameters with ``tolerance`` resolved; ParameterError if they cannot serve ``problem``."""

@@ -141,7 +141,7 @@ def test_every_returned_path_is_valid_on_crowded(name):
         assert result.status in (Status.EXACT, Status.TIMEOUT, Status.APPROXIMATE)
 
 
-@pytest.mark.parametrize("name", [n for n in ALL if reproducibility(n) != "no" and not n.startswith("astar")])
+@pytest.mark.parametrize("name", [n for n in ALL if reproducibility(n) != "no" and make_planner(n).uses_seed])
 def test_a_reused_worker_gives_the_path_a_fresh_one_gives(name):
     # workers are reused across runs: a run's path must depend on its seed only
     from toolkit import isolation

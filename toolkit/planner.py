@@ -250,6 +250,8 @@ class Planner:
     reproducible: ClassVar[str] = "yes"
     # plans in more than one thread, so an iteration budget cannot make it reproducible
     threaded: ClassVar[bool] = False
+    # draws random numbers: a different seed gives a different path (False: deterministic, seed unused)
+    uses_seed: ClassVar[bool] = True
 
     def __init__(self, **params: Any):
         self.params = dict(params)
