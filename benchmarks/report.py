@@ -164,12 +164,15 @@ def _ms(value: float | None) -> str:
     return "-" if value is None else f"{value * 1000:.1f}"
 
 
-def comparison_table(records: list[dict[str, Any]]) -> str:
+def comparison_table(records: list[dict[str, Any]], references: dict[str, float] | None = None) -> str:
     """The side-by-side table ``bench run`` prints: one row per world and planner.
 
     Times are medians over all runs (time) or over solved runs (first
     solution); lengths and clearance over solved runs; "-" where nothing applies.
+    ``references`` (world -> reference length, from the world files): when
+    given, a column of each median length over its world's reference.
     """
+    references = references or {}
     header = (
         "world",
         "planner",
@@ -203,6 +206,12 @@ def comparison_table(records: list[dict[str, Any]]) -> str:
                 f"{row['collision_checks']:.0f}",
             )
         )
+    if references:
+        lines[0] = lines[0][:7] + ("length / ref",) + lines[0][7:]
+        for n, row in enumerate(summarize(records), start=1):
+            reference, median = references.get(row["world"]), row["length_median"]
+            ratio = "-" if reference is None or median is None else f"{median / reference:.4f}"
+            lines[n] = lines[n][:7] + (ratio,) + lines[n][7:]
     return columns(lines, left=3)
 
 

@@ -51,11 +51,14 @@ TOP_LEVEL_KEYS = (
     "obstacles",
     "planners",
     "generator",
+    "reference",
 )
 BOUNDARY_KEYS = ("center", "radius")
 OBSTACLE_KEYS = ("center", "radius", "name")
 # what ``bench generate`` records about how a world was made (docs/families.md)
 GENERATOR_KEYS = ("family", "params", "seed", "index", "solvable")
+# the shortest valid path ``bench reference`` found (docs/world-format.md): an upper bound on the true one
+REFERENCE_KEYS = ("length", "planner", "time_limit_s", "date")
 
 
 @dataclass(frozen=True)
@@ -75,6 +78,8 @@ class World:
     is decided (see ``toolkit.geometry``), never stored in the radii.
     ``generator`` is how ``bench generate`` made the world (family, params,
     seed, index, solvable), or None for a world written by hand.
+    ``reference`` is the shortest valid path length ``bench reference`` found
+    (with the planner, its time limit and the date), or None.
     """
 
     boundary: Sphere
@@ -87,6 +92,7 @@ class World:
     description: str = ""
     planners: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     generator: Mapping[str, Any] | None = None
+    reference: Mapping[str, Any] | None = None
 
     @cached_property
     def obstacle_centers(self) -> np.ndarray:
@@ -120,6 +126,8 @@ class World:
             data["planners"] = {k: dict(v) for k, v in self.planners.items()}
         if self.generator is not None:
             data["generator"] = {**self.generator, "params": dict(self.generator["params"])}
+        if self.reference is not None:
+            data["reference"] = dict(self.reference)
         return data
 
     def __getstate__(self):
@@ -196,6 +204,7 @@ def world_from_dict(
     if not isinstance(planners, dict) or not all(isinstance(v, dict) for v in planners.values()):
         raise where.error("planners", "must be an object mapping planner names to parameter objects")
     generator = _generator(data["generator"], where) if "generator" in data else None
+    reference = _reference(data["reference"], where) if "reference" in data else None
 
     world = World(
         boundary=boundary,
@@ -208,6 +217,7 @@ def world_from_dict(
         description=description,
         planners={k: dict(v) for k, v in planners.items()},
         generator=generator,
+        reference=reference,
     )
     if check_points:
         for field_name in ("start", "goal"):
@@ -337,6 +347,25 @@ def _generator(value: Any, where: _Where) -> dict[str, Any]:
         "seed": _whole(value["seed"], where, "generator.seed"),
         "index": _whole(value["index"], where, "generator.index"),
         "solvable": value["solvable"],
+    }
+
+
+def _reference(value: Any, where: _Where) -> dict[str, Any]:
+    """The ``reference`` record: the best length found, by which planner, with which time limit, when."""
+    if not isinstance(value, dict):
+        raise where.error("reference", f"must be an object with {', '.join(REFERENCE_KEYS)}, got {_kind(value)}")
+    _refuse_unknown_keys(value, REFERENCE_KEYS, where, "reference.")
+    for key in REFERENCE_KEYS:
+        _required(value, key, where, "reference.")
+    for key in ("planner", "date"):
+        if not isinstance(value[key], str) or not value[key].strip():
+            raise where.error(f"reference.{key}", f"must be a non-empty string, got {_kind(value[key])}")
+        _plain_text(value[key], where, f"reference.{key}")
+    return {
+        "length": _positive(value["length"], where, "reference.length"),
+        "planner": value["planner"],
+        "time_limit_s": _positive(value["time_limit_s"], where, "reference.time_limit_s"),
+        "date": value["date"],
     }
 
 

@@ -307,7 +307,8 @@ def write_run_report(request: RunRequest, document: dict[str, Any]) -> None:
 
 def summary(request: RunRequest, outcome: RunOutcome) -> list[str]:
     """Print the tables on stdout; return the lines for stderr (files written, notes, errors)."""
-    report.write_stdout(report.comparison_table(outcome.records))
+    references = {e.world.name: e.world.reference["length"] for e in request.worlds if e.world.reference}
+    report.write_stdout(report.comparison_table(outcome.records, references))
     if request.simplify is not None:
         report.write_stdout("\n" + simplification_table(outcome.records))
     lines = [] if request.quiet else [f"wrote {path}" for path in request.extra.derived()]

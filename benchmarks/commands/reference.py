@@ -1,0 +1,61 @@
+"""``bench reference WORLD...``: find each world's shortest valid path and store its length in the file."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from benchmarks import options, report
+from benchmarks.reference import REFERENCE_PLANNERS, find_reference, with_reference
+from benchmarks.runner import WorldEntry
+from toolkit.errors import UsageError
+from toolkit.files import check_writable, write_atomic
+from toolkit.world import load_world
+
+
+def add_parser(subparsers) -> None:
+    parser = subparsers.add_parser(
+        "reference",
+        help="store each world's reference length (the shortest valid path found) in its file",
+        description="Run " + ", ".join(REFERENCE_PLANNERS) + " (the sampling planners followed by OMPL's "
+        "simplifier) on each world, keep the shortest re-proven path, and write its length into the "
+        'world file as the key "reference", changing nothing else in the file. bench run and bench '
+        "report then measure every planner's length against it. It is an upper bound on the true "
+        "shortest length.",
+    )
+    parser.add_argument("worlds", nargs="+", metavar="WORLD", help="world files to update (JSON)")
+    parser.add_argument(
+        "--time-limit",
+        type=options.positive_float,
+        default=5.0,
+        metavar="SECONDS",
+        help="time limit of each planner's run (default 5)",
+    )
+    parser.add_argument("--seed", type=options.positive_int, default=1, help="seed of the runs (default 1)")
+    parser.set_defaults(handler=main)
+
+
+def main(args: argparse.Namespace) -> int:
+    entries = []
+    for argument in args.worlds:
+        path = Path(argument)
+        if not path.is_file():
+            raise UsageError(
+                f"{argument}: no such world file (bench reference writes into the file, so a bundled "
+                "world's name will not do: copy it first)"
+            )
+        check_writable(path, "WORLD")
+        entries.append(WorldEntry(load_world(path), argument))
+    rows = [("world", "reference length", "found by")]
+    for entry in entries:
+        reference = find_reference(entry, time_limit_s=args.time_limit, seed=args.seed)
+        if reference is None:
+            sys.stderr.write(f"note: {entry.file}: no planner found a path; the file is left as it was\n")
+            rows.append((entry.world.name, "-", "-"))
+            continue
+        text = Path(entry.file).read_text(encoding="utf-8")
+        write_atomic(entry.file, with_reference(text, reference, entry.file))
+        rows.append((entry.world.name, f"{reference.length:.6g}", reference.planner))
+    report.write_stdout(report.columns(rows, left=1))
+    return 0
