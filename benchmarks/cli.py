@@ -15,7 +15,7 @@ import sys
 from toolkit.errors import SpherebenchError, WorkerStartError
 
 # subcommand modules, in the order ``bench --help`` lists them
-COMMANDS = ("run", "planners", "worlds", "reference", "paper", "report", "export", "plot", "perf")
+COMMANDS = ("run", "planners", "worlds", "generate", "reference", "paper", "report", "export", "plot", "perf")
 
 
 class _Parser(argparse.ArgumentParser):
