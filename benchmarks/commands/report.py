@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from benchmarks import aggregate, report, report_text
+from benchmarks import report, report_text
 from benchmarks.results import load_results
 from toolkit.files import check_writable, write_atomic
 
@@ -40,6 +40,8 @@ def main(args: argparse.Namespace) -> int:
     for flag, path in outputs.items():
         if path:
             check_writable(path, flag)
+    from benchmarks import aggregate  # imported here: scipy and statsmodels take a second, bench --help need not
+
     results = [load_results(path) for path in args.results]
     document = aggregate.report_document(results, against=args.against)
     if args.json:
