@@ -42,8 +42,13 @@ CSV_FIELDS = (
 )
 
 
-def environment() -> dict[str, str]:
-    """Versions and machine, recorded with every results file."""
+def environment() -> dict[str, Any]:
+    """Versions and machine, recorded with every results file.
+
+    When the runs went to a Dask cluster (``bench run --scheduler``), ``cluster``
+    holds its scheduler and its workers (address, host, nthreads).
+    """
+    from benchmarks.cluster import environment_entry  # imports no Dask
 
     def version(package: str) -> str:
         try:
@@ -51,7 +56,7 @@ def environment() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             return "not installed"
 
-    return {
+    found: dict[str, Any] = {
         "python": platform.python_version(),
         "ompl": version("ompl"),
         "numpy": version("numpy"),
@@ -63,6 +68,10 @@ def environment() -> dict[str, str]:
         "host": platform.node(),
         "cpu": _cpu_name(),
     }
+    cluster = environment_entry()
+    if cluster is not None:
+        found["cluster"] = cluster
+    return found
 
 
 def _cpu_name() -> str:

@@ -6,6 +6,12 @@ process (``toolkit.isolation``), re-proves every returned path with the
 closed-form rule (``toolkit.geometry.check_path``), computes the metrics and
 returns the records.  Nothing here prints or writes files.
 
+With ``cluster`` (``benchmarks.cluster``: ``bench run --scheduler``) the runs
+go to a Dask cluster instead, where each still runs in a worker process of
+``toolkit.isolation`` on the Dask worker's machine; the results come back here
+and become records here, re-proven exactly as local ones.  Each record names
+the host that ran it.
+
 Seeds: run r of a benchmark seeded K uses seed K + r for every planner on every
 world, so all planners see the same random stream index per run.
 
@@ -19,11 +25,12 @@ the run's own process (``SimplifyingPlanner``) and re-proven like the raw path.
 
 from __future__ import annotations
 
+import platform
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from multiprocessing.connection import wait
-from typing import Any
+from typing import Any, Protocol
 
 import planners as _shipped_planners  # noqa: F401  (importing it registers the planners Spherebench ships)
 from toolkit.errors import UsageError
@@ -34,6 +41,8 @@ from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Sim
 from toolkit.world import World
 
 DEFAULT_PLANNERS = ("astar", "astar-w1", "rrtstar", "prm", "rrtconnect")
+# the ``host`` of a record run here
+_HOST = platform.node()
 
 
 @dataclass(frozen=True)
@@ -135,6 +144,17 @@ class RunSpec:
         return (self.world.world.name, self.planner, self.run)
 
 
+class Dispatcher(Protocol):
+    """Where runs go instead of local workers (``benchmarks.cluster.client.ClusterSession``).
+
+    ``dispatch(specs, budget)`` yields ``(index into specs, PlanResult, host)``
+    as runs finish, in any order; on GeneratorExit or KeyboardInterrupt it stops
+    what it started.  The runner keeps the first result of each index.
+    """
+
+    def dispatch(self, specs: list[RunSpec], budget: Budget) -> Iterator[tuple[int, PlanResult, str]]: ...
+
+
 @dataclass
 class BenchmarkResult:
     """Records of the runs that finished, in plan order, and whether it was cut short."""
@@ -190,6 +210,7 @@ def run_benchmark(
     iterations: int | None = None,
     skip: set[tuple[str, str, int]] | frozenset = frozenset(),
     on_record: Callable[[dict[str, Any], int, int], None] | None = None,
+    cluster: Dispatcher | None = None,
 ) -> BenchmarkResult:
     """Run the benchmark and return its records.
 
@@ -200,6 +221,7 @@ def run_benchmark(
     planner, run) keys already done (for resuming).  ``on_record(record,
     done, total)`` is called as each run finishes.  A KeyboardInterrupt stops
     the children and returns what finished, with ``interrupted`` set.
+    ``cluster`` sends the runs there instead (``jobs`` is then unused).
     """
     budget = Budget(time_limit_s, iterations)
     specs = [
@@ -209,6 +231,8 @@ def run_benchmark(
         )
         if s.key not in skip
     ]
+    if cluster is not None:
+        return _run_dispatched(cluster, specs, budget, on_record)
     result = BenchmarkResult()
     finished: dict[int, dict[str, Any]] = {}
     running: dict[int, RunningPlan] = {}
@@ -235,6 +259,35 @@ def run_benchmark(
     return result
 
 
+def _run_dispatched(
+    cluster: Dispatcher,
+    specs: list[RunSpec],
+    budget: Budget,
+    on_record: Callable[[dict[str, Any], int, int], None] | None,
+) -> BenchmarkResult:
+    """``run_benchmark`` through ``cluster``: each run recorded once, as its result comes back."""
+    result = BenchmarkResult()
+    finished: dict[int, dict[str, Any]] = {}
+    stream = cluster.dispatch(specs, budget)
+    try:
+        for index, plan_result, host in stream:
+            if index in finished:
+                continue  # exactly once: the first result of a run is its record
+            record = make_record(specs[index], plan_result, host=host)
+            finished[index] = record
+            if on_record is not None:
+                on_record(record, len(finished), len(specs))
+    except KeyboardInterrupt:
+        result.interrupted = True
+    finally:
+        close = getattr(stream, "close", None)
+        if close is not None:
+            close()  # cancels what is still pending (a no-op once the stream has ended)
+    result.records = [finished[i] for i in sorted(finished)]
+    result.not_run = len(specs) - len(finished)
+    return result
+
+
 def _wait_for_any(running: Iterable[RunningPlan]) -> None:
     running = list(running)
     if not running:
@@ -244,13 +297,14 @@ def _wait_for_any(running: Iterable[RunningPlan]) -> None:
     wait(handles, timeout=max(0.0, soonest) + 0.01)
 
 
-def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
+def make_record(spec: RunSpec, plan: PlanResult, *, host: str | None = None) -> dict[str, Any]:
     """The contract's run record, after re-proving the path independently.
 
     A path that fails the closed-form check turns the run into ``error`` with
     the reason; it is never counted as solved.  A simplified path is re-proven
     the same way; one that fails is left out (``simplify_message`` says why)
-    and the run keeps its raw path.
+    and the run keeps its raw path.  ``host`` is the machine that ran it (this one by default;
+    ``""`` for a run that no machine answered for, recorded as null).
     """
     world = spec.world.world
     status = plan.status
@@ -270,6 +324,7 @@ def make_record(spec: RunSpec, plan: PlanResult) -> dict[str, Any]:
         "objective": plan.objective if plan.objective is not None else (plan.params or spec.params).get("objective"),
         "run": spec.run,
         "seed": spec.seed,
+        "host": (_HOST if host is None else host) or None,  # "": no machine answered for the run
         "status": status.value,
         "solved": solved,
         "time_s": plan.time_s,

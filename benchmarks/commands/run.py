@@ -12,6 +12,7 @@ from typing import Any
 
 from benchmarks import journal, options, report
 from benchmarks import outputs as extra_outputs
+from benchmarks.cluster import connect as connect_cluster
 from benchmarks.progress import ProgressBar, wanted
 from benchmarks.runner import (
     DEFAULT_PLANNERS,
@@ -100,6 +101,12 @@ def add_parser(subparsers) -> None:
         action="store_true",
         help="continue an interrupted benchmark: skip the runs already in --json FILE (or its journal)",
     )
+    parser.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on a Dask cluster: tcp://HOST:PORT of a running dask scheduler, or local:N to start N "
+        "single-threaded Dask worker processes here (needs the dask extra; docs/cluster.md)",
+    )
     extra_outputs.add_arguments(parser)
     parser.add_argument(
         "--quiet", action="store_true", help="no progress bar (it is also off when stderr is not a terminal)"
@@ -139,6 +146,7 @@ class RunRequest:
     resume: bool
     quiet: bool
     report_path: str | None = None
+    cluster: Any = None  # --scheduler: an open benchmarks.cluster.client.ClusterSession
 
     @property
     def settings(self) -> dict[str, Any]:
@@ -189,6 +197,11 @@ def build_request(args: argparse.Namespace) -> RunRequest:
             raise UsageError(f"--report {args.report}: names the same file as another output")
     if args.resume and not args.json:
         raise UsageError("--resume needs --json FILE: the results file (or its journal) to continue")
+    cluster = None
+    if args.scheduler is not None:
+        if args.jobs != 1:
+            raise UsageError("--jobs: not with --scheduler (the cluster's worker threads decide how many runs at once)")
+        cluster = connect_cluster(args.scheduler)  # last: every other refusal comes before connecting
     return RunRequest(
         worlds=worlds,
         planners=planners,
@@ -206,6 +219,7 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         resume=args.resume,
         quiet=args.quiet,
         report_path=args.report,
+        cluster=cluster,
     )
 
 
@@ -223,6 +237,8 @@ def notices(request: RunRequest) -> list[str]:
     lines += safety_warnings(request.worlds, request.planners, request.overrides)
     if not COMPILED:
         lines.append(MISSING_CORE_NOTE)
+    if request.cluster is not None:
+        lines += request.cluster.notices()
     return lines
 
 
@@ -267,6 +283,7 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
                 iterations=request.iterations,
                 skip=skip,
                 on_record=on_record,
+                cluster=request.cluster,
             )
         records = _in_plan_order(previous + result.records, request.worlds, request.planners)
         document = report.results_document(
@@ -290,6 +307,8 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
         if run_journal is not None:
             # the results file now holds every finished run; the journal is only needed after a crash
             run_journal.close(remove=saved)
+        if request.cluster is not None:
+            request.cluster.close()
     return RunOutcome(
         records, reused=len(previous), ran=len(result.records), interrupted=result.interrupted, not_run=result.not_run
     )
