@@ -309,10 +309,14 @@ def test_khronos_validator_catches_a_broken_file(tmp_path, world, records):
 
 def test_every_planner_has_its_plot_colour_in_the_glb(world, records):
     from toolkit import plot
+    from toolkit.palette import PLANNER_PALETTE
     from toolkit.planner import planner_names
 
     over, under = records[0]["path"], records[2]["path"]
     names = planner_names()
+    assert len(names) <= len(PLANNER_PALETTE), "more planners than colours: grow toolkit.palette"
+    # planners still to come take the palette's other colours: all of them must survive the round trip
+    names += [f"future{k}" for k in range(len(PLANNER_PALETTE) - len(names))]
     runs = [
         {
             "world": world.name,

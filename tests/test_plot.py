@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import os
 import statistics
 import subprocess
@@ -199,12 +200,21 @@ def test_renders_headless_without_pyplot(tmp_path):
 
 # --------------------------------------------------------------------------- telling planners apart
 
-# Two planner colours closer than this (CIEDE2000) count as the same.  The 9-colour
-# palette this replaced failed it twice over: two of its colours were 13.7 apart, and
-# with 16 planners it gave seven pairs one colour.
-MIN_PLANNER_DELTA_E = 15.0
+# Two planner colours closer than this (CIEDE2000) count as the same: the least
+# difference 24 colours from toolkit.palette's source list allow (its comments say
+# why).  The first 17 colours, from the unrelaxed rule, keep MIN_FIRST_DELTA_E.  The
+# 9-colour palette this replaced fails both: two of its colours are 13.7 apart, less
+# than 17, and with more planners than colours it gives planners one colour.
+MIN_PLANNER_DELTA_E = 13.0
+MIN_FIRST_DELTA_E = 17.0
+FIRST_KEPT = 17  # how many colours the unrelaxed rule (CIEDE2000 >= 17) keeps
 MIN_MARKER_DELTA_E = 20.0  # a path never takes the start, goal or obstacle colour
 OLD_PALETTE = ("#0072B2", "#E69F00", "#CC79A7", "#56B4E9", "#333333", "#8C564B", "#17BECF", "#BCBD22", "#7F3C8D")
+# the colours pictures made before the palette grew gave the first 16 planners: kept
+FIRST_16 = (
+    "#0072B2", "#E69F00", "#CC79A7", "#56B4E9", "#B600FF", "#79525F", "#B0A5FF", "#376A62",
+    "#D3008C", "#B8BB02", "#56652B", "#FF3465", "#AE093F", "#14CBD2", "#EEA591", "#8C7800",
+)  # fmt: skip
 
 
 def srgb_to_lab(rgb) -> np.ndarray:
@@ -283,10 +293,21 @@ def test_every_registered_planner_gets_a_clearly_different_colour():
     assert list(colors) == names
     distance, first, second = closest_pair(colors)
     assert distance >= MIN_PLANNER_DELTA_E, f"{first} and {second} are only {distance:.1f} apart"
-    # the check bites: the old palette fails it with 9 planners already, and repeats colours with 16
-    old = {name: _hex_rgb(code) for name, code in zip(names, OLD_PALETTE * 2)}
-    assert closest_pair(dict(list(old.items())[:9]))[0] < MIN_PLANNER_DELTA_E
-    assert closest_pair(old)[0] == 0
+    # the check bites: the old palette, handed out the same way, gives two planners one colour
+    old = {name: _hex_rgb(code) for name, code in zip(names, itertools.cycle(OLD_PALETTE))}
+    assert closest_pair(old)[0] < MIN_PLANNER_DELTA_E
+
+
+def test_the_whole_palette_is_clearly_different_so_the_registry_can_grow_into_it():
+    assert len(PLANNER_PALETTE) >= 24
+    distance, first, second = closest_pair(dict(enumerate(PLANNER_PALETTE)))
+    assert distance >= MIN_PLANNER_DELTA_E, f"colours {first} and {second} are only {distance:.1f} apart"
+    distance, first, second = closest_pair(dict(enumerate(PLANNER_PALETTE[:FIRST_KEPT])))
+    assert distance >= MIN_FIRST_DELTA_E, f"colours {first} and {second} are only {distance:.1f} apart"
+    # the stricter check bites: the old palette's nine colours fail it
+    assert closest_pair(dict(enumerate(map(_hex_rgb, OLD_PALETTE))))[0] < MIN_FIRST_DELTA_E
+    # growing the palette kept the colours earlier pictures gave their planners
+    assert [_hex_rgb(code) for code in FIRST_16] == [color[:3] for color in PLANNER_PALETTE[:16]]
 
 
 def test_planner_colours_are_not_the_markers_or_obstacles_and_show_on_white():
@@ -296,20 +317,21 @@ def test_planner_colours_are_not_the_markers_or_obstacles_and_show_on_white():
         assert srgb_to_lab(color)[0] <= 75  # CIELAB lightness: a thin line stays visible on white
 
 
-# --------------------------------------------------------------------------- 16 planners: labels and legends
+# --------------------------------------------------------------------------- every planner: labels and legends
 
 
 def _every_planner(world) -> list[dict]:
     """Three solved runs of every registered planner, times spread over three decades."""
     over = [[-5, 2, 3], [1, 6, 3], [7, 2, 3]]
     under = [[-5, 2, 3], [1, -2, 3], [7, 2, 3]]
+    last = max(len(planner_names()) - 1, 1)
     return [
         _record(
             world,
             name,
             run,
             over if (k + run) % 2 else under,
-            time_s=0.001 * 10 ** (3 * k / 15) * (1 + run),
+            time_s=0.001 * 10 ** (3 * k / last) * (1 + run),
             history=[[0.1, 15.0], [0.4, 13.0]] if k % 3 == 0 else None,
         )
         for k, name in enumerate(planner_names())
@@ -335,7 +357,7 @@ LONG_NAMES = ["informedrrtstar", "sorrtstar", "lbkpiece1", "bkpiece1", "rrtconne
     [(["astar", "astar-w1", "rrt"], False), (DEFAULT_PLANNERS, False), (LONG_NAMES, True), (None, True)],
 )
 def test_planner_names_under_the_charts_never_overlap(world, planners, upright):
-    planners = planners or planner_names()  # None: all 16
+    planners = planners or planner_names()  # None: every registered planner
     records = [r for r in _every_planner(world) if r["planner"] in planners]
     figure = plot.benchmark_figure([world], records, dpi=100)
     renderer = _drawn(figure)

@@ -2,11 +2,12 @@
 
 Colours are RGBA tuples of floats in [0, 1].  Planners get colours in the
 order they are first named (the order of ``bench run --planners``), so the
-plot and the mesh of one run give a planner the same colour.  The 16 planner
-colours (as many as there are planners) differ from each other by CIEDE2000
-17 or more, and from the start (green), goal (vermillion) and obstacle
-(grey) colours by 20 or more; the first four are Okabe-Ito's, readable for
-colour-blind viewers.
+plot and the mesh of one run give a planner the same colour.  There are 24
+planner colours: the first 17 differ from each other by CIEDE2000 17 or more,
+all 24 by 13 or more (the source list holds no more at a larger difference,
+see below), and every one from the start (green), goal (vermillion) and
+obstacle (grey) colours by 20 or more; the first four are Okabe-Ito's,
+readable for colour-blind viewers.
 
 >>> colors = planner_colors(["astar", "rrtstar", "astar"])
 >>> list(colors), colors["astar"] == PLANNER_PALETTE[0]
@@ -29,7 +30,14 @@ def _hex(code: str, alpha: float = 1.0) -> tuple[float, float, float, float]:
 # Gray 2007, "Colour displays for categorical images") in its own order (index
 # in brackets), keeping each entry with CIELAB L* <= 75 (a thin line stays
 # visible on white) that is CIEDE2000 >= 17 from every colour kept before it
-# and >= 20 from START_COLOR, GOAL_COLOR and OBSTACLE_COLOR.
+# and >= 20 from START_COLOR, GOAL_COLOR and OBSTACLE_COLOR.  That pass keeps
+# 17 colours and no more ([219] is the 17th), so colours 18 to 24 come from a
+# second pass over the same list, in its order, with every rule kept but the
+# pairwise one, relaxed to CIEDE2000 >= 13 from every colour kept before.  13
+# is as little as 24 colours need: a second pass at 13.2 keeps 23, and with
+# the first 16 kept (so existing pictures keep their colours) no choice of
+# entries from the list reaches 24 at 13.4.  The closest pairs are [21]/[35]
+# (13.2), [9]/[35] (13.3) and Okabe-Ito reddish purple/[241] (13.5).
 PLANNER_PALETTE = tuple(
     _hex(c)
     for c in (
@@ -49,6 +57,15 @@ PLANNER_PALETTE = tuple(
         "#14CBD2",  # glasbey [129] turquoise
         "#EEA591",  # glasbey [195] salmon
         "#8C7800",  # glasbey [206] ochre
+        "#32D500",  # glasbey [219] green, the first pass's last
+        # the second pass, CIEDE2000 >= 13
+        "#FF28FD",  # glasbey [21] fuchsia
+        "#E58FFF",  # glasbey [35] light orchid
+        "#765827",  # glasbey [63] umber
+        "#AC1B13",  # glasbey [92] brick red
+        "#814F3E",  # glasbey [113] chestnut
+        "#B0BD83",  # glasbey [209] sage
+        "#9D61A5",  # glasbey [241] plum
     )
 )
 START_COLOR = _hex("#009E73")
@@ -59,7 +76,7 @@ BOUNDARY_COLOR = _hex("#9EC3E6", 0.12)  # translucent: everything inside shows t
 
 
 def planner_colors(planners: Iterable[str]) -> dict[str, tuple[float, float, float, float]]:
-    """A colour for each distinct planner name, in first-seen order (the palette repeats after 16)."""
+    """A colour for each distinct planner name, in first-seen order (the palette repeats after 24)."""
     colors: dict[str, tuple[float, float, float, float]] = {}
     for name in planners:
         if name not in colors:
