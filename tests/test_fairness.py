@@ -26,7 +26,7 @@ SINGLE = WorldEntry(load_world(ROOT / "worlds" / "single.json"), "worlds/single.
 CROWDED = WorldEntry(load_world(ROOT / "worlds" / "crowded.json"), "worlds/crowded.json")
 
 # fields that may differ between two runs of the same seed: times, and what timing decides
-TIMES = {"time_s", "first_solution_s", "simplify_time_s"}
+TIMES = {"time_s", "solve_time_s", "first_solution_s", "simplify_time_s"}
 
 
 def comparable(record: dict) -> dict:
