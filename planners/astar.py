@@ -176,17 +176,25 @@ class ModifiedAStar(Planner):
         """The obstacles that break the paper's safety condition at this step."""
         return safety_condition_violations(problem.world, self.get_params()["step"])
 
+    def search_type(self) -> type[_Search]:
+        """The search that ``plan`` runs: the compiled core's, or its plain-Python specification without it."""
+        if COMPILED:
+            return _Search
+        from planners.astar_reference import ReferenceSearch
+
+        return ReferenceSearch
+
     def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
         """Search; ``seed`` is accepted for the interface and unused (A* is deterministic)."""
+        return self.plan_with(self.search_type(), problem, budget)
+
+    def plan_with(self, search_type: type[_Search], problem: Problem, budget: Budget) -> PlanResult:
+        """``plan`` with a given search class (the tests run the specifications through this too)."""
         clock_start = time.perf_counter()
         params = self.check_problem(problem)
         tolerance = params["tolerance"]
         world = problem.world
         checker = ValidityChecker(world)
-        if COMPILED:
-            search_type = _Search
-        else:
-            from planners.astar_reference import ReferenceSearch as search_type
         search = search_type(problem, checker, params, tolerance, clock_start + budget.time_limit_s)
         search_start = time.perf_counter()
         status, path, message = search.run()

@@ -23,9 +23,8 @@ import time
 
 import numpy as np
 
-from planners.astar import _CLOCK_EVERY, _OFFSET_KEYS, DIRECTIONS, _Search, pack, unpack
-from toolkit.planner import PlanResult, Problem, Status, invalid_endpoint
-from toolkit.validity import ValidityChecker
+from planners.astar import _CLOCK_EVERY, _OFFSET_KEYS, DIRECTIONS, ModifiedAStar, _Search, pack, unpack
+from toolkit.planner import Budget, PlanResult, Problem, Status, invalid_endpoint
 
 
 def reference_plan(
@@ -39,32 +38,10 @@ def reference_plan(
     time_limit_s: float = 60.0,
 ) -> PlanResult:
     """Plan with the plain-Python search; the same parameters and result fields as ``astar``."""
-    clock_start = time.perf_counter()
-    params = {
-        "step": step,
-        "weight": weight,
-        "threshold": threshold,
-        "tolerance": tolerance,
-        "accurate_convergence": accurate_convergence,
-    }
-    tolerance = problem.goal_tolerance if tolerance is None else tolerance
-    checker = ValidityChecker(problem.world)
-    search = ReferenceSearch(problem, checker, params, tolerance, clock_start + time_limit_s)
-    status, path, message = search.run()
-    elapsed = time.perf_counter() - clock_start
-    return PlanResult(
-        status=status,
-        path=path,
-        time_s=elapsed,
-        first_solution_s=elapsed if status is Status.EXACT else None,
-        expanded=search.expanded,
-        graph_states=None,
-        collision_checks=checker.counts.total,
-        params=params,
-        message=message,
-        generated=search.generated,
-        convergence_steps=search.convergence_steps,
+    planner = ModifiedAStar(
+        step=step, weight=weight, threshold=threshold, tolerance=tolerance, accurate_convergence=accurate_convergence
     )
+    return planner.plan_with(ReferenceSearch, problem, Budget(time_limit_s))
 
 
 class ReferenceSearch(_Search):

@@ -31,10 +31,9 @@ from typing import ClassVar
 import numpy as np
 
 from planners.astar import ModifiedAStar, _Search
-from planners.shortcut import shortcut_path
 from planners.thetastar_reference import ReferenceThetaSearch, start_distance
-from toolkit.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, invalid_endpoint
-from toolkit.validity import COMPILED, CORE, ValidityChecker
+from toolkit.planner import ParamSpec, Planner, Status, invalid_endpoint
+from toolkit.validity import COMPILED, CORE
 
 
 def _with_default(params: tuple[ParamSpec, ...], name: str, default, doc: str | None = None) -> tuple[ParamSpec, ...]:
@@ -64,6 +63,7 @@ class LazyThetaStar(ModifiedAStar):
 
     Examples
     --------
+    >>> from toolkit.planner import Budget, Problem
     >>> from toolkit.world import world_from_dict
     >>> w = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
     ...     "obstacles": [], "start": [0, 0, 0], "goal": [3.3, 0.2, 0]})
@@ -77,32 +77,9 @@ class LazyThetaStar(ModifiedAStar):
         ModifiedAStar.PARAMS, "weight", 1.0, "f = g + weight*h; 1 is Lazy Theta* itself"
     )
 
-    def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
-        """Search, then shortcut if asked; ``seed`` is accepted for the interface and unused."""
-        clock_start = time.perf_counter()
-        params = self.check_problem(problem)
-        tolerance = params["tolerance"]
-        checker = ValidityChecker(problem.world)
-        search_type = _ThetaSearch if COMPILED else ReferenceThetaSearch
-        search = search_type(problem, checker, params, tolerance, clock_start + budget.time_limit_s)
-        status, path, message = search.run()
-        if params["shortcut"] and status is Status.EXACT and path is not None:
-            path = shortcut_path(problem.world, checker, path)
-        elapsed = time.perf_counter() - clock_start
-        solved = status is Status.EXACT
-        return PlanResult(
-            status=status,
-            path=path,
-            time_s=elapsed,
-            first_solution_s=elapsed if solved else None,
-            expanded=search.expanded,
-            graph_states=None,
-            collision_checks=checker.counts.total,
-            params=params,
-            message=message,
-            generated=search.generated,
-            convergence_steps=search.convergence_steps,
-        )
+    def search_type(self) -> type[_Search]:
+        """The compiled Lazy Theta*, or its plain-Python specification without the compiled core."""
+        return _ThetaSearch if COMPILED else ReferenceThetaSearch
 
 
 class ShortcutLazyThetaStar(LazyThetaStar):
