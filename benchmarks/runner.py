@@ -21,6 +21,10 @@ tolerance (the world's), one checker type and one count of collision checks
 planner optimizes one (``objective``), and, with ``simplify``, the same
 OMPL PathSimplifier pass on every planner's path, the A*'s included, run in
 the run's own process (``SimplifyingPlanner``) and re-proven like the raw path.
+
+With ``sensing`` (``bench run --sensing R``) each run is a robot that discovers
+the obstacles as it moves and replans (``benchmarks.sensing``, the loop in the
+run's worker); its record's path is the travelled path, re-proven like any.
 """
 
 from __future__ import annotations
@@ -33,6 +37,8 @@ from multiprocessing.connection import wait
 from typing import Any, Protocol
 
 import planners as _shipped_planners  # noqa: F401  (importing it registers the planners Spherebench ships)
+from benchmarks import sensing as sensing_mode
+from benchmarks.sensing import SensingOptions, SensingPlanner
 from toolkit.errors import UsageError
 from toolkit.geometry import check_path
 from toolkit.isolation import RunningPlan, in_worker, run_isolated, start_isolated
@@ -129,10 +135,15 @@ class RunSpec:
     seed: int
     objective: str | None = None
     simplify: SimplifyOptions | None = None
+    sensing: SensingOptions | None = None
 
     def make_planner(self) -> Planner:
         """The planner this run uses (parameters only: it is pickled into the run's process)."""
         planner = make_planner(self.planner, **self.params)
+        if self.sensing is not None:
+            if self.simplify is not None:
+                raise UsageError("--simplify: not with --sensing (the record's path is the path the robot travelled)")
+            return SensingPlanner(planner, self.sensing)
         if self.simplify is None:
             return planner
         return SimplifyingPlanner(
@@ -180,6 +191,7 @@ def plan_runs(
     overrides: dict[str, dict[str, Any]] | None = None,
     objective: str | None = None,
     simplify: SimplifyOptions | None = None,
+    sensing: SensingOptions | None = None,
 ) -> list[RunSpec]:
     """Every run of the benchmark, world by world, planner by planner, run by run.
 
@@ -192,7 +204,9 @@ def plan_runs(
             params = with_objective(
                 name, planner_params(entry.world, name, overrides), objective, source=entry.file or "--param"
             )
-            specs.extend(RunSpec(entry, name, params, run, seed + run, objective, simplify) for run in range(runs))
+            specs.extend(
+                RunSpec(entry, name, params, run, seed + run, objective, simplify, sensing) for run in range(runs)
+            )
     return specs
 
 
@@ -211,6 +225,7 @@ def run_benchmark(
     skip: set[tuple[str, str, int]] | frozenset = frozenset(),
     on_record: Callable[[dict[str, Any], int, int], None] | None = None,
     cluster: Dispatcher | None = None,
+    sensing: SensingOptions | None = None,
 ) -> BenchmarkResult:
     """Run the benchmark and return its records.
 
@@ -222,15 +237,30 @@ def run_benchmark(
     done, total)`` is called as each run finishes.  A KeyboardInterrupt stops
     the children and returns what finished, with ``interrupted`` set.
     ``cluster`` sends the runs there instead (``jobs`` is then unused).
+    ``sensing`` makes every run a sensing run (``benchmarks.sensing``); each
+    (world, planner) is first planned once on the whole world, for the
+    records' ``full_knowledge_length``.
     """
     budget = Budget(time_limit_s, iterations)
     specs = [
         s
         for s in plan_runs(
-            worlds, planners, runs=runs, seed=seed, overrides=overrides, objective=objective, simplify=simplify
+            worlds,
+            planners,
+            runs=runs,
+            seed=seed,
+            overrides=overrides,
+            objective=objective,
+            simplify=simplify,
+            sensing=sensing,
         )
         if s.key not in skip
     ]
+    if sensing is not None:
+        try:
+            specs = sensing_mode.with_full_knowledge(specs, budget, jobs)
+        except KeyboardInterrupt:
+            return BenchmarkResult(interrupted=True, not_run=len(specs))
     if cluster is not None:
         return _run_dispatched(cluster, specs, budget, on_record)
     result = BenchmarkResult()
@@ -350,6 +380,8 @@ def make_record(spec: RunSpec, plan: PlanResult, *, host: str | None = None) -> 
     }
     if spec.simplify is not None:
         record.update(_simplified_fields(world, plan.simplified if solved else None))
+    if spec.sensing is not None:
+        record.update(sensing_mode.record_fields(spec, plan, record))
     return record
 
 

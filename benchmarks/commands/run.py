@@ -12,10 +12,12 @@ from typing import Any
 
 from benchmarks import journal, options, report
 from benchmarks import outputs as extra_outputs
+from benchmarks import sensing as sensing_mode
 from benchmarks.cluster import connect as connect_cluster
 from benchmarks.progress import ProgressBar, wanted
 from benchmarks.runner import (
     DEFAULT_PLANNERS,
+    SensingOptions,
     SimplifyOptions,
     WorldEntry,
     objective_spec,
@@ -89,6 +91,15 @@ def add_parser(subparsers) -> None:
         "simplified length and clearance",
     )
     parser.add_argument("--smooth", action="store_true", help="with --simplify: add B-spline smoothing")
+    parser.add_argument(
+        "--sensing",
+        type=options.positive_float,
+        default=None,
+        metavar="R",
+        help="unknown environment: the robot knows only the boundary, learns each obstacle within R of its "
+        "grown surface, moves at most R/2 between looks and replans when its path is blocked; the record's "
+        "path is the travelled path (docs/sensing.md)",
+    )
     parser.add_argument("--json", metavar="FILE", help="write the results file (spherebench-results/1)")
     parser.add_argument("--csv", metavar="FILE", help="write one CSV row per run")
     parser.add_argument(
@@ -147,6 +158,7 @@ class RunRequest:
     quiet: bool
     report_path: str | None = None
     cluster: Any = None  # --scheduler: an open benchmarks.cluster.client.ClusterSession
+    sensing: SensingOptions | None = None  # --sensing R
 
     @property
     def settings(self) -> dict[str, Any]:
@@ -161,6 +173,7 @@ class RunRequest:
             "overrides": self.overrides,
             "objective": self.objective or "length",
             "simplify": None if self.simplify is None else {"smooth": self.simplify.smooth},
+            "sensing_radius": None if self.sensing is None else self.sensing.radius,
         }
 
 
@@ -197,6 +210,15 @@ def build_request(args: argparse.Namespace) -> RunRequest:
             raise UsageError(f"--report {args.report}: names the same file as another output")
     if args.resume and not args.json:
         raise UsageError("--resume needs --json FILE: the results file (or its journal) to continue")
+    sensing = None
+    if getattr(args, "sensing", None) is not None:
+        if args.simplify:
+            raise UsageError("--simplify: not with --sensing (the record's path is the path the robot travelled)")
+        if getattr(args, "scheduler", None) is not None:
+            raise UsageError("--scheduler: not with --sensing (sensing runs use this machine's worker processes)")
+        sensing = SensingOptions(args.sensing)
+    if args.resume:
+        sensing_mode.check_resume(args.json, None if sensing is None else sensing.radius)
     cluster = None
     if args.scheduler is not None:
         if args.jobs != 1:
@@ -220,6 +242,7 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         quiet=args.quiet,
         report_path=args.report,
         cluster=cluster,
+        sensing=sensing,
     )
 
 
@@ -239,6 +262,8 @@ def notices(request: RunRequest) -> list[str]:
         lines.append(MISSING_CORE_NOTE)
     if request.cluster is not None:
         lines += request.cluster.notices()
+    if request.sensing is not None:
+        lines += sensing_mode.notices(request.planners, request.sensing, request.iterations, request.time_limit_s)
     return lines
 
 
@@ -284,6 +309,7 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
                 skip=skip,
                 on_record=on_record,
                 cluster=request.cluster,
+                sensing=request.sensing,
             )
         records = _in_plan_order(previous + result.records, request.worlds, request.planners)
         document = report.results_document(
