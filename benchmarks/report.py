@@ -180,10 +180,10 @@ def comparison_table(records: list[dict[str, Any]], references: dict[str, float]
     solution); lengths and clearance over solved runs; "-" where nothing applies.
     ``references`` (world -> reference length, from the world files): when
     given, a column of each median length over its world's reference.
-    Sensing runs (``bench run --sensing``) get ``benchmarks.sensing.sensing_table``.
+    Sensing runs (``bench run --sensing``) get ``benchmarks.sensing_runs.sensing_table``.
     """
     if any(r.get("sensing_radius") is not None for r in records):
-        from benchmarks.sensing import sensing_table  # bench run --sensing: its own columns (docs/sensing.md)
+        from benchmarks.sensing_runs import sensing_table  # bench run --sensing: its own columns (docs/sensing.md)
 
         return sensing_table(records, references)
     references = references or {}

@@ -37,7 +37,7 @@ from multiprocessing.connection import wait
 from typing import Any, Protocol
 
 import planners as _shipped_planners  # noqa: F401  (importing it registers the planners Spherebench ships)
-from benchmarks import sensing as sensing_mode
+from benchmarks import sensing_runs as sensing_mode
 from benchmarks.sensing import SensingOptions, SensingPlanner
 from toolkit.errors import UsageError
 from toolkit.geometry import check_path

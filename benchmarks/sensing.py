@@ -32,29 +32,24 @@ limit per call.  Seeds: call 0 of a run seeded s uses s, call k > 0
 ``replan_seed(s, k)``.
 
 The ``SensingPlanner`` wrapper runs the whole loop inside the run's worker
-process, as ``benchmarks.runner.SimplifyingPlanner`` runs its simplifier;
-``with_full_knowledge`` plans each (world, planner) once on the whole world
-for the table's travelled / full-knowledge ratio; ``record_fields`` adds the
-sensing fields to a run record; ``sensing_table`` is the table.
+process, as ``benchmarks.runner.SimplifyingPlanner`` runs its simplifier.
+What the benchmark adds around it (the full-knowledge lengths, the record
+fields, the sensing table) is in ``benchmarks.sensing_runs``.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import time
-from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Any, Protocol
 
 import numpy as np
 
 from toolkit.errors import UsageError
 from toolkit.geometry import check_path, norms
-from toolkit.isolation import RunningPlan, in_worker, run_isolated, start_isolated
-from toolkit.metrics import path_length
-from toolkit.planner import Budget, Planner, PlanResult, Problem, Status, make_planner
+from toolkit.isolation import in_worker, run_isolated
+from toolkit.planner import Budget, Planner, PlanResult, Problem, Status
 from toolkit.validity import ValidityChecker
 from toolkit.world import World
 
@@ -366,228 +361,3 @@ class SensingPlanner(Planner):
         if not in_worker():
             return run_isolated(self, problem, budget, seed)
         return run_sensing(self.planner, problem, budget, seed, self.options.radius)
-
-
-# --------------------------------------------------------------------------- the full-knowledge reference
-
-
-def with_full_knowledge(specs: list, budget: Budget, jobs: int) -> list:
-    """``specs`` with each sensing run's ``full_knowledge_length``: its planner's path on the whole world.
-
-    Planned once per (world, planner), in worker processes (``jobs`` at once), with
-    the benchmark's seed and the budget of one planning call; the path is re-proven
-    before its length is used.  A KeyboardInterrupt stops them and propagates.
-    """
-    pairs: dict[tuple[str, str], Any] = {}
-    for spec in specs:
-        if spec.sensing is not None:
-            pairs.setdefault((spec.world.world.name, spec.planner), spec)
-    lengths = dict(_plan_whole_worlds(list(pairs.values()), budget, jobs))
-    return [
-        replace(s, sensing=replace(s.sensing, full_knowledge_length=lengths.get((s.world.world.name, s.planner))))
-        if s.sensing is not None
-        else s
-        for s in specs
-    ]
-
-
-def _plan_whole_worlds(specs: list, budget: Budget, jobs: int) -> Iterator[tuple[tuple[str, str], float | None]]:
-    pending = list(reversed(specs))
-    running: dict[int, tuple[Any, RunningPlan]] = {}
-    try:
-        while pending or running:
-            while pending and len(running) < max(1, jobs):
-                spec = pending.pop()
-                planner = make_planner(spec.planner, **spec.params)
-                world = spec.world.world
-                call = call_budget(planner, budget, budget.time_limit_s)
-                running[id(spec)] = (spec, start_isolated(planner, Problem(world), call, spec.seed - spec.run))
-            done = _first_done(running)
-            spec, job = running.pop(done)
-            result = job.result()
-            world = spec.world.world
-            length = None
-            if result.status is Status.EXACT and result.path is not None and check_path(world, result.path).valid:
-                length = path_length(result.path)
-            yield (world.name, spec.planner), length
-    except BaseException:
-        for _, job in running.values():
-            job.kill()
-        raise
-
-
-def _first_done(running: dict[int, tuple[Any, RunningPlan]]) -> int:
-    from multiprocessing.connection import wait
-
-    while True:
-        for key, (_, job) in running.items():
-            if job.done():
-                return key
-        jobs = [job for _, job in running.values()]
-        wait([job.connection for job in jobs] + [job.process.sentinel for job in jobs], timeout=0.05)
-
-
-# --------------------------------------------------------------------------- records, resume, the table
-
-RECORD_FIELDS = (
-    "sensing_radius",
-    "reached_goal",
-    "replans",
-    "planning_time_total_s",
-    "planning_time_max_s",
-    "known_obstacles",
-    "travelled_length",
-    "full_knowledge_length",
-)
-
-
-def record_fields(spec: Any, plan: PlanResult, record: dict[str, Any]) -> dict[str, Any]:
-    """The sensing fields of a run record (and, for a travelled path that fails the re-check, ``error``).
-
-    ``record`` is the run's record as ``make_record`` built it: for a solved run its
-    ``path`` (the travelled path) has been re-proven there.  The travelled part of an
-    unsolved run is re-proven here against the true world (every segment; it need
-    not reach the goal).
-    """
-    options: SensingOptions = spec.sensing
-    fields: dict[str, Any] = dict.fromkeys(RECORD_FIELDS)
-    fields.update(
-        sensing_radius=options.radius,
-        reached_goal=bool(record["solved"]),
-        full_knowledge_length=options.full_knowledge_length,
-    )
-    if not isinstance(plan, SensingResult):
-        return fields  # killed at the hard limit, or the worker died: nothing was reported
-    fields.update(
-        replans=plan.replans,
-        planning_time_total_s=plan.planning_time_total_s,
-        planning_time_max_s=plan.planning_time_max_s,
-        known_obstacles=list(plan.known_obstacles),
-    )
-    if record["solved"]:
-        fields["travelled_length"] = record["path_length"]
-    elif plan.travelled is not None and record["status"] != "error":
-        verdict = check_path(spec.world.world, plan.travelled, goal_tolerance=math.inf)
-        if not verdict.valid:
-            fields.update(status="error", message=f"travelled path failed the exact re-check: {verdict.reason}")
-        else:
-            fields["travelled_length"] = path_length(plan.travelled)
-    return fields
-
-
-def check_resume(results_path: str | Path, radius: float | None) -> None:
-    """Refuse ``--resume`` from a results file or journal made with another sensing radius (or none)."""
-    results_path = Path(results_path)
-    found = []
-    if results_path.is_file():
-        try:
-            found.append((results_path, json.loads(results_path.read_text(encoding="utf-8")).get("settings", {})))
-        except (ValueError, AttributeError):
-            return  # journal.finished_runs says what is wrong with it
-    journal = Path(f"{results_path}.journal")
-    if journal.is_file():
-        from benchmarks.journal import read_journal
-
-        settings, _ = read_journal(journal)
-        if settings is not None:
-            found.append((journal, settings))
-    for source, settings in found:
-        previous = settings.get("sensing_radius") if isinstance(settings, dict) else None
-        if previous != radius:
-            raise UsageError(
-                f"--resume: {source} was made with sensing_radius = {previous!r}, not {radius!r}; "
-                "rerun without --resume or with the same settings"
-            )
-
-
-def is_sensing(records: list[dict[str, Any]]) -> bool:
-    return any(r.get("sensing_radius") is not None for r in records)
-
-
-def sensing_table(records: list[dict[str, Any]], references: dict[str, float] | None = None) -> str:
-    """The table of a sensing benchmark: one row per world and planner.
-
-    ``reached`` counts the runs that reached the goal; replans and the planning times
-    are medians over all runs; the travelled length and its ratio to the same
-    planner's path on the whole world (``travelled / full``) are medians over the
-    runs that reached the goal; ``length / ref`` divides the median by the world's
-    ``reference`` when the world file has one.
-    """
-    from benchmarks.report import _fmt, _median, _ms, columns
-
-    references = references or {}
-    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
-    for record in records:
-        groups.setdefault((record["world"], record["planner"]), []).append(record)
-    header = [
-        "world",
-        "planner",
-        "reached",
-        "time ms",
-        "replans",
-        "plan ms total",
-        "plan ms max",
-        "travelled med",
-        "travelled / full",
-        "clearance med",
-        "checks",
-    ]
-    if references:
-        header.insert(9, "length / ref")
-    lines: list[tuple] = [tuple(header)]
-    for (world, planner), group in groups.items():
-        solved = [r for r in group if r["solved"]]
-        statuses: dict[str, int] = {}
-        for r in group:
-            statuses[r["status"]] = statuses.get(r["status"], 0) + 1
-        unsolved = {k: v for k, v in statuses.items() if k != "exact"}
-        reached = f"{len(solved)}/{len(group)}"
-        if unsolved:
-            reached += " (" + ", ".join(f"{n} {k}" for k, n in sorted(unsolved.items())) + ")"
-        length = _median([r["path_length"] for r in solved])
-        ratios = [
-            r["path_length"] / r["full_knowledge_length"] for r in solved if r.get("full_knowledge_length") is not None
-        ]
-        replans = _median([r.get("replans") for r in group])
-        checks = _median([r["collision_checks"] for r in group])
-        row = [
-            world,
-            planner,
-            reached,
-            _ms(_median([r["time_s"] for r in group])),
-            "-" if replans is None else f"{replans:g}",
-            _ms(_median([r.get("planning_time_total_s") for r in group])),
-            _ms(_median([r.get("planning_time_max_s") for r in group])),
-            _fmt(length),
-            "-" if not ratios else f"{_median(list(ratios)):.4f}",
-            _fmt(_median([r["min_clearance"] for r in solved])),
-            "-" if checks is None else f"{checks:.0f}",
-        ]
-        if references:
-            reference = references.get(world)
-            row.insert(9, "-" if reference is None or length is None else f"{length / reference:.4f}")
-        lines.append(tuple(row))
-    return columns(lines, left=3)
-
-
-def notices(planners: list[str], options: SensingOptions, iterations: int | None, time_limit_s: float) -> list[str]:
-    """What ``bench run --sensing`` tells the user before the runs start."""
-    lines = [
-        f"--sensing {options.radius:g}: obstacles become known within {options.radius:g} of their grown surface; "
-        f"the robot moves at most {options.increment:g} between looks and replans when its path is blocked"
-    ]
-    made = {name: make_planner(name) for name in planners}
-    anytime = [n for n, p in made.items() if p.anytime and not p.threaded]
-    threaded = [n for n, p in made.items() if p.anytime and p.threaded]
-    if anytime:
-        n = iterations or 1
-        lines.append(
-            f"--sensing: {', '.join(anytime)} stop improving each plan after {n} iteration{'s' * (n != 1)}"
-            + ("" if iterations else " (the first solution; --iterations N for more)")
-        )
-    if threaded:
-        lines.append(
-            f"--sensing: {', '.join(threaded)} cannot take an iteration budget: each plan gets at most "
-            f"{THREADED_PLAN_SHARE * time_limit_s:g} s ({THREADED_PLAN_SHARE:g} of the time limit)"
-        )
-    return lines

@@ -65,7 +65,7 @@ from typing import Any
 
 import numpy as np
 
-from planners.ompl_improve import ITERATION_SLICES, PROGRESS_INTERVAL_S, improve, schedule
+from planners.ompl_improve import ITERATION_SLICES, PROGRESS_INTERVAL_S, SolveClock, improve, resumer, schedule
 from planners.ompl_improve import progress_grid as progress_grid  # re-exported, as the table's names below
 from planners.ompl_scene import PHASES as PHASES
 from planners.ompl_scene import PhaseClock, Scene, Validators, build_scene, checker_classes, path_array, status_of
@@ -321,7 +321,7 @@ def _solve_here(
             better = (lambda a, b: a < b) if objective_name == "length" else (lambda a, b: a > b)
             path, history, stopped_by = improve(
                 slices,
-                _resumer(planner, scene, cost, solving, clear_between=info.honours_threshold),
+                resumer(planner, scene, cost, solving, clear_between=info.honours_threshold),
                 path,
                 first_cost,
                 better,
@@ -379,41 +379,6 @@ def _solve_here(
 
 # OMPL objects of this process's runs, kept until the process exits (see _solve_here)
 _ALIVE: list[Any] = []
-
-
-class SolveClock:
-    """The seconds spent inside ``solve()`` calls: OMPL's own measure of a planner's time."""
-
-    def __init__(self):
-        self.seconds = 0.0
-
-    def solve(self, planner, condition):
-        began = time.perf_counter()
-        try:
-            return planner.solve(condition)
-        finally:
-            self.seconds += time.perf_counter() - began
-
-
-def _resumer(planner, scene: Scene, cost, solving: SolveClock, *, clear_between: bool):
-    """``resume`` for ``planners.ompl_improve.improve``: one more solve() under a slice."""
-    ob, pdef = scene.ob, scene.pdef
-
-    def resume(piece):
-        condition = (
-            ob.PlannerTerminationCondition(piece) if callable(piece) else ob.timedPlannerTerminationCondition(piece)
-        )
-        if clear_between:
-            # else the first solution, which met the threshold, keeps sorting first; AORRTC
-            # needs its solutions kept (it crashes resuming without them)
-            pdef.clearSolutionPaths()
-        status = status_of(ob, solving.solve(planner, condition))
-        if status is Status.EXACT and pdef.hasExactSolution():
-            candidate = path_array(pdef.getSolutionPath())
-            return candidate, cost(candidate)
-        return None
-
-    return resume
 
 
 # --------------------------------------------------------------------------- helpers

@@ -20,9 +20,9 @@ are cut, what is recorded after each and when to stop:
 
 A slice is the seconds it may last (a timed condition) or a predicate "stop
 now?" (a Python condition, which deadlocks PRM and PRM*: they keep the clock
-under an iteration budget, see ``schedule``).  This module imports no OMPL;
-the adapter turns each slice into OMPL's termination condition and calls
-``solve()`` (``resume``).
+under an iteration budget, see ``schedule``).  This module imports no OMPL:
+``resumer`` turns each slice into OMPL's termination condition (with the
+``ompl.base`` of the adapter's scene) and calls ``solve()``, timed by ``SolveClock``.
 """
 
 from __future__ import annotations
@@ -30,6 +30,9 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Generator
 from typing import Any
+
+from planners.ompl_scene import Scene, path_array, status_of
+from toolkit.planner import Status
 
 # the granularity of the best-cost-over-time record of anytime planners
 PROGRESS_INTERVAL_S = 0.05
@@ -159,3 +162,38 @@ def improve(
             if found is not None and better(found[1], best_cost):
                 path, best_cost = found
         sent = best_cost
+
+
+class SolveClock:
+    """The seconds spent inside ``solve()`` calls: OMPL's own measure of a planner's time."""
+
+    def __init__(self):
+        self.seconds = 0.0
+
+    def solve(self, planner, condition):
+        began = time.perf_counter()
+        try:
+            return planner.solve(condition)
+        finally:
+            self.seconds += time.perf_counter() - began
+
+
+def resumer(planner, scene: Scene, cost, solving: SolveClock, *, clear_between: bool):
+    """``resume`` for ``improve``: one more ``solve()`` of ``planner`` under a slice, timed by ``solving``."""
+    ob, pdef = scene.ob, scene.pdef
+
+    def resume(piece):
+        condition = (
+            ob.PlannerTerminationCondition(piece) if callable(piece) else ob.timedPlannerTerminationCondition(piece)
+        )
+        if clear_between:
+            # else the first solution, which met the threshold, keeps sorting first; AORRTC
+            # needs its solutions kept (it crashes resuming without them)
+            pdef.clearSolutionPaths()
+        status = status_of(ob, solving.solve(planner, condition))
+        if status is Status.EXACT and pdef.hasExactSolution():
+            candidate = path_array(pdef.getSolutionPath())
+            return candidate, cost(candidate)
+        return None
+
+    return resume

@@ -70,3 +70,13 @@ def test_the_walker_sees_imports_inside_functions(tmp_path):
         assert {"benchmarks", "planners.astar"} <= imported_modules(probe)
     finally:
         probe.unlink()
+
+
+def test_no_source_module_is_over_500_lines():
+    long = [
+        f"{path.relative_to(REPO)}: {n} lines"
+        for layer in LAYERS
+        for path in sorted((REPO / layer).rglob("*.py"))
+        if (n := len(path.read_text().splitlines())) > 500
+    ]
+    assert long == []

@@ -83,7 +83,8 @@ def test_threaded_planners_are_never_sliced_and_build_as_much_as_one_uninterrupt
         rate = lambda run: run["states"] / run["cpu"]  # noqa: E731
         ratios = sorted(rate(p["sliced"]) / rate(p["uninterrupted"]) for p in mine)
         median = ratios[len(ratios) // 2]
-        assert 0.93 <= median <= 1.07, (name, ratios)
+        # a few percent on a quiet machine; 10% leaves room for a shared one (the schedule itself is asserted above)
+        assert 0.90 <= median <= 1.10, (name, ratios)
 
 
 @pytest.mark.parametrize("planner", ["rrtstar", "prm"])

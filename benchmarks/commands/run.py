@@ -12,7 +12,7 @@ from typing import Any
 
 from benchmarks import journal, options, report
 from benchmarks import outputs as extra_outputs
-from benchmarks import sensing as sensing_mode
+from benchmarks import sensing_runs as sensing_mode
 from benchmarks.cluster import connect as connect_cluster
 from benchmarks.progress import ProgressBar, wanted
 from benchmarks.runner import (
