@@ -21,6 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from benchmarks.bundled import bundled_worlds
+from toolkit.files import write_atomic
 
 WORLDS, PLANNERS, RUNS = 200, ("astar", "astar-w1", "rrtconnect", "rrtstar", "prm"), 100
 
@@ -64,7 +65,7 @@ def synthetic_results(seed: int = 0) -> dict:
 def main() -> int:
     folder = Path(tempfile.mkdtemp(prefix="report-scale-"))
     results = folder / "results.json"
-    results.write_text(json.dumps(synthetic_results()))
+    write_atomic(results, json.dumps(synthetic_results()))
     began = time.perf_counter()
     child = subprocess.run(
         [sys.executable, "-m", "benchmarks", "report", str(results), "--json", str(folder / "report.json")],

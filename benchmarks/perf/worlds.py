@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from toolkit.files import write_atomic
 from toolkit.world import World, load_world, world_from_dict
 
 WORLDS_DIR = Path(__file__).resolve().parents[2] / "worlds"
@@ -76,5 +77,5 @@ def write_world(world: World, directory: Path) -> Path:
     """The world as a contract JSON file in ``directory`` (what a user would load)."""
     directory.mkdir(parents=True, exist_ok=True)
     path = directory / f"{world.name}.json"
-    path.write_text(json.dumps(world.to_dict()), encoding="utf-8")
+    write_atomic(path, json.dumps(world.to_dict()))
     return path
