@@ -99,6 +99,9 @@ static void attach_tail(sc_world *w, la_result *result, long long lattice)
     result->path_len = kept;
 }
 
+/* Its set-up and clock checks mirror la_search's on purpose: the two loops differ in how a node
+ * gets its parent (here the lazy line-of-sight step), and each keeps its own function so that
+ * neither hot loop carries the other's branches. */
 void lt_search(sc_world *w, const la_params *params, la_result *result, int (*poll)(void *), void *poll_arg)
 {
     make_tables();
