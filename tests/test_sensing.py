@@ -23,7 +23,7 @@ from toolkit.metrics import path_length
 from toolkit.planner import Budget, Problem, Status, make_planner
 from toolkit.world import load_world
 
-PLANNERS = ["astar", "astar-w1", "rrtconnect"]
+PLANNERS = ["astar", "astar-w1", "dstarlite", "rrtconnect"]
 TRAP_WORLDS = ["crowded", "cup", "wall", "pocket"]
 
 
@@ -85,7 +85,7 @@ def test_obstacles_out_of_range_of_the_straight_line_give_the_straight_path_and_
     world = make_world(far, rim=0.2)
     radius = 2.0
     assert gaps(world, [(x, 0.0, 0.0) for x in np.linspace(-5, 5, 101)]).min() > radius
-    for record in sensing_runs(world, ["astar", "astar-w1", "thetastar"], radius):
+    for record in sensing_runs(world, ["astar", "astar-w1", "thetastar", "dstarlite"], radius):
         assert_follows_the_model(world, record, radius)
         assert record["replans"] == 0 and record["known_obstacles"] == []
         path = np.array(record["path"])
@@ -103,9 +103,10 @@ def test_an_obstacle_found_on_the_way_makes_the_robot_replan():
     assert result.planning_time_max_s <= result.planning_time_total_s <= result.time_s
 
 
-def test_a_sealed_goal_is_infeasible_on_what_is_known():
+@pytest.mark.parametrize("planner", ["astar", "dstarlite"])
+def test_a_sealed_goal_is_infeasible_on_what_is_known(planner):
     world = sealed_world()
-    [record] = sensing_runs(world, ["astar"], 5.0, time_limit_s=20.0)
+    [record] = sensing_runs(world, [planner], 5.0, time_limit_s=20.0)
     assert record["status"] == "infeasible", record["message"]
     assert record["reached_goal"] is False and record["path"] is None
     assert "no path on what is known" in record["message"]
