@@ -13,14 +13,17 @@ from setuptools import Extension, setup
 unix_flags = ["-O3", "-std=c99", "-ffp-contract=off", "-fno-fast-math"]
 core = Extension(
     "toolkit._core",
-    # lattice_thetastar.c includes lattice_astar.c (one translation unit: the two searches share
-    # the node table, the heap and the convergence phase), so lattice_astar.c is not listed itself
-    sources=["csrc/coremodule.c", "csrc/sphere_checker.c", "csrc/lattice_thetastar.c", "csrc/shortcut.c"],
+    # lattice_dstarlite.c includes lattice_thetastar.c, which includes lattice_astar.c (one translation
+    # unit: the three searches share the node table, the heap and the convergence phase), so neither
+    # of the other two is listed itself
+    sources=["csrc/coremodule.c", "csrc/sphere_checker.c", "csrc/lattice_dstarlite.c", "csrc/shortcut.c"],
     depends=[
         "csrc/sphere_checker.h",
         "csrc/lattice_astar.h",
         "csrc/lattice_astar.c",
         "csrc/lattice_thetastar.h",
+        "csrc/lattice_thetastar.c",
+        "csrc/lattice_dstarlite.h",
         "csrc/shortcut.h",
     ],
     extra_compile_args=[] if sys.platform == "win32" else unix_flags,

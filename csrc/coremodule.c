@@ -1,8 +1,9 @@
-/* toolkit._core: CPython bindings of the C checker, the lattice A*, Lazy Theta* and the shortcutting.
+/* toolkit._core: CPython bindings of the C checker, the lattice A*, Lazy Theta*, D* Lite and the shortcutting.
  *
  * Python code uses it only through toolkit/validity.py (the Checker) and
- * planners/astar.py (lattice_astar), planners/thetastar.py (lattice_thetastar) and
- * planners/shortcut.py (shortcut); see those modules for the contract.
+ * planners/astar.py (lattice_astar), planners/thetastar.py (lattice_thetastar),
+ * planners/dstarlite.py (DStarLite) and planners/shortcut.py (shortcut); see those
+ * modules for the contract.
  * No numpy C API: arrays cross as buffers (float64 in, bool/uint8 out), so the
  * extension builds against nothing but Python's headers.
  */
@@ -11,6 +12,7 @@
 #include <structmember.h>
 
 #include "lattice_astar.h"
+#include "lattice_dstarlite.h"
 #include "lattice_thetastar.h"
 #include "shortcut.h"
 #include "sphere_checker.h"
@@ -455,6 +457,147 @@ static PyObject *lattice_thetastar(PyObject *module, PyObject *args, PyObject *k
     return run_lattice_search(lt_search, args, kwargs);
 }
 
+/* ------------------------------------------------------------------ DStarLite */
+
+/* One D* Lite search kept between calls (lattice_dstarlite.c); it holds no Python object. */
+typedef struct {
+    PyObject_HEAD
+    dl_search *search;
+} DStarLiteObject;
+
+static int DStarLite_init(DStarLiteObject *self, PyObject *args, PyObject *kwargs)
+{
+    static char *keywords[] = {"anchor", "goal", "step", "tolerance", "convergence_radius", "edge_costs", NULL};
+    PyObject *anchor, *goal, *edge_costs;
+    dl_params params;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOdddO", keywords, &anchor, &goal, &params.step,
+                                     &params.tolerance, &params.convergence_radius, &edge_costs))
+        return -1;
+    if (read_vector(anchor, params.anchor, 3, "anchor") < 0 || read_vector(goal, params.goal, 3, "goal") < 0
+        || read_vector(edge_costs, params.edge_cost, 26, "edge_costs") < 0)
+        return -1;
+    if (!(params.step > 0) || !(params.tolerance > 0) || !(params.convergence_radius > 0)) {
+        PyErr_SetString(PyExc_ValueError, "step, tolerance and convergence_radius must be > 0");
+        return -1;
+    }
+    dl_free(self->search);
+    self->search = dl_new(&params);
+    if (!self->search) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    return 0;
+}
+
+static void DStarLite_dealloc(DStarLiteObject *self)
+{
+    dl_free(self->search);
+    Py_TYPE(self)->tp_free((PyObject *)self);
+}
+
+static PyObject *DStarLite_replan(DStarLiteObject *self, PyObject *args)
+{
+    CheckerObject *checker;
+    PyObject *delta_obj, *centers_obj, *grown_obj;
+    long long start[3];
+    double time_left_s;
+    if (!PyArg_ParseTuple(args, "O!OOOLLLd", &CheckerType, &checker, &delta_obj, &centers_obj, &grown_obj, &start[0],
+                          &start[1], &start[2], &time_left_s))
+        return NULL;
+    if (!self->search) {
+        PyErr_SetString(PyExc_RuntimeError, "DStarLite was not initialised");
+        return NULL;
+    }
+    CheckerObject *delta = NULL;
+    if (delta_obj != Py_None) {
+        if (!PyObject_TypeCheck(delta_obj, &CheckerType)) {
+            PyErr_SetString(PyExc_TypeError, "delta must be a Checker or None");
+            return NULL;
+        }
+        delta = (CheckerObject *)delta_obj;
+        if (!ready(delta))
+            return NULL;
+    }
+    if (!ready(checker))
+        return NULL;
+    for (int axis = 0; axis < 3; axis++)
+        if (start[axis] <= -(1LL << 20) + 1 || start[axis] >= (1LL << 20) - 1) {
+            PyErr_SetString(PyExc_ValueError, "start: lattice index out of range");
+            return NULL;
+        }
+    Py_buffer centers, grown;
+    if (read_doubles(centers_obj, &centers, 3, "centers") < 0)
+        return NULL;
+    if (read_doubles(grown_obj, &grown, 1, "grown") < 0) {
+        PyBuffer_Release(&centers);
+        return NULL;
+    }
+    Py_ssize_t n_new = grown.len / 8;
+    if (centers.len != 24 * n_new || n_new > INT32_MAX) {
+        PyBuffer_Release(&centers);
+        PyBuffer_Release(&grown);
+        PyErr_SetString(PyExc_ValueError, "centers must hold 3 numbers per grown radius");
+        return NULL;
+    }
+    dl_result result;
+    dl_replan(self->search, &checker->world, delta ? &delta->world : NULL, (const double *)centers.buf,
+              (const double *)grown.buf, (int)n_new, start, time_left_s, &result, check_signals, NULL);
+    PyBuffer_Release(&centers);
+    PyBuffer_Release(&grown);
+    checker->points += result.point_checks;
+    checker->motions += result.motion_checks;
+    if (delta) {
+        delta->points += result.delta_point_checks;
+        delta->motions += result.delta_motion_checks;
+    }
+    if (result.status == LA_INTERRUPTED) {
+        free(result.path);
+        return NULL;  /* the signal handler's exception (KeyboardInterrupt) is set */
+    }
+    if (result.status == LA_NO_MEMORY) {
+        free(result.path);
+        return PyErr_NoMemory();
+    }
+    const char *status = result.status == LA_EXACT       ? "exact"
+                         : result.status == LA_TIMEOUT   ? "timeout"
+                         : result.status == LA_INFEASIBLE ? "infeasible"
+                                                          : "broken";
+    PyObject *path;
+    if (result.path) {
+        path = PyByteArray_FromStringAndSize((const char *)result.path,
+                                             (Py_ssize_t)(result.path_len * 3 * sizeof(double)));
+        free(result.path);
+        if (!path)
+            return NULL;
+    } else {
+        path = Py_NewRef(Py_None);
+    }
+    long long expanded, generated, convergence_steps;
+    dl_counts(self->search, &expanded, &generated, &convergence_steps);
+    return Py_BuildValue("sNLLLL", status, path, result.lattice_count, expanded, generated, convergence_steps);
+}
+
+static PyMethodDef DStarLite_methods[] = {
+    {"replan", (PyCFunction)DStarLite_replan, METH_VARARGS,
+     "replan(checker, delta, centers, grown, i, j, k, time_left_s) -> (status, path bytes or None, lattice_count, "
+     "expanded, generated, convergence_steps): planners/dstarlite_reference.py's replan in C (counters since "
+     "creation)."},
+    {NULL}
+};
+
+static PyTypeObject DStarLiteType = {
+    PyVarObject_HEAD_INIT(NULL, 0)
+    .tp_name = "toolkit._core.DStarLite",
+    .tp_basicsize = sizeof(DStarLiteObject),
+    .tp_flags = Py_TPFLAGS_DEFAULT,
+    .tp_doc = "DStarLite(anchor, goal, step, tolerance, convergence_radius, edge_costs): a D* Lite search on the "
+              "lattice anchor + step*(i, j, k), kept between replan() calls.",
+    .tp_new = PyType_GenericNew,
+    .tp_init = (initproc)DStarLite_init,
+    .tp_dealloc = (destructor)DStarLite_dealloc,
+    .tp_methods = DStarLite_methods,
+};
+
 /* ------------------------------------------------------------------ shortcut */
 
 static PyObject *shortcut(PyObject *module, PyObject *args)
@@ -499,14 +642,14 @@ static PyMethodDef module_methods[] = {
 
 static struct PyModuleDef core_module = {
     PyModuleDef_HEAD_INIT, "toolkit._core",
-    "The compiled core: the validity rule, the lattice A*, Lazy Theta* and the shortcutting (see "
-    "toolkit/validity.py, planners/astar.py, planners/thetastar.py, planners/shortcut.py).",
+    "The compiled core: the validity rule, the lattice A*, Lazy Theta*, D* Lite and the shortcutting (see "
+    "toolkit/validity.py, planners/astar.py, planners/thetastar.py, planners/dstarlite.py, planners/shortcut.py).",
     -1, module_methods,
 };
 
 PyMODINIT_FUNC PyInit__core(void)
 {
-    if (PyType_Ready(&CheckerType) < 0)
+    if (PyType_Ready(&CheckerType) < 0 || PyType_Ready(&DStarLiteType) < 0)
         return NULL;
     for (int axis = 0; axis < 3; axis++)
         if (!INDEX[axis] && !(INDEX[axis] = PyLong_FromLong(axis)))
@@ -520,6 +663,12 @@ PyMODINIT_FUNC PyInit__core(void)
     Py_INCREF(&CheckerType);
     if (PyModule_AddObject(module, "Checker", (PyObject *)&CheckerType) < 0) {
         Py_DECREF(&CheckerType);
+        Py_DECREF(module);
+        return NULL;
+    }
+    Py_INCREF(&DStarLiteType);
+    if (PyModule_AddObject(module, "DStarLite", (PyObject *)&DStarLiteType) < 0) {
+        Py_DECREF(&DStarLiteType);
         Py_DECREF(module);
         return NULL;
     }

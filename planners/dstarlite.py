@@ -41,7 +41,7 @@ import numpy as np
 from planners.astar import _DIRECTION_LENGTHS, ModifiedAStar
 from planners.dstarlite_reference import EXACT, TIMEOUT, ReferenceDStarLite
 from toolkit.planner import Budget, ParamSpec, PlanResult, Problem, Status, invalid_endpoint
-from toolkit.validity import ValidityChecker
+from toolkit.validity import COMPILED, CORE, ValidityChecker
 from toolkit.world import World
 
 
@@ -169,6 +169,51 @@ class DStarLiteSession:
         )
 
 
+class _CompiledDStarLite:
+    """One D* Lite search in the compiled core (``csrc/lattice_dstarlite.c``), kept between calls.
+
+    The core is a port of ``planners.dstarlite_reference.ReferenceDStarLite``: the same
+    constructor, ``replan`` and counters, and tests demand identical paths and counts
+    from both.  It asks the checkers' compiled cores and adds to their counters.
+    """
+
+    def __init__(self, anchor, goal, step: float, tolerance: float, convergence_radius: float, edge_costs):
+        self.core = CORE.DStarLite(
+            np.asarray(anchor, dtype=float).tolist(),
+            np.asarray(goal, dtype=float).tolist(),
+            float(step),
+            float(tolerance),
+            float(convergence_radius),
+            np.asarray(edge_costs, dtype=float).tolist(),
+        )
+        self.expanded = self.generated = self.convergence_steps = 0
+        self.lattice_count = 0
+
+    def replan(
+        self,
+        checker: ValidityChecker,
+        delta: ValidityChecker | None,
+        centers,
+        grown,
+        start_index: tuple[int, int, int],
+        deadline: float,
+    ) -> tuple[str, np.ndarray | None]:
+        status, path, lattice_count, self.expanded, self.generated, self.convergence_steps = self.core.replan(
+            checker.core,
+            None if delta is None else delta.core,
+            np.ascontiguousarray(centers, dtype=float).reshape(-1),
+            np.ascontiguousarray(grown, dtype=float).reshape(-1),
+            *start_index,
+            deadline - time.perf_counter(),
+        )
+        if status == "broken":
+            raise RuntimeError("D* Lite: no path could be followed from the robot's node")
+        if status == EXACT:
+            self.lattice_count = lattice_count
+            return status, np.frombuffer(path, dtype=float).reshape(-1, 3)
+        return status, None
+
+
 def _search_type(reference: bool) -> type:
-    """The search class: the plain-Python specification (the compiled core comes with ``toolkit._core``)."""
-    return ReferenceDStarLite
+    """The compiled search, or its plain-Python specification (asked for, or without the compiled core)."""
+    return ReferenceDStarLite if reference or not COMPILED else _CompiledDStarLite

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import heapq
 import math
+import time
 
 import numpy as np
 import pytest
-from conftest import WORLDS
+from conftest import WORLDS, make_world, sealed_world
 
 from benchmarks.sensing import run_sensing
 from planners.astar import DIRECTIONS
@@ -22,7 +23,7 @@ from planners.astar_reference import ReferenceSearch
 from planners.dstarlite import DStarLite
 from toolkit.geometry import check_path
 from toolkit.planner import Budget, Problem, Status, make_planner
-from toolkit.validity import ValidityChecker
+from toolkit.validity import COMPILED, ValidityChecker
 from toolkit.world import World, load_world, world_from_dict
 
 EDGE = np.linalg.norm(DIRECTIONS, axis=1)
@@ -201,3 +202,124 @@ def test_repairing_does_less_work_than_searching_again(name):
     assert [f.status for f in fresh] == [p.status for p in replans]
     assert sum(p.expanded for p in replans) < sum(f.expanded for f in fresh) / 2
     assert sum(p.collision_checks for p in replans) < sum(f.collision_checks for f in fresh)
+
+
+# ---------------------------------------------------------------- the compiled core against its specification
+
+
+def assert_same_runs(world, params, radius, *, time_limit_s=120.0):
+    """A whole sensing run with the compiled core and with the specification: every call identical."""
+    compiled, first = sensing_run(world, params, radius, time_limit_s=time_limit_s)
+    reference, second = sensing_run(world, params, radius, reference=True, time_limit_s=time_limit_s)
+    assert first.status is second.status, (first.message, second.message)
+    assert np.array_equal(first.travelled, second.travelled)
+    assert len(compiled.calls) == len(reference.calls)
+    for (known_a, a, count_a), (known_b, b, count_b) in zip(compiled.calls, reference.calls):
+        assert known_a.obstacles == known_b.obstacles and known_a.start == known_b.start
+        assert a.status is b.status, (a.message, b.message)
+        assert (a.expanded, a.generated, a.convergence_steps) == (b.expanded, b.generated, b.convergence_steps)
+        assert a.collision_checks == b.collision_checks
+        if b.path is None:
+            assert a.path is None
+        else:
+            assert np.array_equal(a.path, b.path) and count_a == count_b  # bit for bit
+    return first
+
+
+needs_core = pytest.mark.skipif(not COMPILED, reason="compares the compiled core with its specification")
+
+
+@needs_core
+@pytest.mark.parametrize("seed", range(RANDOM_WORLDS))
+def test_the_compiled_core_is_its_specification_on_random_sensing_runs(seed):
+    assert_same_runs(*random_world(seed))
+
+
+@needs_core
+@pytest.mark.parametrize("radius", [1.0, 2.0, 5.0])
+@pytest.mark.parametrize("name", ["single", "multi", "crowded", "cup", "wall", "pocket"])
+def test_the_compiled_core_is_its_specification_on_the_paper_worlds(name, radius):
+    result = assert_same_runs(load_world(WORLDS / f"{name}.json"), {}, radius)
+    assert result.status is Status.EXACT
+
+
+@needs_core
+def test_the_compiled_core_is_its_specification_when_there_is_no_path():
+    result = assert_same_runs(sealed_world(), {}, 5.0)
+    assert result.status is Status.INFEASIBLE
+
+
+@needs_core
+@pytest.mark.parametrize("accurate_convergence", [True, False])
+def test_the_compiled_core_is_its_specification_with_either_goal_end(accurate_convergence):
+    world = load_world(WORLDS / "cup.json")
+    params = {"step": 0.5, "accurate_convergence": accurate_convergence, "tolerance": 0.3}
+    world = world_from_dict({**world.to_dict(), "goal_tolerance": 0.3})
+    result = assert_same_runs(world, params, 2.0)
+    assert result.status is Status.EXACT
+
+
+def test_a_search_out_of_time_is_a_timeout():
+    # a sealed start with a large inside to search, and 10 ms to do it
+    k = np.arange(2000) + 0.5  # 2000 overlapping spheres on a sphere of radius 40 (a Fibonacci lattice)
+    polar, azimuth = np.arccos(1 - 2 * k / 2000), np.pi * (1 + 5**0.5) * k
+    unit = np.stack([np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar), np.cos(polar)], 1)
+    shell = [{"center": c.round(6).tolist(), "radius": 3.0} for c in 40.0 * unit]
+    world = world_from_dict(
+        {"boundary": {"center": [0, 0, 0], "radius": 100}, "obstacles": shell, "start": [0, 0, 0], "goal": [90, 0, 0]}
+    )
+    began = time.perf_counter()
+    result = make_planner("dstarlite").plan(Problem(world), Budget(0.01))
+    assert result.status is Status.TIMEOUT and result.path is None and result.expanded > 0
+    assert time.perf_counter() - began < 1.0
+
+
+def test_the_session_plans_from_lattice_nodes_only():
+    world = make_world()
+    session = DStarLite().sensing_session(Problem(world))
+    assert session.plan(world, Budget(5.0)).status is Status.EXACT
+    off_lattice = world_from_dict({**world.to_dict(), "start": [-4.9, 0.1, 0.0]})
+    with pytest.raises(ValueError, match="lattice nodes only"):
+        session.plan(off_lattice, Budget(5.0))
+
+
+FALLBACK_SCRIPT = """
+import json, sys
+from benchmarks.runner import WorldEntry, run_benchmark
+from benchmarks.sensing import SensingOptions
+from toolkit import validity
+from toolkit.world import load_world
+assert not validity.COMPILED
+worlds_dir, names, fields = sys.argv[1], sys.argv[2].split(","), json.loads(sys.argv[3])
+entries = [WorldEntry(load_world(f"{worlds_dir}/{name}.json")) for name in names]
+result = run_benchmark(entries, ["dstarlite", "astar"], runs=1, time_limit_s=120.0, sensing=SensingOptions(2.0))
+print(json.dumps([{k: r[k] for k in fields} for r in result.records]))
+"""
+FALLBACK_FIELDS = ["world", "planner", "status", "path", "expanded", "collision_checks", "replans", "known_obstacles"]
+
+
+@needs_core
+def test_the_pure_python_fallback_gives_the_same_sensing_runs():
+    import json
+    import os
+    import subprocess
+    import sys
+
+    from benchmarks.runner import WorldEntry, run_benchmark
+    from benchmarks.sensing import SensingOptions
+
+    names = ["crowded", "wall"]
+    env = {**os.environ, "SPHEREBENCH_PURE_PYTHON": "1"}
+    done = subprocess.run(
+        [sys.executable, "-c", FALLBACK_SCRIPT, str(WORLDS), ",".join(names), json.dumps(FALLBACK_FIELDS)],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=900,
+    )
+    assert done.returncode == 0, done.stderr
+    fallback = json.loads(done.stdout)
+    entries = [WorldEntry(load_world(WORLDS / f"{name}.json")) for name in names]
+    compiled = run_benchmark(entries, ["dstarlite", "astar"], runs=1, time_limit_s=120.0, sensing=SensingOptions(2.0))
+    assert [{k: r[k] for k in FALLBACK_FIELDS} for r in compiled.records] == fallback
+    assert all(r["status"] == "exact" for r in fallback)

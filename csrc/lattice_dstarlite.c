@@ -1,0 +1,701 @@
+/* D* Lite in C; see lattice_dstarlite.h and planners/dstarlite_reference.py.
+ *
+ * The three lattice searches are one translation unit: this file includes
+ * lattice_thetastar.c, which includes lattice_astar.c, so D* Lite uses the
+ * A*'s node table (blocks behind a hash of block keys) to name its nodes, its
+ * 4-ary heap (keys (k1, k2) in the entries' f and h, the push counter
+ * deciding the rest), its convergence phase (converge) and its point and key
+ * arithmetic, not copies.  setup.py therefore compiles this file, and neither
+ * of the other two on its own.
+ *
+ * The specification's dictionaries become a block of D* Lite data beside each
+ * block of the node table (same index): g, rhs, the push counter of a node's
+ * live queue entry (-1: not queued), its edge mask and flags.  A node is in
+ * the specification's rhs dictionary when F_TOUCHED is set, in its mask
+ * dictionary when F_CHECKED is.  Every iteration over a dictionary in the
+ * specification is over sorted packed keys here too.
+ */
+#include "lattice_thetastar.c"
+
+#include "lattice_dstarlite.h"
+
+#define F_TOUCHED 1u
+#define F_CHECKED 2u
+#define F_REGION 4u
+#define F_REGION_VALID 8u
+#define F_TAIL_FAILED 16u
+/* the specification's HEURISTIC_SCALE, NEAR_MARGIN and TAIL_REACH */
+#define HEURISTIC_SCALE (1.0 - 1e-9)
+#define NEAR_MARGIN 1e-6
+
+typedef struct {
+    double g[BLOCK_NODES], rhs[BLOCK_NODES];
+    long long open[BLOCK_NODES];
+    unsigned int mask[BLOCK_NODES];
+    unsigned char flags[BLOCK_NODES];
+} dl_block;
+
+typedef struct {
+    long long *items;
+    long long len, capacity;
+} key_list;
+
+struct dl_search {
+    dl_params p;
+    la_params lp;        /* what the A*'s helpers read: start = anchor, goal, step, tolerance */
+    node_table table;
+    dl_block *data;      /* data[b] belongs to table.blocks[b] */
+    int data_capacity;
+    heap open;
+    long long counter;
+    double km;
+    long long s_start, s_last;  /* packed keys; s_start < 0 before the first call */
+    key_list region;     /* lattice nodes within the convergence radius, in key order */
+    long long touched;
+    long long expanded, generated, convergence_steps;
+    /* the call in progress */
+    sc_world *world;
+    la_result scratch;   /* checks asked of `world` (converge adds to it too) */
+    search conv;         /* converge()'s view: world, lp, scratch, deadline, tail buffer */
+    double deadline;
+    long long delta_points, delta_motions;
+};
+
+static double INF_ = INFINITY;
+
+static int keys_push(key_list *list, long long key)
+{
+    if (list->len == list->capacity) {
+        long long capacity = list->capacity ? 2 * list->capacity : 256;
+        long long *items = (long long *)realloc(list->items, (size_t)capacity * sizeof(long long));
+        if (!items)
+            return -1;
+        list->items = items;
+        list->capacity = capacity;
+    }
+    list->items[list->len++] = key;
+    return 0;
+}
+
+static int compare_keys(const void *a, const void *b)
+{
+    long long x = *(const long long *)a, y = *(const long long *)b;
+    return (x > y) - (x < y);
+}
+
+static void sort_unique(key_list *list)
+{
+    if (!list->len)
+        return;
+    qsort(list->items, (size_t)list->len, sizeof(long long), compare_keys);
+    long long kept = 1;
+    for (long long i = 1; i < list->len; i++)
+        if (list->items[i] != list->items[kept - 1])
+            list->items[kept++] = list->items[i];
+    list->len = kept;
+}
+
+/* ------------------------------------------------------------------ nodes */
+
+#define DATA(s, id) (&(s)->data[NODE_BLOCK(id)])
+
+static int find_node(dl_search *s, long long key)
+{
+    long long block_key;
+    int slot;
+    split_key(key, &block_key, &slot);
+    int index = block_find(&s->table, block_key);
+    return index < 0 ? -1 : index * BLOCK_NODES + slot;
+}
+
+/* the node of `key`, its block (and D* Lite data) created if need be; -1 when out of memory */
+static int make_node(dl_search *s, long long key)
+{
+    long long block_key;
+    int slot;
+    split_key(key, &block_key, &slot);
+    int index = block_find(&s->table, block_key);
+    if (index < 0) {
+        if ((index = block_add(&s->table, block_key)) < 0)
+            return -1;
+        if (index >= s->data_capacity) {
+            int capacity = s->table.capacity;
+            dl_block *data = (dl_block *)realloc(s->data, (size_t)capacity * sizeof(dl_block));
+            if (!data)
+                return -1;
+            s->data = data;
+            s->data_capacity = capacity;
+        }
+        dl_block *d = &s->data[index];
+        for (int n = 0; n < BLOCK_NODES; n++) {
+            d->g[n] = INF_;
+            d->rhs[n] = INF_;
+            d->open[n] = -1;
+            d->mask[n] = 0;
+            d->flags[n] = 0;
+        }
+    }
+    return index * BLOCK_NODES + slot;
+}
+
+/* the specification's touch(): the node exists with an rhs (+inf until set) */
+static int touch(dl_search *s, long long key)
+{
+    int id = make_node(s, key);
+    if (id < 0)
+        return -1;
+    dl_block *d = DATA(s, id);
+    if (!(d->flags[NODE_SLOT(id)] & F_TOUCHED)) {
+        d->flags[NODE_SLOT(id)] |= F_TOUCHED;
+        s->touched++;
+    }
+    return id;
+}
+
+static double g_of(dl_search *s, long long key)
+{
+    int id = find_node(s, key);
+    return id < 0 ? INF_ : DATA(s, id)->g[NODE_SLOT(id)];
+}
+
+static void point_of_key(const dl_search *s, long long key, double out[3])
+{
+    long long i, j, k;
+    index_of(key, &i, &j, &k);
+    point_of(&s->lp, i, j, k, out);
+}
+
+static double heuristic(const dl_search *s, long long a, long long b)
+{
+    long long ai, aj, ak, bi, bj, bk;
+    index_of(a, &ai, &aj, &ak);
+    index_of(b, &bi, &bj, &bk);
+    long long di = ai - bi, dj = aj - bj, dk = ak - bk;
+    return (s->p.step * sqrt((double)(di * di + dj * dj + dk * dk))) * HEURISTIC_SCALE;
+}
+
+/* ------------------------------------------------------------------ the queue */
+
+static int key_less(double a1, double a2, double b1, double b2)
+{
+    return a1 < b1 || (a1 == b1 && a2 < b2);
+}
+
+static void calc_key(dl_search *s, int id, long long key, double *k1, double *k2)
+{
+    dl_block *d = DATA(s, id);
+    double g = d->g[NODE_SLOT(id)], rhs = d->rhs[NODE_SLOT(id)];
+    double m = rhs < g ? rhs : g;
+    *k1 = (m + heuristic(s, s->s_start, key)) + s->km;
+    *k2 = m;
+}
+
+static int push(dl_search *s, int id, double k1, double k2)
+{
+    if (++s->counter > (long long)MAX_COUNTER)
+        return -1;
+    s->generated++;
+    DATA(s, id)->open[NODE_SLOT(id)] = s->counter;
+    return heap_push(&s->open, ENTRY(k1, k2, s->counter, id));
+}
+
+/* the live entry with the least key, stale ones dropped on the way: 1 (in *top), or 0 when none */
+static int top(dl_search *s, entry *out)
+{
+    while (s->open.size) {
+        entry e = s->open.items[0];
+        int id = ENTRY_ID(e);
+        if (DATA(s, id)->open[NODE_SLOT(id)] == (long long)(e.order >> ID_BITS)) {
+            *out = e;
+            return 1;
+        }
+        heap_pop(&s->open);
+    }
+    return 0;
+}
+
+static int update_vertex(dl_search *s, int id, long long key)
+{
+    dl_block *d = DATA(s, id);
+    int slot = NODE_SLOT(id);
+    if (d->g[slot] != d->rhs[slot]) {
+        double k1, k2;
+        calc_key(s, id, key, &k1, &k2);
+        return push(s, id, k1, k2);
+    }
+    if (d->open[slot] >= 0)
+        d->open[slot] = -1;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ edges and rhs */
+
+/* the valid edges of `key` as a bit mask, checked once; 0, or -1 when out of memory */
+static int edges(dl_search *s, long long key, unsigned int *out)
+{
+    int id = find_node(s, key);
+    if (id >= 0 && (DATA(s, id)->flags[NODE_SLOT(id)] & F_CHECKED)) {
+        *out = DATA(s, id)->mask[NODE_SLOT(id)];
+        return 0;
+    }
+    unsigned int bits = 0;
+    int unknown[26], n_unknown = 0;
+    double targets[26 * 3];
+    long long i, j, k;
+    index_of(key, &i, &j, &k);
+    for (int n = 0; n < 26; n++) {
+        int other = find_node(s, key + OFFSET[n]);
+        if (other < 0 || !(DATA(s, other)->flags[NODE_SLOT(other)] & F_CHECKED)) {
+            point_of(&s->lp, i + DIR[n][0], j + DIR[n][1], k + DIR[n][2], targets + 3 * n_unknown);
+            unknown[n_unknown++] = n;
+        } else if ((DATA(s, other)->mask[NODE_SLOT(other)] >> (25 - n)) & 1u) {
+            bits |= 1u << n;
+        }
+    }
+    if (n_unknown) {
+        double point[3];
+        unsigned char valid[26];
+        point_of(&s->lp, i, j, k, point);
+        sc_motions_from(s->world, point, targets, n_unknown, valid);
+        s->scratch.point_checks += n_unknown;
+        s->scratch.motion_checks += n_unknown;
+        for (int slot = 0; slot < n_unknown; slot++)
+            if (valid[slot])
+                bits |= 1u << unknown[slot];
+    }
+    if ((id = touch(s, key)) < 0)
+        return -1;
+    DATA(s, id)->mask[NODE_SLOT(id)] = bits;
+    DATA(s, id)->flags[NODE_SLOT(id)] |= F_CHECKED;
+    *out = bits;
+    return 0;
+}
+
+static double goal_cost(dl_search *s, long long key)
+{
+    int id = find_node(s, key);
+    if (id < 0)
+        return INF_;
+    unsigned char flags = DATA(s, id)->flags[NODE_SLOT(id)];
+    if (!(flags & F_REGION_VALID) || (flags & F_TAIL_FAILED))
+        return INF_;
+    double point[3];
+    point_of_key(s, key, point);
+    return goal_distance(&s->lp, point);
+}
+
+/* min(goal cost, min over valid edges of cost + g(neighbour)) into *out; 0, or -1 when out of memory */
+static int best_rhs(dl_search *s, long long key, double *out)
+{
+    double best = goal_cost(s, key);
+    unsigned int bits;
+    if (edges(s, key, &bits) < 0)
+        return -1;
+    for (int n = 0; n < 26; n++)
+        if ((bits >> n) & 1u) {
+            double cost = s->p.edge_cost[n] + g_of(s, key + OFFSET[n]);
+            if (cost < best)
+                best = cost;
+        }
+    *out = best;
+    return 0;
+}
+
+/* ------------------------------------------------------------------ the search */
+
+static int initialize(dl_search *s, long long start)
+{
+    s->s_start = s->s_last = start;
+    long long lo[3], hi[3];
+    for (int axis = 0; axis < 3; axis++) {
+        double offset = s->p.goal[axis] - s->p.anchor[axis];
+        lo[axis] = (long long)floor((offset - s->p.convergence_radius) / s->p.step) - 1;
+        hi[axis] = (long long)ceil((offset + s->p.convergence_radius) / s->p.step) + 1;
+    }
+    for (long long i = lo[0]; i <= hi[0]; i++)
+        for (long long j = lo[1]; j <= hi[1]; j++)
+            for (long long k = lo[2]; k <= hi[2]; k++) {
+                long long key = pack(i, j, k);
+                double point[3];
+                point_of(&s->lp, i, j, k, point);
+                double h = goal_distance(&s->lp, point);
+                if (!(h <= s->p.convergence_radius))
+                    continue;
+                if (keys_push(&s->region, key) < 0)
+                    return -1;
+                int valid = sc_point_valid(s->world, point);
+                s->scratch.point_checks++;
+                int id = touch(s, key);
+                if (id < 0)
+                    return -1;
+                DATA(s, id)->flags[NODE_SLOT(id)] |= F_REGION | (valid ? F_REGION_VALID : 0u);
+                if (valid) {
+                    DATA(s, id)->rhs[NODE_SLOT(id)] = h;
+                    double k1, k2;
+                    calc_key(s, id, key, &k1, &k2);
+                    if (push(s, id, k1, k2) < 0)
+                        return -1;
+                }
+            }
+    return 0;
+}
+
+/* Figure 4's ComputeShortestPath: 1 done, 0 out of time, -1 no memory, -2 interrupted, DL_BROKEN */
+static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_arg)
+{
+    long long loops = 0;
+    long long start = s->s_start;
+    for (;;) {
+        if (loops % CLOCK_EVERY == 0) {
+            if (poll && poll(poll_arg))
+                return -2;
+            if (now_s() > s->deadline)
+                return 0;
+        }
+        loops++;
+        entry e;
+        int have = top(s, &e);
+        double t1 = have ? e.f : INF_, t2 = have ? e.h : INF_;
+        int start_id = find_node(s, start);
+        double s1, s2;
+        calc_key(s, start_id, start, &s1, &s2);
+        dl_block *sd = DATA(s, start_id);
+        if (!(key_less(t1, t2, s1, s2) || sd->rhs[NODE_SLOT(start_id)] > sd->g[NODE_SLOT(start_id)]))
+            return 1;
+        if (!have)
+            return DL_BROKEN;
+        int u = ENTRY_ID(e);
+        long long key = key_of(&s->table, u);
+        double n1, n2;
+        calc_key(s, u, key, &n1, &n2);
+        if (key_less(t1, t2, n1, n2)) {
+            if (push(s, u, n1, n2) < 0)
+                return -1;
+            continue;
+        }
+        double g_u = DATA(s, u)->g[NODE_SLOT(u)], rhs_u = DATA(s, u)->rhs[NODE_SLOT(u)];
+        s->expanded++;
+        unsigned int bits;
+        if (g_u > rhs_u) {
+            DATA(s, u)->g[NODE_SLOT(u)] = rhs_u;
+            DATA(s, u)->open[NODE_SLOT(u)] = -1;
+            if (edges(s, key, &bits) < 0)
+                return -1;
+            for (int n = 0; n < 26; n++) {
+                if (!((bits >> n) & 1u))
+                    continue;
+                long long other = key + OFFSET[n];
+                int id = touch(s, other);
+                if (id < 0)
+                    return -1;
+                double cost = s->p.edge_cost[n] + rhs_u;
+                if (cost < DATA(s, id)->rhs[NODE_SLOT(id)])
+                    DATA(s, id)->rhs[NODE_SLOT(id)] = cost;
+                if (update_vertex(s, id, other) < 0)
+                    return -1;
+            }
+        } else {
+            DATA(s, u)->g[NODE_SLOT(u)] = INF_;
+            if (edges(s, key, &bits) < 0)
+                return -1;
+            for (int n = 0; n < 26; n++) {
+                if (!((bits >> n) & 1u))
+                    continue;
+                long long other = key + OFFSET[n];
+                int id = touch(s, other);
+                if (id < 0)
+                    return -1;
+                if (DATA(s, id)->rhs[NODE_SLOT(id)] == s->p.edge_cost[n] + g_u) {
+                    double best;
+                    if (best_rhs(s, other, &best) < 0)
+                        return -1;
+                    id = find_node(s, other);
+                    DATA(s, id)->rhs[NODE_SLOT(id)] = best;
+                }
+                if (update_vertex(s, id, other) < 0)
+                    return -1;
+            }
+            u = find_node(s, key);
+            if (update_vertex(s, u, key) < 0)
+                return -1;
+        }
+    }
+}
+
+/* edges blocked by the new obstacles cleared at both ends, the ends' rhs recomputed; 0, or -1 (no memory) */
+static int obstacles_appeared(dl_search *s, sc_world *delta, const double *centers, const double *grown, int n_new)
+{
+    int status = -1;
+    double margin = NEAR_MARGIN * s->p.step;
+    key_list checked = {NULL, 0, 0}, changed = {NULL, 0, 0};
+    for (int b = 0; b < s->table.count; b++)
+        for (int slot = 0; slot < BLOCK_NODES; slot++)
+            if ((s->data[b].flags[slot] & F_CHECKED) && keys_push(&checked, key_of(&s->table, b * BLOCK_NODES + slot)) < 0)
+                goto done;
+    sort_unique(&checked);
+    for (long long c = 0; c < checked.len; c++) {
+        long long key = checked.items[c];
+        int id = find_node(s, key);
+        unsigned int bits = DATA(s, id)->mask[NODE_SLOT(id)];
+        if (!bits)
+            continue;
+        long long i, j, k;
+        index_of(key, &i, &j, &k);
+        double p[3];
+        point_of(&s->lp, i, j, k, p);
+        unsigned int near = 0;  /* the edges that can reach a new obstacle: |p - c| <= r + edge length */
+        for (int o = 0; o < n_new; o++) {
+            const double *q = centers + 3 * o;
+            double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
+            double distance = sqrt((dx * dx + dy * dy) + dz * dz);
+            for (int n = 0; n < 26; n++)
+                if (((bits >> n) & 1u) && distance <= (grown[o] + s->p.edge_cost[n]) + margin)
+                    near |= 1u << n;
+        }
+        if (!near)
+            continue;
+        int directions[26], count = 0;
+        double targets[26 * 3];
+        for (int n = 0; n < 26; n++)
+            if ((near >> n) & 1u) {
+                point_of(&s->lp, i + DIR[n][0], j + DIR[n][1], k + DIR[n][2], targets + 3 * count);
+                directions[count++] = n;
+            }
+        unsigned char valid[26];
+        sc_motions_from(delta, p, targets, count, valid);
+        s->delta_points += count;
+        s->delta_motions += count;
+        for (int slot = 0; slot < count; slot++) {
+            if (valid[slot])
+                continue;
+            int n = directions[slot];
+            id = find_node(s, key);
+            DATA(s, id)->mask[NODE_SLOT(id)] &= ~(1u << n);
+            if (keys_push(&changed, key) < 0)
+                goto done;
+            long long other = key + OFFSET[n];
+            int oid = find_node(s, other);
+            if (oid >= 0 && (DATA(s, oid)->flags[NODE_SLOT(oid)] & F_CHECKED))
+                DATA(s, oid)->mask[NODE_SLOT(oid)] &= ~(1u << (25 - n));
+            if (oid >= 0 && (DATA(s, oid)->flags[NODE_SLOT(oid)] & F_TOUCHED) && keys_push(&changed, other) < 0)
+                goto done;
+        }
+    }
+    for (long long r = 0; r < s->region.len; r++) {
+        long long key = s->region.items[r];
+        int id = find_node(s, key);
+        if (!(DATA(s, id)->flags[NODE_SLOT(id)] & F_REGION_VALID))
+            continue;
+        double p[3];
+        point_of_key(s, key, p);
+        s->delta_points++;
+        if (!sc_point_valid(delta, p)) {
+            DATA(s, id)->flags[NODE_SLOT(id)] &= (unsigned char)~F_REGION_VALID;
+            if (keys_push(&changed, key) < 0)
+                goto done;
+        }
+    }
+    double tail_ball = (1.0 + sqrt(3.0) / 2.0) * s->p.convergence_radius;
+    for (int o = 0; o < n_new; o++) {
+        if (goal_distance(&s->lp, centers + 3 * o) - grown[o] <= tail_ball + margin) {
+            for (long long r = 0; r < s->region.len; r++) {
+                int id = find_node(s, s->region.items[r]);
+                DATA(s, id)->flags[NODE_SLOT(id)] &= (unsigned char)~F_TAIL_FAILED;
+                if (keys_push(&changed, s->region.items[r]) < 0)
+                    goto done;
+            }
+            break;
+        }
+    }
+    sort_unique(&changed);
+    for (long long c = 0; c < changed.len; c++) {
+        long long key = changed.items[c];
+        double best;
+        if (best_rhs(s, key, &best) < 0)
+            goto done;
+        int id = find_node(s, key);
+        DATA(s, id)->rhs[NODE_SLOT(id)] = best;
+        if (update_vertex(s, id, key) < 0)
+            goto done;
+    }
+    status = 0;
+done:
+    free(checked.items);
+    free(changed.items);
+    return status;
+}
+
+/* follow the least c + g from the robot's node to a goal node: 1 (keys in *path, its last the goal
+ * node), 0 when no path can be followed, -1 no memory */
+static int extract(dl_search *s, key_list *path)
+{
+    long long key = s->s_start;
+    long long limit = s->touched + 1;
+    path->len = 0;
+    if (keys_push(path, key) < 0)
+        return -1;
+    for (;;) {
+        double best_cost = goal_cost(s, key);
+        int best = -1;
+        unsigned int bits;
+        if (edges(s, key, &bits) < 0)
+            return -1;
+        for (int n = 0; n < 26; n++)
+            if ((bits >> n) & 1u) {
+                double cost = s->p.edge_cost[n] + g_of(s, key + OFFSET[n]);
+                if (cost < best_cost) {
+                    best_cost = cost;
+                    best = n;
+                }
+            }
+        if (best_cost == INF_ || path->len > limit)
+            return 0;
+        if (best < 0)
+            return 1;
+        key += OFFSET[best];
+        if (keys_push(path, key) < 0)
+            return -1;
+    }
+}
+
+dl_search *dl_new(const dl_params *params)
+{
+    make_tables();
+    dl_search *s = (dl_search *)calloc(1, sizeof(dl_search));
+    if (!s)
+        return NULL;
+    s->p = *params;
+    memcpy(s->lp.start, params->anchor, sizeof(s->lp.start));
+    memcpy(s->lp.goal, params->goal, sizeof(s->lp.goal));
+    s->lp.step = params->step;
+    s->lp.tolerance = params->tolerance;
+    s->s_start = s->s_last = -1;
+    if (table_init(&s->table) < 0) {
+        table_free(&s->table);
+        free(s);
+        return NULL;
+    }
+    return s;
+}
+
+void dl_free(dl_search *s)
+{
+    if (!s)
+        return;
+    table_free(&s->table);
+    free(s->data);
+    free(s->open.items);
+    free(s->region.items);
+    free(s->conv.tail);
+    free(s);
+}
+
+void dl_counts(const dl_search *s, long long *expanded, long long *generated, long long *convergence_steps)
+{
+    *expanded = s->expanded;
+    *generated = s->generated;
+    *convergence_steps = s->convergence_steps;
+}
+
+void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *centers, const double *grown, int n_new,
+               const long long start_index[3], double time_left_s, dl_result *result, int (*poll)(void *),
+               void *poll_arg)
+{
+    make_tables();
+    memset(result, 0, sizeof(*result));
+    result->status = LA_NO_MEMORY;
+    memset(&s->scratch, 0, sizeof(s->scratch));
+    s->delta_points = s->delta_motions = 0;
+    s->world = world;
+    s->deadline = now_s() + time_left_s;
+    s->conv.world = world;
+    s->conv.params = &s->lp;
+    s->conv.result = &s->scratch;
+    s->conv.deadline = s->deadline;
+    key_list path = {NULL, 0, 0};
+    long long start = pack(start_index[0], start_index[1], start_index[2]);
+    if (s->s_start < 0) {
+        if (initialize(s, start) < 0)
+            goto done;
+    } else {
+        if (start != s->s_last) {
+            s->km += heuristic(s, s->s_last, start);
+            s->s_last = start;
+        }
+        s->s_start = start;
+        if (delta && obstacles_appeared(s, delta, centers, grown, n_new) < 0)
+            goto done;
+    }
+    if (touch(s, start) < 0)
+        goto done;
+    for (;;) {
+        int outcome = compute_shortest_path(s, poll, poll_arg);
+        if (outcome == 0) {
+            result->status = LA_TIMEOUT;
+            break;
+        }
+        if (outcome == -2) {
+            result->status = LA_INTERRUPTED;
+            break;
+        }
+        if (outcome == DL_BROKEN) {
+            result->status = DL_BROKEN;
+            break;
+        }
+        if (outcome < 0)
+            break;
+        int start_id = find_node(s, start);
+        if (DATA(s, start_id)->rhs[NODE_SLOT(start_id)] == INF_) {
+            result->status = LA_INFEASIBLE;
+            break;
+        }
+        int found = extract(s, &path);
+        if (found < 0)
+            break;
+        if (found == 0) {
+            result->status = DL_BROKEN;
+            break;
+        }
+        long long end = path.items[path.len - 1];
+        double point[3];
+        point_of_key(s, end, point);
+        int tail = converge(&s->conv, point, goal_distance(&s->lp, point));
+        if (tail < 0)
+            break;
+        if (tail > 0) {
+            long long total = path.len + s->conv.tail_len;
+            double *points = (double *)malloc((size_t)total * 3 * sizeof(double));
+            if (!points)
+                break;
+            for (long long row = 0; row < path.len; row++)
+                point_of_key(s, path.items[row], points + 3 * row);
+            if (s->conv.tail_len)
+                memcpy(points + 3 * path.len, s->conv.tail, (size_t)s->conv.tail_len * 3 * sizeof(double));
+            result->path = points;
+            result->path_len = total;
+            result->lattice_count = path.len;
+            result->status = LA_EXACT;
+            break;
+        }
+        if (now_s() > s->deadline) {
+            result->status = LA_TIMEOUT;
+            break;
+        }
+        int id = find_node(s, end);
+        DATA(s, id)->flags[NODE_SLOT(id)] |= F_TAIL_FAILED;
+        double best;
+        if (best_rhs(s, end, &best) < 0)
+            break;
+        id = find_node(s, end);
+        DATA(s, id)->rhs[NODE_SLOT(id)] = best;
+        if (update_vertex(s, id, end) < 0)
+            break;
+    }
+done:
+    free(path.items);
+    s->convergence_steps += s->scratch.convergence_steps;
+    result->point_checks = s->scratch.point_checks;
+    result->motion_checks = s->scratch.motion_checks;
+    result->delta_point_checks = s->delta_points;
+    result->delta_motion_checks = s->delta_motions;
+}
