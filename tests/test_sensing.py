@@ -206,3 +206,25 @@ def test_the_normal_table_is_unchanged_without_sensing():
 def test_increment_is_half_the_radius():
     assert SensingOptions(3.0).increment == 1.5
     assert math.isclose(SensingOptions(0.1).increment, 0.05)
+
+
+def test_pictures_and_meshes_fade_the_obstacles_no_run_sensed():
+    from toolkit import mesh, palette, plot
+
+    world = load_world(WORLDS / "multi.json")
+    records = [
+        {"world": world.name, "planner": "astar", "run": 0, "solved": False, "path": None, "known_obstacles": [0, 2]},
+        {"world": world.name, "planner": "astar", "run": 1, "solved": False, "path": None, "known_obstacles": [2, 3]},
+    ]
+    faint = palette.never_sensed(world.name, len(world.obstacles), records)
+    assert faint == set(range(len(world.obstacles))) - {0, 2, 3}
+    assert palette.never_sensed(world.name, len(world.obstacles), [{**records[0], "known_obstacles": None}]) == set()
+    parts = {part.name: part for part in mesh.scene_parts(world, records)}
+    for k in range(len(world.obstacles)):
+        part = next(p for name, p in parts.items() if name.startswith(f"obstacle {k}"))
+        expected = palette.UNSENSED_OBSTACLE_COLOR if k in faint else palette.OBSTACLE_COLOR
+        assert tuple(part.color) == tuple(expected)
+    figure = plot.world_figure(world, records)
+    surfaces = [c for c in figure.axes[0].collections if c.__class__.__name__ == "Poly3DCollection"]
+    alphas = [s.get_alpha() for s in surfaces[: len(world.obstacles)]]
+    assert [a < 0.1 for a in alphas] == [k in faint for k in range(len(world.obstacles))]

@@ -49,7 +49,16 @@ import trimesh
 
 from toolkit.errors import UsageError
 from toolkit.files import format_of, write_atomic
-from toolkit.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, RIM_COLOR, START_COLOR, planner_colors
+from toolkit.palette import (
+    BOUNDARY_COLOR,
+    GOAL_COLOR,
+    OBSTACLE_COLOR,
+    RIM_COLOR,
+    START_COLOR,
+    UNSENSED_OBSTACLE_COLOR,
+    never_sensed,
+    planner_colors,
+)
 from toolkit.world import World
 
 # Sizes relative to the boundary radius R, so every world looks alike.
@@ -222,9 +231,12 @@ def scene_parts(
             double_sided=True,
         )
     ]
+    records = list(records)
+    faint = never_sensed(world.name, len(world.obstacles), records)  # unknown to every sensing run
     for k, obstacle in enumerate(world.obstacles):
         label = f"obstacle {k}" + (f" {obstacle.name}" if obstacle.name else "")
-        parts.append(ScenePart(label, sphere_mesh(obstacle.center, obstacle.radius), OBSTACLE_COLOR, root))
+        color = UNSENSED_OBSTACLE_COLOR if k in faint else OBSTACLE_COLOR
+        parts.append(ScenePart(label, sphere_mesh(obstacle.center, obstacle.radius), color, root))
         if rim_shells and world.safety_rim > 0:
             parts.append(
                 ScenePart(

@@ -17,6 +17,7 @@ readable for colour-blind viewers.
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Any
 
 
 def _hex(code: str, alpha: float = 1.0) -> tuple[float, float, float, float]:
@@ -73,6 +74,21 @@ GOAL_COLOR = _hex("#D55E00")
 OBSTACLE_COLOR = _hex("#8F8F8F")
 RIM_COLOR = _hex("#C8C8C8", 0.25)  # translucent: the obstacle shows through its rim shell
 BOUNDARY_COLOR = _hex("#9EC3E6", 0.12)  # translucent: everything inside shows through
+# an obstacle no sensing run (bench run --sensing) ever learnt of: the same grey, faint
+UNSENSED_OBSTACLE_COLOR = _hex("#8F8F8F", 0.15)
+
+
+def never_sensed(world_name: str, obstacle_count: int, records: Iterable[dict[str, Any]]) -> set[int]:
+    """Indices of the obstacles that none of this world's sensing runs ever knew (empty without sensing runs).
+
+    A sensing run's record lists what the robot knew at the end (``known_obstacles``);
+    pictures and meshes draw the others faint, so a reader sees what the robot saw.
+    """
+    sensing = [r for r in records if r.get("world", world_name) == world_name and r.get("known_obstacles") is not None]
+    if not sensing:
+        return set()
+    known = {int(k) for r in sensing for k in r["known_obstacles"]}
+    return set(range(obstacle_count)) - known
 
 
 def planner_colors(planners: Iterable[str]) -> dict[str, tuple[float, float, float, float]]:

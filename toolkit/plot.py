@@ -45,7 +45,7 @@ from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" proje
 
 from toolkit.errors import UsageError
 from toolkit.files import format_of, write_atomic
-from toolkit.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR, planner_colors
+from toolkit.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR, never_sensed, planner_colors
 from toolkit.world import World
 
 # extension -> matplotlib format name
@@ -115,11 +115,13 @@ def draw_world(
     Returns the planners whose paths were drawn, in order, for the legend the
     caller places outside the axes (``_outside_legend``).
     """
-    for obstacle in world.obstacles:
+    records = list(records)
+    faint = never_sensed(world.name, len(world.obstacles), records)  # unknown to every sensing run
+    for k, obstacle in enumerate(world.obstacles):
         axes.plot_surface(
             *_sphere_grid(obstacle.center, obstacle.radius),
             color=OBSTACLE_COLOR[:3],
-            alpha=0.3,
+            alpha=0.06 if k in faint else 0.3,
             linewidth=0,
             edgecolor="none",
             shade=True,
