@@ -29,16 +29,67 @@
 #define NEAR_MARGIN 1e-6
 
 typedef struct {
-    double g[BLOCK_NODES], rhs[BLOCK_NODES];
-    long long open[BLOCK_NODES];
-    unsigned int mask[BLOCK_NODES];
-    unsigned char flags[BLOCK_NODES];
+    double g, rhs;
+    double k1, k2;      /* the key of the live queue entry */
+    long long open;     /* its push counter, -1 when not queued */
+    unsigned int mask;  /* valid edges, bit n for direction n (F_CHECKED: known) */
+    unsigned char flags;
+} dl_node;
+
+typedef struct {
+    dl_node node[BLOCK_NODES];  /* one node's data together: one cache line */
 } dl_block;
 
 typedef struct {
     long long *items;
     long long len, capacity;
 } key_list;
+
+typedef struct {
+    long long key;
+    unsigned int near;  /* the node's edges that may meet a new obstacle */
+} candidate;
+
+typedef struct {
+    candidate *items;
+    long long len, capacity;
+} candidate_list;
+
+static int candidates_push(candidate_list *list, long long key, unsigned int near)
+{
+    if (list->len == list->capacity) {
+        long long capacity = list->capacity ? 2 * list->capacity : 256;
+        candidate *items = (candidate *)realloc(list->items, (size_t)capacity * sizeof(candidate));
+        if (!items)
+            return -1;
+        list->items = items;
+        list->capacity = capacity;
+    }
+    list->items[list->len++] = (candidate){key, near};
+    return 0;
+}
+
+static int compare_candidates(const void *a, const void *b)
+{
+    long long x = ((const candidate *)a)->key, y = ((const candidate *)b)->key;
+    return (x > y) - (x < y);
+}
+
+/* sorted by key, one entry per node, its near edges the union of its entries' */
+static void sort_candidates(candidate_list *list)
+{
+    if (!list->len)
+        return;
+    qsort(list->items, (size_t)list->len, sizeof(candidate), compare_candidates);
+    long long kept = 1;
+    for (long long i = 1; i < list->len; i++) {
+        if (list->items[i].key == list->items[kept - 1].key)
+            list->items[kept - 1].near |= list->items[i].near;
+        else
+            list->items[kept++] = list->items[i];
+    }
+    list->len = kept;
+}
 
 struct dl_search {
     dl_params p;
@@ -50,6 +101,7 @@ struct dl_search {
     long long counter;
     double km;
     long long s_start, s_last;  /* packed keys; s_start < 0 before the first call */
+    long long start_index[3];   /* s_start's lattice index, for the keys' heuristic */
     key_list region;     /* lattice nodes within the convergence radius, in key order */
     long long touched;
     long long expanded, generated, convergence_steps;
@@ -97,7 +149,7 @@ static void sort_unique(key_list *list)
 
 /* ------------------------------------------------------------------ nodes */
 
-#define DATA(s, id) (&(s)->data[NODE_BLOCK(id)])
+#define NODE(s, id) (&(s)->data[NODE_BLOCK(id)].node[NODE_SLOT(id)])
 
 static int find_node(dl_search *s, long long key)
 {
@@ -128,11 +180,7 @@ static int make_node(dl_search *s, long long key)
         }
         dl_block *d = &s->data[index];
         for (int n = 0; n < BLOCK_NODES; n++) {
-            d->g[n] = INF_;
-            d->rhs[n] = INF_;
-            d->open[n] = -1;
-            d->mask[n] = 0;
-            d->flags[n] = 0;
+            d->node[n] = (dl_node){INF_, INF_, INF_, INF_, -1, 0u, 0u};
         }
     }
     return index * BLOCK_NODES + slot;
@@ -144,18 +192,12 @@ static int touch(dl_search *s, long long key)
     int id = make_node(s, key);
     if (id < 0)
         return -1;
-    dl_block *d = DATA(s, id);
-    if (!(d->flags[NODE_SLOT(id)] & F_TOUCHED)) {
-        d->flags[NODE_SLOT(id)] |= F_TOUCHED;
+    dl_node *d = NODE(s, id);
+    if (!(d->flags & F_TOUCHED)) {
+        d->flags |= F_TOUCHED;
         s->touched++;
     }
     return id;
-}
-
-static double g_of(dl_search *s, long long key)
-{
-    int id = find_node(s, key);
-    return id < 0 ? INF_ : DATA(s, id)->g[NODE_SLOT(id)];
 }
 
 static void point_of_key(const dl_search *s, long long key, double out[3])
@@ -181,12 +223,21 @@ static int key_less(double a1, double a2, double b1, double b2)
     return a1 < b1 || (a1 == b1 && a2 < b2);
 }
 
+static void set_start(dl_search *s, long long start)
+{
+    s->s_start = start;
+    index_of(start, &s->start_index[0], &s->start_index[1], &s->start_index[2]);
+}
+
 static void calc_key(dl_search *s, int id, long long key, double *k1, double *k2)
 {
-    dl_block *d = DATA(s, id);
-    double g = d->g[NODE_SLOT(id)], rhs = d->rhs[NODE_SLOT(id)];
+    const dl_node *d = NODE(s, id);
+    double g = d->g, rhs = d->rhs;
     double m = rhs < g ? rhs : g;
-    *k1 = (m + heuristic(s, s->s_start, key)) + s->km;
+    long long i, j, k;
+    index_of(key, &i, &j, &k);  /* heuristic(s_start, key), with s_start's index at hand */
+    long long di = s->start_index[0] - i, dj = s->start_index[1] - j, dk = s->start_index[2] - k;
+    *k1 = (m + (s->p.step * sqrt((double)(di * di + dj * dj + dk * dk))) * HEURISTIC_SCALE) + s->km;
     *k2 = m;
 }
 
@@ -195,7 +246,10 @@ static int push(dl_search *s, int id, double k1, double k2)
     if (++s->counter > (long long)MAX_COUNTER)
         return -1;
     s->generated++;
-    DATA(s, id)->open[NODE_SLOT(id)] = s->counter;
+    dl_node *d = NODE(s, id);
+    d->open = s->counter;
+    d->k1 = k1;
+    d->k2 = k2;
     return heap_push(&s->open, ENTRY(k1, k2, s->counter, id));
 }
 
@@ -205,7 +259,7 @@ static int top(dl_search *s, entry *out)
     while (s->open.size) {
         entry e = s->open.items[0];
         int id = ENTRY_ID(e);
-        if (DATA(s, id)->open[NODE_SLOT(id)] == (long long)(e.order >> ID_BITS)) {
+        if (NODE(s, id)->open == (long long)(e.order >> ID_BITS)) {
             *out = e;
             return 1;
         }
@@ -216,26 +270,50 @@ static int top(dl_search *s, entry *out)
 
 static int update_vertex(dl_search *s, int id, long long key)
 {
-    dl_block *d = DATA(s, id);
-    int slot = NODE_SLOT(id);
-    if (d->g[slot] != d->rhs[slot]) {
+    dl_node *d = NODE(s, id);
+    if (d->g != d->rhs) {
         double k1, k2;
         calc_key(s, id, key, &k1, &k2);
+        if (d->open >= 0 && d->k1 == k1 && d->k2 == k2)
+            return 0;  /* queued with this very key already */
         return push(s, id, k1, k2);
     }
-    if (d->open[slot] >= 0)
-        d->open[slot] = -1;
+    if (d->open >= 0)
+        d->open = -1;
     return 0;
 }
 
 /* ------------------------------------------------------------------ edges and rhs */
 
-/* the valid edges of `key` as a bit mask, checked once; 0, or -1 when out of memory */
-static int edges(dl_search *s, long long key, unsigned int *out)
+/* the node ids of `key`'s 26 neighbours (-1 for a node whose block does not exist), looking up each of
+ * the at most 8 blocks they lie in once */
+static void neighbour_ids(dl_search *s, long long key, int ids[26])
 {
+    long long fi = (key >> (2 * BITS)) & MASK, fj = (key >> BITS) & MASK, fk = key & MASK;  /* biased, >= 0 */
+    int blocks[27];
+    for (int c = 0; c < 27; c++)
+        blocks[c] = -2;  /* not looked up yet */
+    for (int n = 0; n < 26; n++) {
+        long long ni = fi + DIR[n][0], nj = fj + DIR[n][1], nk = fk + DIR[n][2];
+        long long bi = ni >> BLOCK_BITS, bj = nj >> BLOCK_BITS, bk = nk >> BLOCK_BITS;
+        int c = (int)((bi - (fi >> BLOCK_BITS) + 1) * 9 + (bj - (fj >> BLOCK_BITS) + 1) * 3 + (bk - (fk >> BLOCK_BITS) + 1));
+        if (blocks[c] == -2)
+            blocks[c] = block_find(&s->table, (bi << (2 * BITS)) | (bj << BITS) | bk);
+        ids[n] = blocks[c] < 0 ? -1
+                               : blocks[c] * BLOCK_NODES
+                                     + (int)(((ni & LOCAL_MASK) << (2 * BLOCK_BITS)) | ((nj & LOCAL_MASK) << BLOCK_BITS)
+                                             | (nk & LOCAL_MASK));
+    }
+}
+
+/* the valid edges of `key` as a bit mask, checked once, and its neighbours' ids (neighbour_ids);
+ * 0, or -1 when out of memory */
+static int edges(dl_search *s, long long key, unsigned int *out, int ids[26])
+{
+    neighbour_ids(s, key, ids);
     int id = find_node(s, key);
-    if (id >= 0 && (DATA(s, id)->flags[NODE_SLOT(id)] & F_CHECKED)) {
-        *out = DATA(s, id)->mask[NODE_SLOT(id)];
+    if (id >= 0 && (NODE(s, id)->flags & F_CHECKED)) {
+        *out = NODE(s, id)->mask;
         return 0;
     }
     unsigned int bits = 0;
@@ -244,11 +322,11 @@ static int edges(dl_search *s, long long key, unsigned int *out)
     long long i, j, k;
     index_of(key, &i, &j, &k);
     for (int n = 0; n < 26; n++) {
-        int other = find_node(s, key + OFFSET[n]);
-        if (other < 0 || !(DATA(s, other)->flags[NODE_SLOT(other)] & F_CHECKED)) {
+        int other = ids[n];
+        if (other < 0 || !(NODE(s, other)->flags & F_CHECKED)) {
             point_of(&s->lp, i + DIR[n][0], j + DIR[n][1], k + DIR[n][2], targets + 3 * n_unknown);
             unknown[n_unknown++] = n;
-        } else if ((DATA(s, other)->mask[NODE_SLOT(other)] >> (25 - n)) & 1u) {
+        } else if ((NODE(s, other)->mask >> (25 - n)) & 1u) {
             bits |= 1u << n;
         }
     }
@@ -265,10 +343,29 @@ static int edges(dl_search *s, long long key, unsigned int *out)
     }
     if ((id = touch(s, key)) < 0)
         return -1;
-    DATA(s, id)->mask[NODE_SLOT(id)] = bits;
-    DATA(s, id)->flags[NODE_SLOT(id)] |= F_CHECKED;
+    NODE(s, id)->mask = bits;
+    NODE(s, id)->flags |= F_CHECKED;
     *out = bits;
     return 0;
+}
+
+/* g of the neighbour with id `id` (-1: no node, +inf) */
+static double g_at(const dl_search *s, int id)
+{
+    return id < 0 ? INF_ : NODE(s, id)->g;
+}
+
+/* the specification's touch() of a neighbour whose id neighbour_ids found (or -1: create it) */
+static int touch_at(dl_search *s, int id, long long key)
+{
+    if (id < 0)
+        return touch(s, key);
+    dl_node *d = NODE(s, id);
+    if (!(d->flags & F_TOUCHED)) {
+        d->flags |= F_TOUCHED;
+        s->touched++;
+    }
+    return id;
 }
 
 static double goal_cost(dl_search *s, long long key)
@@ -276,7 +373,7 @@ static double goal_cost(dl_search *s, long long key)
     int id = find_node(s, key);
     if (id < 0)
         return INF_;
-    unsigned char flags = DATA(s, id)->flags[NODE_SLOT(id)];
+    unsigned char flags = NODE(s, id)->flags;
     if (!(flags & F_REGION_VALID) || (flags & F_TAIL_FAILED))
         return INF_;
     double point[3];
@@ -289,11 +386,12 @@ static int best_rhs(dl_search *s, long long key, double *out)
 {
     double best = goal_cost(s, key);
     unsigned int bits;
-    if (edges(s, key, &bits) < 0)
+    int ids[26];
+    if (edges(s, key, &bits, ids) < 0)
         return -1;
     for (int n = 0; n < 26; n++)
         if ((bits >> n) & 1u) {
-            double cost = s->p.edge_cost[n] + g_of(s, key + OFFSET[n]);
+            double cost = s->p.edge_cost[n] + g_at(s, ids[n]);
             if (cost < best)
                 best = cost;
         }
@@ -305,7 +403,8 @@ static int best_rhs(dl_search *s, long long key, double *out)
 
 static int initialize(dl_search *s, long long start)
 {
-    s->s_start = s->s_last = start;
+    set_start(s, start);
+    s->s_last = start;
     long long lo[3], hi[3];
     for (int axis = 0; axis < 3; axis++) {
         double offset = s->p.goal[axis] - s->p.anchor[axis];
@@ -328,9 +427,9 @@ static int initialize(dl_search *s, long long start)
                 int id = touch(s, key);
                 if (id < 0)
                     return -1;
-                DATA(s, id)->flags[NODE_SLOT(id)] |= F_REGION | (valid ? F_REGION_VALID : 0u);
+                NODE(s, id)->flags |= F_REGION | (valid ? F_REGION_VALID : 0u);
                 if (valid) {
-                    DATA(s, id)->rhs[NODE_SLOT(id)] = h;
+                    NODE(s, id)->rhs = h;
                     double k1, k2;
                     calc_key(s, id, key, &k1, &k2);
                     if (push(s, id, k1, k2) < 0)
@@ -345,6 +444,7 @@ static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_a
 {
     long long loops = 0;
     long long start = s->s_start;
+    int start_id = find_node(s, start);  /* touched before the search: ids never move */
     for (;;) {
         if (loops % CLOCK_EVERY == 0) {
             if (poll && poll(poll_arg))
@@ -356,11 +456,10 @@ static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_a
         entry e;
         int have = top(s, &e);
         double t1 = have ? e.f : INF_, t2 = have ? e.h : INF_;
-        int start_id = find_node(s, start);
         double s1, s2;
         calc_key(s, start_id, start, &s1, &s2);
-        dl_block *sd = DATA(s, start_id);
-        if (!(key_less(t1, t2, s1, s2) || sd->rhs[NODE_SLOT(start_id)] > sd->g[NODE_SLOT(start_id)]))
+        const dl_node *sd = NODE(s, start_id);
+        if (!(key_less(t1, t2, s1, s2) || sd->rhs > sd->g))
             return 1;
         if (!have)
             return DL_BROKEN;
@@ -373,47 +472,50 @@ static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_a
                 return -1;
             continue;
         }
-        double g_u = DATA(s, u)->g[NODE_SLOT(u)], rhs_u = DATA(s, u)->rhs[NODE_SLOT(u)];
+        double g_u = NODE(s, u)->g, rhs_u = NODE(s, u)->rhs;
         s->expanded++;
         unsigned int bits;
+        int ids[26];
         if (g_u > rhs_u) {
-            DATA(s, u)->g[NODE_SLOT(u)] = rhs_u;
-            DATA(s, u)->open[NODE_SLOT(u)] = -1;
-            if (edges(s, key, &bits) < 0)
+            NODE(s, u)->g = rhs_u;
+            NODE(s, u)->open = -1;
+            if (edges(s, key, &bits, ids) < 0)
                 return -1;
             for (int n = 0; n < 26; n++) {
                 if (!((bits >> n) & 1u))
                     continue;
                 long long other = key + OFFSET[n];
-                int id = touch(s, other);
+                int id = touch_at(s, ids[n], other);
                 if (id < 0)
                     return -1;
                 double cost = s->p.edge_cost[n] + rhs_u;
-                if (cost < DATA(s, id)->rhs[NODE_SLOT(id)])
-                    DATA(s, id)->rhs[NODE_SLOT(id)] = cost;
-                if (update_vertex(s, id, other) < 0)
-                    return -1;
+                if (cost < NODE(s, id)->rhs) {
+                    NODE(s, id)->rhs = cost;
+                    if (update_vertex(s, id, other) < 0)
+                        return -1;
+                }
             }
         } else {
-            DATA(s, u)->g[NODE_SLOT(u)] = INF_;
-            if (edges(s, key, &bits) < 0)
+            NODE(s, u)->g = INF_;
+            if (edges(s, key, &bits, ids) < 0)
                 return -1;
             for (int n = 0; n < 26; n++) {
                 if (!((bits >> n) & 1u))
                     continue;
                 long long other = key + OFFSET[n];
-                int id = touch(s, other);
+                int id = touch_at(s, ids[n], other);
                 if (id < 0)
                     return -1;
-                if (DATA(s, id)->rhs[NODE_SLOT(id)] == s->p.edge_cost[n] + g_u) {
+                if (NODE(s, id)->rhs == s->p.edge_cost[n] + g_u) {
                     double best;
                     if (best_rhs(s, other, &best) < 0)
                         return -1;
-                    id = find_node(s, other);
-                    DATA(s, id)->rhs[NODE_SLOT(id)] = best;
+                    if (best != NODE(s, id)->rhs) {
+                        NODE(s, id)->rhs = best;
+                        if (update_vertex(s, id, other) < 0)
+                            return -1;
+                    }
                 }
-                if (update_vertex(s, id, other) < 0)
-                    return -1;
             }
             u = find_node(s, key);
             if (update_vertex(s, u, key) < 0)
@@ -422,36 +524,166 @@ static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_a
     }
 }
 
+/* The new obstacles as obstacles_appeared tests them: centre, reach (r + margin) and the node
+ * distance beyond which no edge can reach, (r + longest edge) + margin. */
+typedef struct {
+    const double *center;
+    double reach, largest;
+} near_test;
+
+static void make_near_tests(const dl_search *s, const double *centers, const double *grown, int n_new, double margin,
+                            near_test *tests)
+{
+    double longest = s->p.edge_cost[0];  /* direction 0, (-1, -1, -1): a cube diagonal, the longest move */
+    for (int o = 0; o < n_new; o++) {
+        tests[o].center = centers + 3 * o;
+        tests[o].reach = grown[o] + margin;
+        tests[o].largest = (grown[o] + longest) + margin;
+    }
+}
+
+/* the specification's near_edges: the edges of `bits` at node `key` whose segment comes within
+ * r + margin of a new obstacle's centre (a broad phase; the checker decides) */
+static unsigned int near_edges(const dl_search *s, long long key, unsigned int bits, const near_test *tests, int n_new)
+{
+    if (!bits)
+        return 0;
+    long long i, j, k;
+    index_of(key, &i, &j, &k);
+    double p[3];
+    point_of(&s->lp, i, j, k, p);
+    double slack = NEAR_MARGIN * s->p.step;
+    unsigned int near = 0;
+    for (int o = 0; o < n_new; o++) {
+        const double *c = tests[o].center;
+        double dx = p[0] - c[0], dy = p[1] - c[1], dz = p[2] - c[2];
+        double largest = tests[o].largest, reach = tests[o].reach;
+        double d2 = (dx * dx + dy * dy) + dz * dz;
+        if (d2 > largest * largest)
+            continue;
+        double rx = c[0] - p[0], ry = c[1] - p[1], rz = c[2] - p[2];
+        for (int n = 0; n < 26; n++) {
+            if (!((bits >> n) & 1u) || ((near >> n) & 1u))
+                continue;
+            /* shortcuts the specification's test takes the same way: farther than reach + this edge
+             * (with slack far above rounding) cannot come within reach; an edge pointing away has
+             * its closest point at p, where the test is d2 <= reach^2 */
+            double limit = (reach + s->p.edge_cost[n]) + slack;
+            if (d2 > limit * limit)
+                continue;
+            double q[3];
+            point_of(&s->lp, i + DIR[n][0], j + DIR[n][1], k + DIR[n][2], q);
+            double ex = q[0] - p[0], ey = q[1] - p[1], ez = q[2] - p[2];
+            double dot = (rx * ex + ry * ey) + rz * ez;
+            if (!(dot > 0.0)) {
+                if (d2 <= reach * reach)
+                    near |= 1u << n;
+                continue;
+            }
+            double dd = (ex * ex + ey * ey) + ez * ez;
+            double t = dot / dd;
+            if (t > 1.0)
+                t = 1.0;
+            double fx = c[0] - (p[0] + t * ex), fy = c[1] - (p[1] + t * ey), fz = c[2] - (p[2] + t * ez);
+            if ((fx * fx + fy * fy) + fz * fz <= reach * reach)
+                near |= 1u << n;
+        }
+    }
+    return near;
+}
+
 /* edges blocked by the new obstacles cleared at both ends, the ends' rhs recomputed; 0, or -1 (no memory) */
 static int obstacles_appeared(dl_search *s, sc_world *delta, const double *centers, const double *grown, int n_new)
 {
     int status = -1;
+    near_test *tests = NULL;
     double margin = NEAR_MARGIN * s->p.step;
-    key_list checked = {NULL, 0, 0}, changed = {NULL, 0, 0};
-    for (int b = 0; b < s->table.count; b++)
-        for (int slot = 0; slot < BLOCK_NODES; slot++)
-            if ((s->data[b].flags[slot] & F_CHECKED) && keys_push(&checked, key_of(&s->table, b * BLOCK_NODES + slot)) < 0)
-                goto done;
-    sort_unique(&checked);
+    candidate_list checked = {NULL, 0, 0};
+    key_list changed = {NULL, 0, 0};
+    /* The checked nodes with an edge that can reach a new obstacle, in key order: the specification
+     * looks at every checked node in key order, and those without such an edge do nothing.  They are
+     * found by scanning the index box round each obstacle (each block it overlaps looked up once) or,
+     * when that would visit more nodes than testing every node of the table against every obstacle,
+     * the whole table; the same nodes either way. */
+    double longest = 0.0;
+    for (int n = 0; n < 26; n++)
+        if (s->p.edge_cost[n] > longest)
+            longest = s->p.edge_cost[n];
+    tests = (near_test *)malloc((size_t)(n_new > 0 ? n_new : 1) * sizeof(near_test));
+    if (!tests)
+        goto done;
+    make_near_tests(s, centers, grown, n_new, margin, tests);
+    double volume = 0.0;
+    for (int o = 0; o < n_new; o++) {
+        double side = 2.0 * ((grown[o] + longest) + margin) / s->p.step + 3.0;
+        volume += side * side * side;
+    }
+    if (volume < (double)s->table.count * BLOCK_NODES * n_new) {  /* a scan tests every node against every obstacle */
+        for (int o = 0; o < n_new; o++) {
+            double reach = (grown[o] + longest) + margin;
+            long long lo[3], hi[3];
+            for (int axis = 0; axis < 3; axis++) {
+                double offset = centers[3 * o + axis] - s->p.anchor[axis];
+                lo[axis] = (long long)floor((offset - reach) / s->p.step) - 1;
+                hi[axis] = (long long)ceil((offset + reach) / s->p.step) + 1;
+            }
+            /* the blocks the box overlaps, each looked up once, and their checked nodes inside it */
+            long long blo[3], bhi[3];
+            for (int axis = 0; axis < 3; axis++) {
+                blo[axis] = (lo[axis] + BIAS) >> BLOCK_BITS;
+                bhi[axis] = (hi[axis] + BIAS) >> BLOCK_BITS;
+            }
+            for (long long bx = blo[0]; bx <= bhi[0]; bx++)
+                for (long long by = blo[1]; by <= bhi[1]; by++)
+                    for (long long bz = blo[2]; bz <= bhi[2]; bz++) {
+                        int b = block_find(&s->table, (bx << (2 * BITS)) | (by << BITS) | bz);
+                        if (b < 0)
+                            continue;
+                        /* the block's lattice points inside the box (biased coordinates) */
+                        long long from[3], to[3], base[3] = {bx << BLOCK_BITS, by << BLOCK_BITS, bz << BLOCK_BITS};
+                        for (int axis = 0; axis < 3; axis++) {
+                            long long first = lo[axis] + BIAS, last = hi[axis] + BIAS;
+                            from[axis] = first > base[axis] ? first : base[axis];
+                            to[axis] = last < base[axis] + LOCAL_MASK ? last : base[axis] + LOCAL_MASK;
+                        }
+                        for (long long fi = from[0]; fi <= to[0]; fi++)
+                            for (long long fj = from[1]; fj <= to[1]; fj++)
+                                for (long long fk = from[2]; fk <= to[2]; fk++) {
+                                    int slot = (int)(((fi & LOCAL_MASK) << (2 * BLOCK_BITS))
+                                                     | ((fj & LOCAL_MASK) << BLOCK_BITS) | (fk & LOCAL_MASK));
+                                    const dl_node *d = &s->data[b].node[slot];
+                                    if (!(d->flags & F_CHECKED) || !d->mask)
+                                        continue;
+                                    long long key = (fi << (2 * BITS)) | (fj << BITS) | fk;
+                                    unsigned int near = near_edges(s, key, d->mask, tests + o, 1);
+                                    if (near && candidates_push(&checked, key, near) < 0)
+                                        goto done;
+                                }
+                    }
+        }
+    } else {
+        for (int b = 0; b < s->table.count; b++)
+            for (int slot = 0; slot < BLOCK_NODES; slot++) {
+                if (!(s->data[b].node[slot].flags & F_CHECKED))
+                    continue;
+                long long key = key_of(&s->table, b * BLOCK_NODES + slot);
+                unsigned int near = near_edges(s, key, s->data[b].node[slot].mask, tests, n_new);
+                if (near && candidates_push(&checked, key, near) < 0)
+                    goto done;
+            }
+    }
+    sort_candidates(&checked);
     for (long long c = 0; c < checked.len; c++) {
-        long long key = checked.items[c];
+        long long key = checked.items[c].key;
         int id = find_node(s, key);
-        unsigned int bits = DATA(s, id)->mask[NODE_SLOT(id)];
+        unsigned int bits = NODE(s, id)->mask;
         if (!bits)
             continue;
         long long i, j, k;
         index_of(key, &i, &j, &k);
         double p[3];
         point_of(&s->lp, i, j, k, p);
-        unsigned int near = 0;  /* the edges that can reach a new obstacle: |p - c| <= r + edge length */
-        for (int o = 0; o < n_new; o++) {
-            const double *q = centers + 3 * o;
-            double dx = p[0] - q[0], dy = p[1] - q[1], dz = p[2] - q[2];
-            double distance = sqrt((dx * dx + dy * dy) + dz * dz);
-            for (int n = 0; n < 26; n++)
-                if (((bits >> n) & 1u) && distance <= (grown[o] + s->p.edge_cost[n]) + margin)
-                    near |= 1u << n;
-        }
+        unsigned int near = checked.items[c].near & bits;  /* the near test of each edge does not depend on the others */
         if (!near)
             continue;
         int directions[26], count = 0;
@@ -469,28 +701,31 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
             if (valid[slot])
                 continue;
             int n = directions[slot];
+            /* Figure 4, lines 39-46: an end whose rhs the edge gave has it recomputed */
             id = find_node(s, key);
-            DATA(s, id)->mask[NODE_SLOT(id)] &= ~(1u << n);
-            if (keys_push(&changed, key) < 0)
-                goto done;
+            NODE(s, id)->mask &= ~(1u << n);
             long long other = key + OFFSET[n];
             int oid = find_node(s, other);
-            if (oid >= 0 && (DATA(s, oid)->flags[NODE_SLOT(oid)] & F_CHECKED))
-                DATA(s, oid)->mask[NODE_SLOT(oid)] &= ~(1u << (25 - n));
-            if (oid >= 0 && (DATA(s, oid)->flags[NODE_SLOT(oid)] & F_TOUCHED) && keys_push(&changed, other) < 0)
+            double cost = s->p.edge_cost[n];
+            if (NODE(s, id)->rhs == cost + g_at(s, oid) && keys_push(&changed, key) < 0)
+                goto done;
+            if (oid >= 0 && (NODE(s, oid)->flags & F_CHECKED))
+                NODE(s, oid)->mask &= ~(1u << (25 - n));
+            if (oid >= 0 && (NODE(s, oid)->flags & F_TOUCHED) && NODE(s, oid)->rhs == cost + NODE(s, id)->g
+                && keys_push(&changed, other) < 0)
                 goto done;
         }
     }
     for (long long r = 0; r < s->region.len; r++) {
         long long key = s->region.items[r];
         int id = find_node(s, key);
-        if (!(DATA(s, id)->flags[NODE_SLOT(id)] & F_REGION_VALID))
+        if (!(NODE(s, id)->flags & F_REGION_VALID))
             continue;
         double p[3];
         point_of_key(s, key, p);
         s->delta_points++;
         if (!sc_point_valid(delta, p)) {
-            DATA(s, id)->flags[NODE_SLOT(id)] &= (unsigned char)~F_REGION_VALID;
+            NODE(s, id)->flags &= (unsigned char)~F_REGION_VALID;
             if (keys_push(&changed, key) < 0)
                 goto done;
         }
@@ -500,7 +735,7 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
         if (goal_distance(&s->lp, centers + 3 * o) - grown[o] <= tail_ball + margin) {
             for (long long r = 0; r < s->region.len; r++) {
                 int id = find_node(s, s->region.items[r]);
-                DATA(s, id)->flags[NODE_SLOT(id)] &= (unsigned char)~F_TAIL_FAILED;
+                NODE(s, id)->flags &= (unsigned char)~F_TAIL_FAILED;
                 if (keys_push(&changed, s->region.items[r]) < 0)
                     goto done;
             }
@@ -514,12 +749,13 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
         if (best_rhs(s, key, &best) < 0)
             goto done;
         int id = find_node(s, key);
-        DATA(s, id)->rhs[NODE_SLOT(id)] = best;
+        NODE(s, id)->rhs = best;
         if (update_vertex(s, id, key) < 0)
             goto done;
     }
     status = 0;
 done:
+    free(tests);
     free(checked.items);
     free(changed.items);
     return status;
@@ -538,11 +774,12 @@ static int extract(dl_search *s, key_list *path)
         double best_cost = goal_cost(s, key);
         int best = -1;
         unsigned int bits;
-        if (edges(s, key, &bits) < 0)
+        int ids[26];
+        if (edges(s, key, &bits, ids) < 0)
             return -1;
         for (int n = 0; n < 26; n++)
             if ((bits >> n) & 1u) {
-                double cost = s->p.edge_cost[n] + g_of(s, key + OFFSET[n]);
+                double cost = s->p.edge_cost[n] + g_at(s, ids[n]);
                 if (cost < best_cost) {
                     best_cost = cost;
                     best = n;
@@ -622,7 +859,7 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
             s->km += heuristic(s, s->s_last, start);
             s->s_last = start;
         }
-        s->s_start = start;
+        set_start(s, start);
         if (delta && obstacles_appeared(s, delta, centers, grown, n_new) < 0)
             goto done;
     }
@@ -645,7 +882,7 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
         if (outcome < 0)
             break;
         int start_id = find_node(s, start);
-        if (DATA(s, start_id)->rhs[NODE_SLOT(start_id)] == INF_) {
+        if (NODE(s, start_id)->rhs == INF_) {
             result->status = LA_INFEASIBLE;
             break;
         }
@@ -682,12 +919,12 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
             break;
         }
         int id = find_node(s, end);
-        DATA(s, id)->flags[NODE_SLOT(id)] |= F_TAIL_FAILED;
+        NODE(s, id)->flags |= F_TAIL_FAILED;
         double best;
         if (best_rhs(s, end, &best) < 0)
             break;
         id = find_node(s, end);
-        DATA(s, id)->rhs[NODE_SLOT(id)] = best;
+        NODE(s, id)->rhs = best;
         if (update_vertex(s, id, end) < 0)
             break;
     }

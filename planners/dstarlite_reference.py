@@ -28,9 +28,9 @@ tail's moves can go) makes every goal node's tail unknown again.
 Edges.  Each node's 26 edges are checked once, in one batched query, the
 first time the search needs them (``edges``), and kept as a bit mask; an edge
 already checked from its other end is taken from there, so both ends always
-agree.  When obstacles become known, every kept edge that can reach one of
-them (its node within the grown radius plus the edge's length of the centre)
-is checked again with a checker of the new obstacles alone (a motion is valid
+agree.  When obstacles become known, every kept edge that may meet one of
+them (its segment within the grown radius, plus a margin, of the centre) is
+checked again with a checker of the new obstacles alone (a motion is valid
 in the known world exactly when it is valid among the old obstacles and among
 the new ones); the edges they block are cleared at both ends, and the rhs of
 both ends is recomputed.
@@ -85,7 +85,8 @@ class ReferenceDStarLite:
         self.g: dict[int, float] = {}
         self.rhs: dict[int, float] = {}  # every node the search has touched has an rhs
         self.mask: dict[int, int] = {}  # valid edges, bit n for direction n, once checked
-        self.open: dict[int, int] = {}  # the push counter of a node's live queue entry
+        self.open: dict[int, int] = {}  # the push counter of a node's live queue entry (-1: not queued)
+        self.open_key: dict[int, tuple[float, float]] = {}  # and that entry's key
         self.heap: list[tuple[float, float, int, int]] = []
         self.counter = 0
         self.km = 0.0
@@ -137,6 +138,7 @@ class ReferenceDStarLite:
         self.counter += 1
         self.generated += 1
         self.open[s] = self.counter
+        self.open_key[s] = key
         heapq.heappush(self.heap, (key[0], key[1], self.counter, s))
 
     def top(self) -> tuple[float, float, int, int] | None:
@@ -147,8 +149,11 @@ class ReferenceDStarLite:
         return heap[0] if heap else None
 
     def update_vertex(self, s: int) -> None:
+        """Figure 4's UpdateVertex; queueing a node already queued with the same key changes nothing."""
         if self.g.get(s, INF) != self.rhs.get(s, INF):
-            self.push(s, self.key_of(s))
+            key = self.key_of(s)
+            if self.open.get(s, -1) < 0 or self.open_key[s] != key:
+                self.push(s, key)
         elif self.open.get(s, -1) >= 0:
             self.open[s] = -1
 
@@ -224,7 +229,13 @@ class ReferenceDStarLite:
                         self.push(key, self.key_of(key))
 
     def compute_shortest_path(self) -> bool:
-        """Figure 4's ComputeShortestPath; False when the time ran out."""
+        """Figure 4's ComputeShortestPath; False when the time ran out.
+
+        A neighbour is updated (UpdateVertex) only when its rhs changed: otherwise all the
+        update could do is give its queue entry the key of the robot's current node and km,
+        and an out-of-date key is a lower bound that is brought up to date when it is popped
+        (Figure 4, lines 13-14).
+        """
         loops = 0
         start = self.s_start
         while True:
@@ -254,7 +265,7 @@ class ReferenceDStarLite:
                         cost = self.edge_costs[n] + rhs_u
                         if cost < self.rhs[s]:
                             self.rhs[s] = cost
-                        self.update_vertex(s)
+                            self.update_vertex(s)
             else:
                 self.g[u] = INF
                 bits = self.edges(u)
@@ -263,8 +274,10 @@ class ReferenceDStarLite:
                         s = u + _OFFSET_KEYS[n]
                         self.touch(s)
                         if self.rhs[s] == self.edge_costs[n] + g_u:
-                            self.rhs[s] = self.best_rhs(s)
-                        self.update_vertex(s)
+                            best = self.best_rhs(s)
+                            if best != self.rhs[s]:
+                                self.rhs[s] = best
+                                self.update_vertex(s)
                 self.update_vertex(u)
 
     def obstacles_appeared(self, delta: ValidityChecker, centers, grown) -> None:
@@ -284,13 +297,7 @@ class ReferenceDStarLite:
             if not bits:
                 continue
             p = self.point(s)
-            near = 0  # the edges that can reach a new obstacle: |p - c| <= r + edge length
-            for c, r in obstacles:
-                dx, dy, dz = p[0] - c[0], p[1] - c[1], p[2] - c[2]
-                distance = math.sqrt((dx * dx + dy * dy) + dz * dz)
-                for n in range(26):
-                    if (bits >> n) & 1 and distance <= (r + self.edge_costs[n]) + margin:
-                        near |= 1 << n
+            near = self.near_edges(s, p, bits, obstacles, margin)
             if not near:
                 continue
             directions = [n for n in range(26) if (near >> n) & 1]
@@ -299,12 +306,16 @@ class ReferenceDStarLite:
             for slot, n in enumerate(directions):
                 if valid[slot]:
                     continue
+                # Figure 4, lines 39-46: an end whose rhs the edge gave (rhs = c_old + g of the other end)
+                # has it recomputed; the edge is gone from both ends' masks
                 self.mask[s] &= ~(1 << n)
-                changed.add(s)
                 other = s + _OFFSET_KEYS[n]
+                cost = self.edge_costs[n]
+                if self.rhs[s] == cost + self.g.get(other, INF):
+                    changed.add(s)
                 if other in self.mask:
                     self.mask[other] &= ~(1 << OPPOSITE[n])
-                if other in self.rhs:
+                if other in self.rhs and self.rhs[other] == cost + self.g.get(s, INF):
                     changed.add(other)
         for s in self.region:
             if self.region_valid[s] and not delta.point_valid(self.point(s)):
@@ -319,6 +330,42 @@ class ReferenceDStarLite:
         for s in sorted(changed):
             self.rhs[s] = self.best_rhs(s)
             self.update_vertex(s)
+
+    def near_edges(self, s: int, p: list[float], bits: int, obstacles, margin: float) -> int:
+        """The edges of ``bits`` at node ``s`` (point ``p``) that may meet a new obstacle, as a bit mask.
+
+        A broad phase, never a decision: an edge is kept when its segment comes within
+        (r + margin) of an obstacle's centre (squared distances, from the segment's closest
+        point as the checker finds it), and those kept are asked of the checker; an edge
+        further away than that clears the obstacle by far more than any rounding.  Nodes
+        farther than r + (longest edge) + margin from every centre are passed over.
+        """
+        near = 0
+        longest = self.edge_costs[0]  # direction 0, (-1, -1, -1): a cube diagonal, the longest move
+        i, j, k = unpack(s)
+        a, step = self.anchor, self.step
+        for c, r in obstacles:
+            dx, dy, dz = p[0] - c[0], p[1] - c[1], p[2] - c[2]
+            largest = (r + longest) + margin
+            if (dx * dx + dy * dy) + dz * dz > largest * largest:
+                continue
+            reach = r + margin
+            rx, ry, rz = c[0] - p[0], c[1] - p[1], c[2] - p[2]
+            for n in range(26):
+                if not (bits >> n) & 1 or (near >> n) & 1:
+                    continue
+                ox, oy, oz = _DIRS[n]
+                ex, ey, ez = (
+                    (a[0] + step * (i + ox)) - p[0],
+                    (a[1] + step * (j + oy)) - p[1],
+                    (a[2] + step * (k + oz)) - p[2],
+                )
+                dd = (ex * ex + ey * ey) + ez * ez
+                t = min(max(((rx * ex + ry * ey) + rz * ez) / dd, 0.0), 1.0)
+                fx, fy, fz = c[0] - (p[0] + t * ex), c[1] - (p[1] + t * ey), c[2] - (p[2] + t * ez)
+                if (fx * fx + fy * fy) + fz * fz <= reach * reach:
+                    near |= 1 << n
+        return near
 
     def converge(self, point: list[float], distance: float) -> list[list[float]] | None:
         """The A*'s accurate-convergence tail from ``point`` (``ReferenceSearch.converge``), or None."""
