@@ -27,6 +27,8 @@
 /* the specification's HEURISTIC_SCALE, NEAR_MARGIN and TAIL_REACH */
 #define HEURISTIC_SCALE (1.0 - 1e-9)
 #define NEAR_MARGIN 1e-6
+#define BP_GOAL (-1)
+#define BP_NONE (-2)
 
 typedef struct {
     double g, rhs;
@@ -34,6 +36,7 @@ typedef struct {
     long long open;     /* its push counter, -1 when not queued */
     unsigned int mask;  /* valid edges, bit n for direction n (F_CHECKED: known) */
     unsigned char flags;
+    signed char bp;     /* where rhs comes from: a direction, BP_GOAL or BP_NONE */
 } dl_node;
 
 typedef struct {
@@ -98,10 +101,12 @@ struct dl_search {
     dl_block *data;      /* data[b] belongs to table.blocks[b] */
     int data_capacity;
     heap open;
+    long long live;      /* nodes queued: the heap's entries that are not stale */
     long long counter;
     double km;
     long long s_start, s_last;  /* packed keys; s_start < 0 before the first call */
     long long start_index[3];   /* s_start's lattice index, for the keys' heuristic */
+    double move_cost[3];        /* an axis move, a face diagonal, a cube diagonal (edge_cost 12, 9, 0) */
     key_list region;     /* lattice nodes within the convergence radius, in key order */
     long long touched;
     long long expanded, generated, convergence_steps;
@@ -180,7 +185,7 @@ static int make_node(dl_search *s, long long key)
         }
         dl_block *d = &s->data[index];
         for (int n = 0; n < BLOCK_NODES; n++) {
-            d->node[n] = (dl_node){INF_, INF_, INF_, INF_, -1, 0u, 0u};
+            d->node[n] = (dl_node){INF_, INF_, INF_, INF_, -1, 0u, 0u, BP_NONE};
         }
     }
     return index * BLOCK_NODES + slot;
@@ -207,13 +212,24 @@ static void point_of_key(const dl_search *s, long long key, double out[3])
     point_of(&s->lp, i, j, k, out);
 }
 
+/* the free lattice's distance for index differences (di, dj, dk), shrunk by HEURISTIC_SCALE: with the
+ * absolute differences sorted x >= y >= z, z cube diagonals, y - z face diagonals and x - y axis moves */
+static double lattice_metric(const dl_search *s, long long di, long long dj, long long dk)
+{
+    long long x = di < 0 ? -di : di, y = dj < 0 ? -dj : dj, z = dk < 0 ? -dk : dk, t;
+    if (x < y) { t = x; x = y; y = t; }
+    if (y < z) { t = y; y = z; z = t; }
+    if (x < y) { t = x; x = y; y = t; }
+    return ((s->move_cost[2] * (double)z + s->move_cost[1] * (double)(y - z)) + s->move_cost[0] * (double)(x - y))
+           * HEURISTIC_SCALE;
+}
+
 static double heuristic(const dl_search *s, long long a, long long b)
 {
     long long ai, aj, ak, bi, bj, bk;
     index_of(a, &ai, &aj, &ak);
     index_of(b, &bi, &bj, &bk);
-    long long di = ai - bi, dj = aj - bj, dk = ak - bk;
-    return (s->p.step * sqrt((double)(di * di + dj * dj + dk * dk))) * HEURISTIC_SCALE;
+    return lattice_metric(s, ai - bi, aj - bj, ak - bk);
 }
 
 /* ------------------------------------------------------------------ the queue */
@@ -236,8 +252,7 @@ static void calc_key(dl_search *s, int id, long long key, double *k1, double *k2
     double m = rhs < g ? rhs : g;
     long long i, j, k;
     index_of(key, &i, &j, &k);  /* heuristic(s_start, key), with s_start's index at hand */
-    long long di = s->start_index[0] - i, dj = s->start_index[1] - j, dk = s->start_index[2] - k;
-    *k1 = (m + (s->p.step * sqrt((double)(di * di + dj * dj + dk * dk))) * HEURISTIC_SCALE) + s->km;
+    *k1 = (m + lattice_metric(s, s->start_index[0] - i, s->start_index[1] - j, s->start_index[2] - k)) + s->km;
     *k2 = m;
 }
 
@@ -247,6 +262,8 @@ static int push(dl_search *s, int id, double k1, double k2)
         return -1;
     s->generated++;
     dl_node *d = NODE(s, id);
+    if (d->open < 0)
+        s->live++;  /* else its previous entry is stale now */
     d->open = s->counter;
     d->k1 = k1;
     d->k2 = k2;
@@ -278,9 +295,45 @@ static int update_vertex(dl_search *s, int id, long long key)
             return 0;  /* queued with this very key already */
         return push(s, id, k1, k2);
     }
-    if (d->open >= 0)
+    if (d->open >= 0) {
         d->open = -1;
+        s->live--;
+    }
     return 0;
+}
+
+/* Drop the stale entries once they outnumber the live ones: the live entries' keys are all different
+ * (the push counter decides every tie), so the order they come out in is the same. */
+static void compact(dl_search *s)
+{
+    heap *q = &s->open;
+    if (q->size <= 2 * (size_t)s->live + 1024)
+        return;
+    size_t kept = 0;
+    for (size_t i = 0; i < q->size; i++) {
+        entry e = q->items[i];
+        if (NODE(s, ENTRY_ID(e))->open == (long long)(e.order >> ID_BITS))
+            q->items[kept++] = e;
+    }
+    q->size = kept;
+    for (size_t start = kept; start-- > 0;) {  /* heapify: sift every entry down, the last first */
+        entry e = q->items[start];
+        size_t i = start;
+        for (;;) {
+            size_t first = 4 * i + 1;
+            if (first >= kept)
+                break;
+            size_t best = first, end = first + 4 < kept ? first + 4 : kept;
+            for (size_t child = first + 1; child < end; child++)
+                if (before(&q->items[child], &q->items[best]))
+                    best = child;
+            if (!before(&q->items[best], &e))
+                break;
+            q->items[i] = q->items[best];
+            i = best;
+        }
+        q->items[i] = e;
+    }
 }
 
 /* ------------------------------------------------------------------ edges and rhs */
@@ -289,20 +342,31 @@ static int update_vertex(dl_search *s, int id, long long key)
  * the at most 8 blocks they lie in once */
 static void neighbour_ids(dl_search *s, long long key, int ids[26])
 {
-    long long fi = (key >> (2 * BITS)) & MASK, fj = (key >> BITS) & MASK, fk = key & MASK;  /* biased, >= 0 */
+    long long f[3] = {(key >> (2 * BITS)) & MASK, (key >> BITS) & MASK, key & MASK};  /* biased, >= 0 */
+    /* per axis and step d in -1..1: the block offset (0..2 for -1..1) and the local coordinate */
+    int offset[3][3], local[3][3];
+    for (int axis = 0; axis < 3; axis++) {
+        int l = (int)(f[axis] & LOCAL_MASK);
+        for (int d = -1; d <= 1; d++) {
+            int m = l + d;
+            offset[axis][d + 1] = m < 0 ? 0 : m > LOCAL_MASK ? 2 : 1;
+            local[axis][d + 1] = m & LOCAL_MASK;
+        }
+    }
     int blocks[27];
     for (int c = 0; c < 27; c++)
         blocks[c] = -2;  /* not looked up yet */
+    long long base[3] = {f[0] >> BLOCK_BITS, f[1] >> BLOCK_BITS, f[2] >> BLOCK_BITS};
     for (int n = 0; n < 26; n++) {
-        long long ni = fi + DIR[n][0], nj = fj + DIR[n][1], nk = fk + DIR[n][2];
-        long long bi = ni >> BLOCK_BITS, bj = nj >> BLOCK_BITS, bk = nk >> BLOCK_BITS;
-        int c = (int)((bi - (fi >> BLOCK_BITS) + 1) * 9 + (bj - (fj >> BLOCK_BITS) + 1) * 3 + (bk - (fk >> BLOCK_BITS) + 1));
+        int ox = offset[0][DIR[n][0] + 1], oy = offset[1][DIR[n][1] + 1], oz = offset[2][DIR[n][2] + 1];
+        int c = ox * 9 + oy * 3 + oz;
         if (blocks[c] == -2)
-            blocks[c] = block_find(&s->table, (bi << (2 * BITS)) | (bj << BITS) | bk);
+            blocks[c] = block_find(&s->table, ((base[0] + ox - 1) << (2 * BITS)) | ((base[1] + oy - 1) << BITS)
+                                                  | (base[2] + oz - 1));
         ids[n] = blocks[c] < 0 ? -1
                                : blocks[c] * BLOCK_NODES
-                                     + (int)(((ni & LOCAL_MASK) << (2 * BLOCK_BITS)) | ((nj & LOCAL_MASK) << BLOCK_BITS)
-                                             | (nk & LOCAL_MASK));
+                                     + ((local[0][DIR[n][0] + 1] << (2 * BLOCK_BITS))
+                                        | (local[1][DIR[n][1] + 1] << BLOCK_BITS) | local[2][DIR[n][2] + 1]);
     }
 }
 
@@ -381,10 +445,12 @@ static double goal_cost(dl_search *s, long long key)
     return goal_distance(&s->lp, point);
 }
 
-/* min(goal cost, min over valid edges of cost + g(neighbour)) into *out; 0, or -1 when out of memory */
-static int best_rhs(dl_search *s, long long key, double *out)
+/* the specification's recompute(): rhs = min(goal cost, min over valid edges of cost + g(neighbour)) and
+ * the back pointer to where it came from; 0, or -1 when out of memory */
+static int recompute(dl_search *s, long long key)
 {
     double best = goal_cost(s, key);
+    int where = BP_GOAL;
     unsigned int bits;
     int ids[26];
     if (edges(s, key, &bits, ids) < 0)
@@ -392,10 +458,14 @@ static int best_rhs(dl_search *s, long long key, double *out)
     for (int n = 0; n < 26; n++)
         if ((bits >> n) & 1u) {
             double cost = s->p.edge_cost[n] + g_at(s, ids[n]);
-            if (cost < best)
+            if (cost < best) {
                 best = cost;
+                where = n;
+            }
         }
-    *out = best;
+    dl_node *d = NODE(s, find_node(s, key));
+    d->rhs = best;
+    d->bp = (signed char)(best < INF_ ? where : BP_NONE);
     return 0;
 }
 
@@ -430,6 +500,7 @@ static int initialize(dl_search *s, long long start)
                 NODE(s, id)->flags |= F_REGION | (valid ? F_REGION_VALID : 0u);
                 if (valid) {
                     NODE(s, id)->rhs = h;
+                    NODE(s, id)->bp = BP_GOAL;
                     double k1, k2;
                     calc_key(s, id, key, &k1, &k2);
                     if (push(s, id, k1, k2) < 0)
@@ -479,6 +550,7 @@ static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_a
         if (g_u > rhs_u) {
             NODE(s, u)->g = rhs_u;
             NODE(s, u)->open = -1;
+            s->live--;
             if (edges(s, key, &bits, ids) < 0)
                 return -1;
             for (int n = 0; n < 26; n++) {
@@ -491,6 +563,7 @@ static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_a
                 double cost = s->p.edge_cost[n] + rhs_u;
                 if (cost < NODE(s, id)->rhs) {
                     NODE(s, id)->rhs = cost;
+                    NODE(s, id)->bp = (signed char)(25 - n);
                     if (update_vertex(s, id, other) < 0)
                         return -1;
                 }
@@ -506,15 +579,12 @@ static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_a
                 int id = touch_at(s, ids[n], other);
                 if (id < 0)
                     return -1;
-                if (NODE(s, id)->rhs == s->p.edge_cost[n] + g_u) {
-                    double best;
-                    if (best_rhs(s, other, &best) < 0)
+                if (NODE(s, id)->bp == 25 - n) {  /* its rhs came from u */
+                    double before = NODE(s, id)->rhs;
+                    if (recompute(s, other) < 0)
                         return -1;
-                    if (best != NODE(s, id)->rhs) {
-                        NODE(s, id)->rhs = best;
-                        if (update_vertex(s, id, other) < 0)
-                            return -1;
-                    }
+                    if (NODE(s, id)->rhs != before && update_vertex(s, id, other) < 0)
+                        return -1;
                 }
             }
             u = find_node(s, key);
@@ -706,13 +776,11 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
             NODE(s, id)->mask &= ~(1u << n);
             long long other = key + OFFSET[n];
             int oid = find_node(s, other);
-            double cost = s->p.edge_cost[n];
-            if (NODE(s, id)->rhs == cost + g_at(s, oid) && keys_push(&changed, key) < 0)
+            if (NODE(s, id)->bp == n && keys_push(&changed, key) < 0)
                 goto done;
             if (oid >= 0 && (NODE(s, oid)->flags & F_CHECKED))
                 NODE(s, oid)->mask &= ~(1u << (25 - n));
-            if (oid >= 0 && (NODE(s, oid)->flags & F_TOUCHED) && NODE(s, oid)->rhs == cost + NODE(s, id)->g
-                && keys_push(&changed, other) < 0)
+            if (oid >= 0 && NODE(s, oid)->bp == 25 - n && keys_push(&changed, other) < 0)
                 goto done;
         }
     }
@@ -745,12 +813,9 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
     sort_unique(&changed);
     for (long long c = 0; c < changed.len; c++) {
         long long key = changed.items[c];
-        double best;
-        if (best_rhs(s, key, &best) < 0)
+        if (recompute(s, key) < 0)
             goto done;
-        int id = find_node(s, key);
-        NODE(s, id)->rhs = best;
-        if (update_vertex(s, id, key) < 0)
+        if (update_vertex(s, find_node(s, key), key) < 0)
             goto done;
     }
     status = 0;
@@ -802,6 +867,9 @@ dl_search *dl_new(const dl_params *params)
     if (!s)
         return NULL;
     s->p = *params;
+    s->move_cost[0] = params->edge_cost[12];
+    s->move_cost[1] = params->edge_cost[9];
+    s->move_cost[2] = params->edge_cost[0];
     memcpy(s->lp.start, params->anchor, sizeof(s->lp.start));
     memcpy(s->lp.goal, params->goal, sizeof(s->lp.goal));
     s->lp.step = params->step;
@@ -865,6 +933,7 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
     }
     if (touch(s, start) < 0)
         goto done;
+    compact(s);
     for (;;) {
         int outcome = compute_shortest_path(s, poll, poll_arg);
         if (outcome == 0) {
@@ -920,12 +989,7 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
         }
         int id = find_node(s, end);
         NODE(s, id)->flags |= F_TAIL_FAILED;
-        double best;
-        if (best_rhs(s, end, &best) < 0)
-            break;
-        id = find_node(s, end);
-        NODE(s, id)->rhs = best;
-        if (update_vertex(s, id, end) < 0)
+        if (recompute(s, end) < 0 || update_vertex(s, find_node(s, end), end) < 0)
             break;
     }
 done:

@@ -11,7 +11,9 @@ AAAI 2002, Figure 4) on the A*'s lattice, anchored at the original start
 in the same order).  It searches backward, from the goal to the robot's node,
 and keeps its g and rhs values between calls; when obstacles appear, the
 edges they block become infinite, the vertices at their ends are updated and
-the next search repairs the old one.
+the next search repairs the old one.  Its heuristic between two lattice nodes
+is their distance on the lattice without obstacles (``heuristic``): exact in
+free space, so tighter than the straight line the A* uses toward its goal.
 
 The goal end.  The search's source is a virtual goal vertex joined to every
 *goal node*: a lattice node within the convergence radius (max(threshold,
@@ -56,11 +58,13 @@ OPPOSITE = [25 - n for n in range(26)]
 # how far from the goal a convergence tail's moves can reach, in convergence radii
 TAIL_REACH = 1.0 + math.sqrt(3.0) / 2.0
 TIMEOUT, INFEASIBLE, EXACT = "timeout", "infeasible", "exact"
-# The heuristic is the Euclidean distance between lattice nodes times this.  Along a straight lattice
-# line the distance equals the path's cost, and a key that ties with the robot's in exact arithmetic
-# could then fall either side of it by rounding (the g values are sums of edge costs, the heuristic one
-# square root): shrunk by 1e-9 relative, every such key stays strictly below the robot's, so the
-# search's stopping test and the path that follows the least c + g are safe from rounding.
+# back pointers: where a node's rhs comes from (a direction 0..25, or these)
+GOAL, NONE = -1, -2
+# The heuristic is the free lattice's distance between nodes times this.  On every cheapest lattice path
+# without obstacles the distance equals the path's cost, and a key that ties with the robot's in exact
+# arithmetic could then fall either side of it by rounding (the g values are sums of edge costs, the
+# heuristic a product): shrunk by 1e-9 relative, every such key stays strictly below the robot's, so
+# the search's stopping test and the path that follows the least c + g are safe from rounding.
 HEURISTIC_SCALE = 1.0 - 1e-9
 _DIRS = DIRECTIONS.tolist()
 # slack, in steps, of the test "this edge can reach that obstacle" (a broad phase: it may only say yes more often)
@@ -82,8 +86,11 @@ class ReferenceDStarLite:
         self.tolerance = float(tolerance)
         self.convergence_radius = float(convergence_radius)
         self.edge_costs = [float(c) for c in edge_costs]
+        # an axis move, a face diagonal, a cube diagonal: directions 12 (0, 0, -1)... see DIRECTIONS
+        self.move_costs = (self.edge_costs[12], self.edge_costs[9], self.edge_costs[0])
         self.g: dict[int, float] = {}
         self.rhs: dict[int, float] = {}  # every node the search has touched has an rhs
+        self.bp: dict[int, int] = {}  # where each rhs comes from (``recompute``)
         self.mask: dict[int, int] = {}  # valid edges, bit n for direction n, once checked
         self.open: dict[int, int] = {}  # the push counter of a node's live queue entry (-1: not queued)
         self.open_key: dict[int, tuple[float, float]] = {}  # and that entry's key
@@ -124,10 +131,17 @@ class ReferenceDStarLite:
         return math.sqrt((dx * dx + dy * dy) + dz * dz)
 
     def heuristic(self, a: int, b: int) -> float:
-        """The lattice distance between nodes ``a`` and ``b``, shrunk by ``HEURISTIC_SCALE``."""
+        """The free lattice's distance between nodes ``a`` and ``b``, shrunk by ``HEURISTIC_SCALE``.
+
+        With |index differences| sorted x >= y >= z the cheapest 26-direction path takes z cube
+        diagonals, y - z face diagonals and x - y axis moves: the exact distance on the lattice
+        without obstacles, a metric, so a consistent heuristic (and tighter than the straight line
+        by up to 12.8%).
+        """
         (ai, aj, ak), (bi, bj, bk) = unpack(a), unpack(b)
-        di, dj, dk = ai - bi, aj - bj, ak - bk
-        return (self.step * math.sqrt(di * di + dj * dj + dk * dk)) * HEURISTIC_SCALE
+        x, y, z = sorted((abs(ai - bi), abs(aj - bj), abs(ak - bk)), reverse=True)
+        axis, face, cube = self.move_costs
+        return ((cube * z + face * (y - z)) + axis * (x - y)) * HEURISTIC_SCALE
 
     # ------------------------------------------------------------------ the queue
     def key_of(self, s: int) -> tuple[float, float]:
@@ -192,15 +206,21 @@ class ReferenceDStarLite:
             return self.region_h[s]
         return INF
 
-    def best_rhs(self, s: int) -> float:
-        best = self.goal_cost(s)
+    def recompute(self, s: int) -> None:
+        """rhs(s) = min(goal cost, min over valid edges of cost + g), and the back pointer to where it came from.
+
+        ``bp[s]``: GOAL for the virtual goal, else the direction of the neighbour that gives the
+        rhs (the first in direction order among equals, the goal before them), NONE when it is +inf.
+        """
+        best, where = self.goal_cost(s), GOAL
         bits = self.edges(s)
         for n in range(26):
             if (bits >> n) & 1:
                 cost = self.edge_costs[n] + self.g.get(s + _OFFSET_KEYS[n], INF)
                 if cost < best:
-                    best = cost
-        return best
+                    best, where = cost, n
+        self.rhs[s] = best
+        self.bp[s] = where if best < INF else NONE
 
     # ------------------------------------------------------------------ the search
     def initialize(self, start: int) -> None:
@@ -226,6 +246,7 @@ class ReferenceDStarLite:
                     self.touch(key)
                     if valid:
                         self.rhs[key] = h
+                        self.bp[key] = GOAL
                         self.push(key, self.key_of(key))
 
     def compute_shortest_path(self) -> bool:
@@ -234,7 +255,9 @@ class ReferenceDStarLite:
         A neighbour is updated (UpdateVertex) only when its rhs changed: otherwise all the
         update could do is give its queue entry the key of the robot's current node and km,
         and an out-of-date key is a lower bound that is brought up to date when it is popped
-        (Figure 4, lines 13-14).
+        (Figure 4, lines 13-14).  When g(u) rises, the neighbours whose rhs came from u are
+        the ones whose back pointer names u (Figure 4's test rhs(s) = c(s, u) + g_old also
+        takes every neighbour that merely ties, and the lattice has many ties).
         """
         loops = 0
         start = self.s_start
@@ -265,6 +288,7 @@ class ReferenceDStarLite:
                         cost = self.edge_costs[n] + rhs_u
                         if cost < self.rhs[s]:
                             self.rhs[s] = cost
+                            self.bp[s] = OPPOSITE[n]
                             self.update_vertex(s)
             else:
                 self.g[u] = INF
@@ -273,10 +297,10 @@ class ReferenceDStarLite:
                     if (bits >> n) & 1:
                         s = u + _OFFSET_KEYS[n]
                         self.touch(s)
-                        if self.rhs[s] == self.edge_costs[n] + g_u:
-                            best = self.best_rhs(s)
-                            if best != self.rhs[s]:
-                                self.rhs[s] = best
+                        if self.bp.get(s, NONE) == OPPOSITE[n]:  # its rhs came from u
+                            before = self.rhs[s]
+                            self.recompute(s)
+                            if self.rhs[s] != before:
                                 self.update_vertex(s)
                 self.update_vertex(u)
 
@@ -306,16 +330,15 @@ class ReferenceDStarLite:
             for slot, n in enumerate(directions):
                 if valid[slot]:
                     continue
-                # Figure 4, lines 39-46: an end whose rhs the edge gave (rhs = c_old + g of the other end)
-                # has it recomputed; the edge is gone from both ends' masks
+                # Figure 4, lines 39-46: an end whose rhs the edge gave (its back pointer names the other
+                # end) has it recomputed; the edge is gone from both ends' masks
                 self.mask[s] &= ~(1 << n)
                 other = s + _OFFSET_KEYS[n]
-                cost = self.edge_costs[n]
-                if self.rhs[s] == cost + self.g.get(other, INF):
+                if self.bp.get(s, NONE) == n:
                     changed.add(s)
                 if other in self.mask:
                     self.mask[other] &= ~(1 << OPPOSITE[n])
-                if other in self.rhs and self.rhs[other] == cost + self.g.get(s, INF):
+                if self.bp.get(other, NONE) == OPPOSITE[n]:
                     changed.add(other)
         for s in self.region:
             if self.region_valid[s] and not delta.point_valid(self.point(s)):
@@ -328,7 +351,7 @@ class ReferenceDStarLite:
                 changed.update(self.region)
                 break
         for s in sorted(changed):
-            self.rhs[s] = self.best_rhs(s)
+            self.recompute(s)
             self.update_vertex(s)
 
     def near_edges(self, s: int, p: list[float], bits: int, obstacles, margin: float) -> int:
@@ -455,5 +478,5 @@ class ReferenceDStarLite:
             if time.perf_counter() > self.deadline:
                 return TIMEOUT, None
             self.tail_failed.add(end)
-            self.rhs[end] = self.best_rhs(end)
+            self.recompute(end)
             self.update_vertex(end)
