@@ -228,3 +228,31 @@ def test_pictures_and_meshes_fade_the_obstacles_no_run_sensed():
     surfaces = [c for c in figure.axes[0].collections if c.__class__.__name__ == "Poly3DCollection"]
     alphas = [s.get_alpha() for s in surfaces[: len(world.obstacles)]]
     assert [a < 0.1 for a in alphas] == [k in faint for k in range(len(world.obstacles))]
+
+
+def test_a_run_out_of_time_is_a_timeout():
+    # a fine lattice on the sealed goal: planning calls that search long, and a short limit for the run
+    world = sealed_world()
+    [record] = run_benchmark(
+        [WorldEntry(world)],
+        ["astar-w1"],
+        runs=1,
+        time_limit_s=0.3,
+        overrides={"astar-w1": {"step": 0.1}},
+        sensing=SensingOptions(1.0),
+    ).records
+    assert record["status"] == "timeout", record["message"]
+    assert record["path"] is None and record["reached_goal"] is False
+    assert "time limit" in record["message"] and record["travelled_length"] is not None
+
+
+def test_the_notices_say_how_anytime_planners_are_budgeted():
+    from benchmarks.sensing import THREADED_PLAN_SHARE
+    from benchmarks.sensing_runs import notices
+
+    lines = notices(["astar", "rrtstar", "prm"], SensingOptions(2.0), None, 1.0)
+    assert "within 2 of their grown surface" in lines[0] and "at most 1 between looks" in lines[0]
+    assert any("rrtstar" in line and "after 1 iteration " in line for line in lines)
+    assert any("prm" in line and f"{THREADED_PLAN_SHARE:g} s" in line for line in lines)
+    assert any("after 5 iterations" in line for line in notices(["rrtstar"], SensingOptions(2.0), 5, 1.0))
+    assert len(notices(["astar", "dstarlite"], SensingOptions(2.0), None, 1.0)) == 1
