@@ -14,8 +14,8 @@ unix_flags = ["-O3", "-std=c99", "-ffp-contract=off", "-fno-fast-math"]
 core = Extension(
     "toolkit._core",
     # lattice_dstarlite.c includes lattice_thetastar.c, which includes lattice_astar.c (one translation
-    # unit: the three searches share the node table, the heap and the convergence phase), so neither
-    # of the other two is listed itself
+    # unit: the three searches share the node table, the heap and the convergence phase), and its own
+    # lattice_dstarlite_update.c, so none of those is listed itself
     sources=["csrc/coremodule.c", "csrc/sphere_checker.c", "csrc/lattice_dstarlite.c", "csrc/shortcut.c"],
     depends=[
         "csrc/sphere_checker.h",
@@ -24,6 +24,7 @@ core = Extension(
         "csrc/lattice_thetastar.h",
         "csrc/lattice_thetastar.c",
         "csrc/lattice_dstarlite.h",
+        "csrc/lattice_dstarlite_update.c",
         "csrc/shortcut.h",
     ],
     extra_compile_args=[] if sys.platform == "win32" else unix_flags,
