@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import random_world
 
 from planners.thetastar_reference import ReferenceThetaSearch, reference_plan
 from toolkit.geometry import check_path
@@ -60,36 +61,6 @@ def same_search(world, **params):
 def test_paper_worlds_match_the_reference(name, weight):
     result = same_search(load_world(WORLDS / f"{name}.json"), weight=weight)
     assert result.status is Status.EXACT
-
-
-def random_world(seed: int, *, radius: float = 5.0, obstacles: int = 25):
-    """A world with up to ``obstacles`` random spheres and a free start and goal."""
-    rng = np.random.default_rng(seed)
-    rim = float(rng.choice([0.0, 0.1, 0.25]))
-    spheres = [
-        {"center": rng.uniform(-radius, radius, 3).round(3).tolist(), "radius": round(float(rng.uniform(0.3, 1.5)), 3)}
-        for _ in range(int(rng.integers(0, obstacles + 1)))
-    ]
-    centre = np.array([0.5, -0.25, 0.0])
-
-    def free_point():
-        while True:
-            p = (centre + rng.uniform(-0.8 * radius, 0.8 * radius, 3)).round(3)
-            if np.linalg.norm(p - centre) < radius - rim and all(
-                np.linalg.norm(p - s["center"]) > s["radius"] + rim for s in spheres
-            ):
-                return p.tolist()
-
-    return world_from_dict(
-        {
-            "name": f"random-{seed}",
-            "boundary": {"center": centre.tolist(), "radius": radius},
-            "safety_rim": rim,
-            "start": free_point(),
-            "goal": free_point(),
-            "obstacles": spheres,
-        }
-    )
 
 
 RANDOM_CASES = 50
