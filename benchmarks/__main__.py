@@ -1,5 +1,5 @@
 import sys
 
-from benchmarks.cli import main
+from spherebench.benchmarks.cli import main
 
 sys.exit(main())

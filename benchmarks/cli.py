@@ -12,7 +12,7 @@ import argparse
 import importlib
 import sys
 
-from toolkit.errors import SpherebenchError, WorkerStartError
+from spherebench.errors import SpherebenchError, WorkerStartError
 
 # subcommand modules, in the order ``bench --help`` lists them
 COMMANDS = ("run", "planners", "worlds", "generate", "reference", "paper", "report", "export", "plot", "perf")
@@ -32,7 +32,7 @@ def build_parser() -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
     for name in COMMANDS:
-        module = importlib.import_module(f"benchmarks.commands.{name}")
+        module = importlib.import_module(f"spherebench.benchmarks.commands.{name}")
         module.add_parser(subparsers)
     return parser
 

@@ -1,8 +1,8 @@
-/* toolkit._core: CPython bindings of the C checker, the lattice A*, Lazy Theta*, D* Lite and the shortcutting.
+/* spherebench._core: CPython bindings of the C checker, the lattice A*, Lazy Theta*, D* Lite and the shortcutting.
  *
  * Python code uses it only through toolkit/validity.py (the Checker) and
- * planners/astar.py (lattice_astar), planners/thetastar.py (lattice_thetastar),
- * planners/dstarlite.py (DStarLite) and planners/shortcut.py (shortcut); see those
+ * planners/lattice/astar.py (lattice_astar), planners/lattice/thetastar.py (lattice_thetastar),
+ * planners/lattice/dstarlite.py (DStarLite) and planners/lattice/shortcut.py (shortcut); see those
  * modules for the contract.
  * No numpy C API: arrays cross as buffers (float64 in, bool/uint8 out), so the
  * extension builds against nothing but Python's headers.
@@ -362,7 +362,7 @@ static PyGetSetDef Checker_getset[] = {
 
 static PyTypeObject CheckerType = {
     PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "toolkit._core.Checker",
+    .tp_name = "spherebench._core.Checker",
     .tp_basicsize = sizeof(CheckerObject),
     .tp_flags = Py_TPFLAGS_DEFAULT,
     .tp_doc = "Checker(obstacles, rim, center, radius, wall, margin): the contract's validity rule in C; obstacles: objects with .center (3) and .radius.",
@@ -580,14 +580,14 @@ static PyObject *DStarLite_replan(DStarLiteObject *self, PyObject *args)
 static PyMethodDef DStarLite_methods[] = {
     {"replan", (PyCFunction)DStarLite_replan, METH_VARARGS,
      "replan(checker, delta, centers, grown, i, j, k, time_left_s) -> (status, path bytes or None, lattice_count, "
-     "expanded, generated, convergence_steps): planners/dstarlite_reference.py's replan in C (counters since "
+     "expanded, generated, convergence_steps): planners/spec/dstarlite.py's replan in C (counters since "
      "creation)."},
     {NULL}
 };
 
 static PyTypeObject DStarLiteType = {
     PyVarObject_HEAD_INIT(NULL, 0)
-    .tp_name = "toolkit._core.DStarLite",
+    .tp_name = "spherebench._core.DStarLite",
     .tp_basicsize = sizeof(DStarLiteObject),
     .tp_flags = Py_TPFLAGS_DEFAULT,
     .tp_doc = "DStarLite(anchor, goal, step, tolerance, convergence_radius, edge_costs): a D* Lite search on the "
@@ -636,14 +636,14 @@ static PyMethodDef module_methods[] = {
      "lattice_thetastar(...) -> the same as lattice_astar, for Lazy Theta* on the same lattice."},
     {"shortcut", (PyCFunction)shortcut, METH_VARARGS,
      "shortcut(checker, path, tolerance, relax_resolution, max_sweeps, pass_sweeps, min_sweep_gain, cut_halvings, "
-     "corner_excess, pull_window, max_passes, min_pass_gain) -> path bytes: planners/shortcut_reference.py in C."},
+     "corner_excess, pull_window, max_passes, min_pass_gain) -> path bytes: planners/spec/shortcut.py in C."},
     {NULL}
 };
 
 static struct PyModuleDef core_module = {
-    PyModuleDef_HEAD_INIT, "toolkit._core",
+    PyModuleDef_HEAD_INIT, "spherebench._core",
     "The compiled core: the validity rule, the lattice A*, Lazy Theta*, D* Lite and the shortcutting (see "
-    "toolkit/validity.py, planners/astar.py, planners/thetastar.py, planners/dstarlite.py, planners/shortcut.py).",
+    "toolkit/validity.py, planners/lattice/astar.py, planners/lattice/thetastar.py, planners/lattice/dstarlite.py, planners/lattice/shortcut.py).",
     -1, module_methods,
 };
 

@@ -1,4 +1,4 @@
-/* The modified A* in C; see lattice_astar.h and planners/astar_reference.py. */
+/* The modified A* in C; see lattice_astar.h and planners/spec/astar.py. */
 #define _POSIX_C_SOURCE 199309L  /* clock_gettime under -std=c99 */
 #include "lattice_astar.h"
 
@@ -26,7 +26,7 @@ static double now_s(void)
 }
 #endif
 
-/* Packed keys exactly as planners/astar.py packs them: 21 bits per axis, biased. */
+/* Packed keys exactly as planners/lattice/astar.py packs them: 21 bits per axis, biased. */
 #define BITS 21
 #define BIAS (1LL << (BITS - 1))
 #define MASK ((1LL << BITS) - 1)

@@ -1,6 +1,6 @@
 /* The paper's modified A* on the 26-connected lattice, in C.
  *
- * A line-for-line port of planners/astar_reference.py (the plain Python
+ * A line-for-line port of planners/spec/astar.py (the plain Python
  * search, which is the specification): same lattice (start + step*(i,j,k),
  * packed integer keys), same 26 directions in the same order, same heap order
  * (f, then h, then push counter), same close list, same accurate-convergence

@@ -1,4 +1,4 @@
-/* D* Lite in C; see lattice_dstarlite.h and planners/dstarlite_reference.py.
+/* D* Lite in C; see lattice_dstarlite.h and planners/spec/dstarlite.py.
  *
  * The three lattice searches are one translation unit: this file includes
  * lattice_thetastar.c, which includes lattice_astar.c, so D* Lite uses the

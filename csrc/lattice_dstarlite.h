@@ -1,6 +1,6 @@
 /* D* Lite (Koenig and Likhachev, AAAI 2002, optimized version) on the A*'s 26-connected lattice, in C.
  *
- * A step-for-step port of planners/dstarlite_reference.py (the plain Python
+ * A step-for-step port of planners/spec/dstarlite.py (the plain Python
  * search, which is the specification): the lattice anchored at the original
  * start (anchor + step*(i,j,k), the A*'s packed keys and direction order), a
  * backward search from a virtual goal joined to the valid lattice nodes

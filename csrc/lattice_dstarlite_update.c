@@ -1,5 +1,5 @@
 /* D* Lite in C, when obstacles become known: the edges they block cleared at both ends and the rhs
- * those edges gave recomputed (planners/dstarlite_reference.py, ReferenceDStarLite.obstacles_appeared
+ * those edges gave recomputed (planners/spec/dstarlite.py, ReferenceDStarLite.obstacles_appeared
  * and near_edges).  Part of lattice_dstarlite.c's translation unit, which includes this file after
  * the search's helpers; never compiled on its own.
  */

@@ -1,4 +1,4 @@
-/* Lazy Theta* in C; see lattice_thetastar.h and planners/thetastar_reference.py.
+/* Lazy Theta* in C; see lattice_thetastar.h and planners/spec/thetastar.py.
  *
  * The two lattice searches are one translation unit: this file includes
  * lattice_astar.c, so Lazy Theta* uses the A*'s node table (blocks of g,

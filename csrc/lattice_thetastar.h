@@ -1,6 +1,6 @@
 /* Lazy Theta* (Nash, Koenig and Tovey, AAAI 2010) on the A*'s 26-connected lattice, in C.
  *
- * A step-for-step port of planners/thetastar_reference.py (the plain Python
+ * A step-for-step port of planners/spec/thetastar.py (the plain Python
  * search, which is the specification): the A*'s lattice, packed keys,
  * direction order, heap order, close list, exact motion checks and accurate
  * convergence phase, with any earlier node in exact line of sight as a

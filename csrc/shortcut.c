@@ -1,4 +1,4 @@
-/* Exact shortcutting in C; see shortcut.h and planners/shortcut_reference.py (the
+/* Exact shortcutting in C; see shortcut.h and planners/spec/shortcut.py (the
  * specification: each function here has its namesake there). */
 #include "shortcut.h"
 

@@ -1,6 +1,6 @@
 /* Exact, deterministic shortcutting of a valid path, in C.
  *
- * A step-for-step port of planners/shortcut_reference.py (the plain Python
+ * A step-for-step port of planners/spec/shortcut.py (the plain Python
  * specification): string pulling by exact line of sight, relaxation of each
  * interior vertex toward the point that makes its two segments shortest (the
  * nearest point of its chord, or the apex over the grown ball the chord goes

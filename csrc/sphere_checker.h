@@ -1,6 +1,6 @@
 /* The contract's validity rule for sphere worlds, in plain C99.
  *
- * Shared by the Python extension (toolkit._core) and the C++ OMPL harness in
+ * Shared by the Python extension (spherebench._core) and the C++ OMPL harness in
  * benchmarks/perf/, so both sides of every speed ratio answer with the same
  * code.  Decisions are the closed form of toolkit/geometry.py, written in the
  * same order of operations (compile with -ffp-contract=off so no fused

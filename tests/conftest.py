@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from toolkit.world import world_from_dict
+from spherebench.world import world_from_dict
 
 REPO = Path(__file__).resolve().parent.parent
 WORLDS = REPO / "worlds"

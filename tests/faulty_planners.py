@@ -11,7 +11,7 @@ import time
 
 import numpy as np
 
-from toolkit.planner import Budget, Planner, PlanResult, Problem, Status
+from spherebench.planner import Budget, Planner, PlanResult, Problem, Status
 
 
 class CheatingPlanner(Planner):

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from conftest import WORLDS
 
-from benchmarks import aggregate
-from benchmarks.results import Results
-from toolkit.errors import UsageError
+from spherebench.benchmarks.results import aggregate
+from spherebench.benchmarks.results.load import Results
+from spherebench.errors import UsageError
 
 SINGLE = json.loads((WORLDS / "single.json").read_text())
 
@@ -125,7 +125,7 @@ def test_worlds_that_disagree_under_one_name_are_refused():
 
 def bench(*args, cwd):
     return subprocess.run(
-        [sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
+        [sys.executable, "-m", "spherebench.benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
     )
 
 
@@ -201,7 +201,7 @@ def test_on_several_worlds_the_world_is_the_unit():
 
 
 def test_a_cost_history_may_hold_null_before_the_first_solution(tmp_path):
-    from benchmarks.results import load_results
+    from spherebench.benchmarks.results.load import load_results
 
     document = {
         "format": "spherebench-results/1",

@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from conftest import WORLDS, make_world, sealed_world
 
-from planners.astar import DIRECTIONS, ModifiedAStar, OriginalAStar, pack, unpack
-from toolkit.errors import ParameterError
-from toolkit.geometry import check_path
-from toolkit.metrics import path_length
-from toolkit.planner import Budget, Problem, Status, make_planner
-from toolkit.world import load_world
+from spherebench.errors import ParameterError
+from spherebench.geometry import check_path
+from spherebench.metrics import path_length
+from spherebench.planner import Budget, Problem, Status, make_planner
+from spherebench.planners.lattice.astar import DIRECTIONS, ModifiedAStar, OriginalAStar, pack, unpack
+from spherebench.world import load_world
 
 BUDGET = Budget(30.0)
 

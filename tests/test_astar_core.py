@@ -1,6 +1,6 @@
 """The compiled A* core against the plain-Python reference search.
 
-``planners/astar_reference.py`` is the specification; the core must give the
+``planners/spec/astar.py`` is the specification; the core must give the
 same status, the same path bit for bit, the same expansion, generation,
 convergence-step and collision-check counts, on the paper's worlds and on
 many random ones.  Every returned path is re-proven with the closed form.
@@ -14,10 +14,10 @@ import numpy as np
 import pytest
 from conftest import random_world
 
-from planners.astar_reference import reference_plan
-from toolkit.geometry import check_path
-from toolkit.planner import Budget, Problem, Status, make_planner
-from toolkit.world import load_world, world_from_dict
+from spherebench.geometry import check_path
+from spherebench.planner import Budget, Problem, Status, make_planner
+from spherebench.planners.spec.astar import reference_plan
+from spherebench.world import load_world, world_from_dict
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 

@@ -9,15 +9,15 @@ import sys
 import pytest
 from conftest import WORLDS
 
-from benchmarks.bundled import bundled_worlds, resolve_world
-from toolkit.errors import WorldError
+from spherebench.benchmarks.worlds.bundled import bundled_worlds, resolve_world
+from spherebench.errors import WorldError
 
 PAPER_WORLDS = ["crowded", "cup", "multi", "pocket", "single", "wall"]
 
 
 def bench(*args, cwd):
     return subprocess.run(
-        [sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
+        [sys.executable, "-m", "spherebench.benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
     )
 
 

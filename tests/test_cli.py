@@ -11,16 +11,20 @@ import sys
 import pytest
 from conftest import REPO, WORLDS
 
-from toolkit.geometry import check_path
-from toolkit.metrics import mean_state_clearance, path_clearance, path_length
-from toolkit.world import world_from_dict
+from spherebench.geometry import check_path
+from spherebench.metrics import mean_state_clearance, path_clearance, path_length
+from spherebench.world import world_from_dict
 
 CROWDED = str(WORLDS / "crowded.json")
 
 
 def bench(*args, cwd=REPO, timeout=300):
     return subprocess.run(
-        [sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=timeout
+        [sys.executable, "-m", "spherebench.benchmarks", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
     )
 
 

@@ -33,12 +33,14 @@ else:
 import faulty_planners  # noqa: E402
 from distributed import Client  # noqa: E402
 
-from benchmarks import cli  # noqa: E402
-from benchmarks.cluster import MAX_BATCH_RUNS, connect, make_batches, parse_scheduler  # noqa: E402
-from benchmarks.runner import RunSpec, WorldEntry, run_benchmark  # noqa: E402
-from toolkit.errors import UsageError  # noqa: E402
-from toolkit.planner import Budget, register  # noqa: E402
-from toolkit.world import load_world  # noqa: E402
+from spherebench.benchmarks import cli  # noqa: E402
+from spherebench.benchmarks.running.cluster import connect  # noqa: E402
+from spherebench.benchmarks.running.cluster.protocol import MAX_BATCH_RUNS, make_batches, parse_scheduler  # noqa: E402
+from spherebench.benchmarks.running.runner import run_benchmark  # noqa: E402
+from spherebench.benchmarks.running.specs import RunSpec, WorldEntry  # noqa: E402
+from spherebench.errors import UsageError  # noqa: E402
+from spherebench.planner import Budget, register  # noqa: E402
+from spherebench.world import load_world  # noqa: E402
 
 TESTS = Path(__file__).resolve().parent
 # the planners that give the same path for the same seed, and two anytime ones under --iterations
@@ -150,7 +152,7 @@ def crowded() -> list[WorldEntry]:
 def bench(*args: str) -> tuple[int, str, str]:
     """``bench ARGS`` as a subprocess (its own session, so a test can send it Ctrl-C alone)."""
     done = subprocess.run(
-        [sys.executable, "-m", "benchmarks", *args], cwd=REPO, capture_output=True, text=True, timeout=300
+        [sys.executable, "-m", "spherebench.benchmarks", *args], cwd=REPO, capture_output=True, text=True, timeout=300
     )
     return done.returncode, done.stdout, done.stderr
 
@@ -201,7 +203,9 @@ def test_jobs_and_a_scheduler_together_are_refused(capsys):
 
 
 def test_without_dask_the_option_says_how_to_install_it(monkeypatch):
-    monkeypatch.setitem(sys.modules, "benchmarks.cluster.client", None)  # as if distributed were missing
+    monkeypatch.setitem(
+        sys.modules, "spherebench.benchmarks.running.cluster.client", None
+    )  # as if distributed were missing
     with pytest.raises(UsageError, match=r"needs Dask's distributed scheduler .*spherebench\[dask\]"):
         connect("tcp://127.0.0.1:8786")
 
@@ -222,7 +226,7 @@ class Repeating:
     """A dispatcher that answers every run twice, in reverse order, as a rescheduled batch could."""
 
     def dispatch(self, specs, budget):
-        from toolkit.planner import PlanResult, Status
+        from spherebench.planner import PlanResult, Status
 
         for index in reversed(range(len(specs))):
             for copy in range(2):
@@ -245,8 +249,8 @@ def test_a_batch_lost_with_its_workers_is_an_error_for_each_of_its_runs():
 
     from distributed.scheduler import KilledWorker
 
-    from benchmarks.cluster.client import ClusterSession
-    from benchmarks.runner import make_record
+    from spherebench.benchmarks.running.cluster.client import ClusterSession
+    from spherebench.benchmarks.running.records import make_record
 
     class Lost:
         def result(self):
@@ -320,7 +324,7 @@ def test_a_cluster_run_equals_a_local_run(scheduler, tmp_path):
 
 def test_a_planner_that_hangs_crashes_or_raises_never_takes_a_worker_down(session):
     """Each run is in its own isolated process on the Dask worker: timeout and error, and the benchmark goes on."""
-    from toolkit import planner as registry
+    from spherebench import planner as registry
 
     faulty = (faulty_planners.HangingPlanner, faulty_planners.DyingPlanner, faulty_planners.RaisingPlanner)
     for cls in faulty:
@@ -373,7 +377,7 @@ def test_ctrl_c_writes_what_finished_and_resume_finishes_on_the_cluster_or_here(
     args = ["run", str(WORLDS / "crowded.json"), "--planners", "rrtstar,astar", "--runs", "12"]
     args += ["--time-limit", "0.3", "--json", str(out), "--quiet"]
     process = subprocess.Popen(
-        [sys.executable, "-m", "benchmarks", *args, "--scheduler", scheduler],
+        [sys.executable, "-m", "spherebench.benchmarks", *args, "--scheduler", scheduler],
         cwd=REPO,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
@@ -437,11 +441,11 @@ def test_a_worker_with_another_version_is_refused(processes, capsys, tmp_path):
     wait_for_workers(address, 1)
     out = tmp_path / "out.json"
     status, stdout, stderr = bench_here(capsys, "run", "crowded", "--scheduler", address, "--json", str(out))
-    import toolkit
+    import spherebench
 
     assert (status, stdout) == (2, "")
     assert stderr.count("\n") == 1
     assert stderr.startswith(f"UsageError: --scheduler {address}: worker tcp://127.0.0.1:")
-    assert f"has spherebench 9.9.9-other-{toolkit.__version__}, ompl " in stderr
-    assert f"this machine spherebench {toolkit.__version__}, ompl " in stderr
+    assert f"has spherebench 9.9.9-other-{spherebench.__version__}, ompl " in stderr
+    assert f"this machine spherebench {spherebench.__version__}, ompl " in stderr
     assert not out.exists() and not Path(f"{out}.journal").exists()

@@ -1,6 +1,6 @@
-"""The compiled checker (toolkit._core behind ValidityChecker) against the closed form.
+"""The compiled checker (spherebench._core behind ValidityChecker) against the closed form.
 
-Every answer must be toolkit.geometry's: strict > for obstacles, <= for the
+Every answer must be spherebench.geometry's: strict > for obstacles, <= for the
 wall, exact segment distances; counted one per point, one per motion, the
 same through every entry point.
 """
@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from toolkit import geometry
-from toolkit.validity import ValidityChecker
-from toolkit.world import world_from_dict
+from spherebench import geometry
+from spherebench.validity import ValidityChecker
+from spherebench.world import world_from_dict
 
 
 def make_world(obstacles, *, radius=10.0, rim=0.5, centre=(0.0, 0.0, 0.0)):
@@ -227,12 +227,12 @@ def test_clearance_is_the_nearest_surface():
 
 
 def test_ompl_callbacks_answer_through_the_compiled_checker():
-    # planners/ompl.py hands OMPL the checker's C entry points; the run must still solve,
+    # planners/ompl/adapter.py hands OMPL the checker's C entry points; the run must still solve,
     # count its checks, and return a path the closed form accepts
     from pathlib import Path
 
-    from toolkit.planner import Budget, Problem, make_planner
-    from toolkit.world import load_world
+    from spherebench.planner import Budget, Problem, make_planner
+    from spherebench.world import load_world
 
     world = load_world(Path(__file__).resolve().parent.parent / "worlds" / "crowded.json")
     result = make_planner("rrtconnect").plan(Problem(world), Budget(2.0), seed=3)

@@ -17,14 +17,14 @@ import numpy as np
 import pytest
 from conftest import WORLDS, make_world, sealed_world
 
-from benchmarks.sensing import run_sensing
-from planners.astar import DIRECTIONS
-from planners.astar_reference import ReferenceSearch
-from planners.dstarlite import DStarLite
-from toolkit.geometry import check_path
-from toolkit.planner import Budget, Problem, Status, make_planner
-from toolkit.validity import COMPILED, ValidityChecker
-from toolkit.world import World, load_world, world_from_dict
+from spherebench.benchmarks.running.sensing.robot import run_sensing
+from spherebench.geometry import check_path
+from spherebench.planner import Budget, Problem, Status, make_planner
+from spherebench.planners.lattice.astar import DIRECTIONS
+from spherebench.planners.lattice.dstarlite import DStarLite
+from spherebench.planners.spec.astar import ReferenceSearch
+from spherebench.validity import COMPILED, ValidityChecker
+from spherebench.world import World, load_world, world_from_dict
 
 EDGE = np.linalg.norm(DIRECTIONS, axis=1)
 
@@ -285,10 +285,11 @@ def test_the_session_plans_from_lattice_nodes_only():
 
 FALLBACK_SCRIPT = """
 import json, sys
-from benchmarks.runner import WorldEntry, run_benchmark
-from benchmarks.sensing import SensingOptions
-from toolkit import validity
-from toolkit.world import load_world
+from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.benchmarks.running.runner import run_benchmark
+from spherebench.benchmarks.running.sensing.robot import SensingOptions
+from spherebench import validity
+from spherebench.world import load_world
 assert not validity.COMPILED
 worlds_dir, names, fields = sys.argv[1], sys.argv[2].split(","), json.loads(sys.argv[3])
 entries = [WorldEntry(load_world(f"{worlds_dir}/{name}.json")) for name in names]
@@ -305,8 +306,9 @@ def test_the_pure_python_fallback_gives_the_same_sensing_runs():
     import subprocess
     import sys
 
-    from benchmarks.runner import WorldEntry, run_benchmark
-    from benchmarks.sensing import SensingOptions
+    from spherebench.benchmarks.running.runner import run_benchmark
+    from spherebench.benchmarks.running.sensing.robot import SensingOptions
+    from spherebench.benchmarks.running.specs import WorldEntry
 
     names = ["crowded", "wall"]
     env = {**os.environ, "SPHEREBENCH_PURE_PYTHON": "1"}

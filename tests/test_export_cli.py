@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
-from benchmarks.cli import main
-from toolkit.geometry import check_path
-from toolkit.mesh import load_scene
-from toolkit.world import load_world
+from spherebench.benchmarks.cli import main
+from spherebench.geometry import check_path
+from spherebench.mesh import load_scene
+from spherebench.world import load_world
 
 REPO = Path(__file__).resolve().parents[1]
 SINGLE = str(REPO / "worlds" / "single.json")

@@ -1,6 +1,6 @@
 """The same rules for every planner: objective, simplification, parameters, records, --jobs.
 
-These go through ``benchmarks.runner.run_benchmark`` and the ``bench`` command
+These go through ``spherebench.benchmarks.running.runner.run_benchmark`` and the ``bench`` command
 line, as a user would.
 """
 
@@ -12,14 +12,17 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from benchmarks.cli import main as bench
-from benchmarks.runner import SimplifyOptions, WorldEntry, make_record, plan_runs, run_benchmark, with_objective
-from planners.ompl import FIRST_SOLUTION_REPRODUCIBLE, REPRODUCIBLE
-from toolkit.errors import UsageError
-from toolkit.geometry import check_path
-from toolkit.metrics import path_clearance, path_length
-from toolkit.planner import PlanResult, Simplification, Status, planner_names
-from toolkit.world import load_world
+from spherebench.benchmarks.cli import main as bench
+from spherebench.benchmarks.running.records import make_record
+from spherebench.benchmarks.running.runner import run_benchmark
+from spherebench.benchmarks.running.simplify import SimplifyOptions
+from spherebench.benchmarks.running.specs import WorldEntry, plan_runs, with_objective
+from spherebench.errors import UsageError
+from spherebench.geometry import check_path
+from spherebench.metrics import path_clearance, path_length
+from spherebench.planner import PlanResult, Simplification, Status, planner_names
+from spherebench.planners.ompl.adapter import FIRST_SOLUTION_REPRODUCIBLE, REPRODUCIBLE
+from spherebench.world import load_world
 
 ROOT = Path(__file__).resolve().parents[1]
 SINGLE = WorldEntry(load_world(ROOT / "worlds" / "single.json"), "worlds/single.json")

@@ -15,15 +15,15 @@ import numpy as np
 import pytest
 from conftest import REPO
 
-import planners  # noqa: F401  (registers the planners)
-from benchmarks.cli import main
-from benchmarks.families import FAMILIES, resolve_params
-from benchmarks.families.build import generate
-from benchmarks.families.shapes import cap_lattice, hex_lattice
-from toolkit.errors import WorldError
-from toolkit.geometry import check_path, point_valid
-from toolkit.planner import Budget, Problem, make_planner
-from toolkit.world import load_world, world_from_dict
+import spherebench.planners  # noqa: F401  (registers the planners)
+from spherebench.benchmarks.cli import main
+from spherebench.benchmarks.worlds.families import FAMILIES, resolve_params
+from spherebench.benchmarks.worlds.families.build import generate
+from spherebench.benchmarks.worlds.families.shapes import cap_lattice, hex_lattice
+from spherebench.errors import WorldError
+from spherebench.geometry import check_path, point_valid
+from spherebench.planner import Budget, Problem, make_planner
+from spherebench.world import load_world, world_from_dict
 
 # small worlds, each family's defaults changed a little so --param is exercised too
 CASES = {
@@ -54,11 +54,11 @@ PROCESSES = {
 
 @pytest.fixture(scope="module")
 def processes(tmp_path_factory) -> dict[str, Done]:
-    """``python -m benchmarks generate ARGS --out FOLDER`` for each of PROCESSES, side by side."""
+    """``python -m spherebench.benchmarks generate ARGS --out FOLDER`` for each of PROCESSES, side by side."""
     root = tmp_path_factory.mktemp("processes")
     started = {
         name: subprocess.Popen(
-            [sys.executable, "-m", "benchmarks", "generate", *args, "--out", str(root / name)],
+            [sys.executable, "-m", "spherebench.benchmarks", "generate", *args, "--out", str(root / name)],
             cwd=REPO,
             stdout=subprocess.PIPE,
             stderr=subprocess.PIPE,

@@ -22,8 +22,12 @@ from conftest import REPO, WORLDS
 from plotly.offline import get_plotlyjs
 from scipy import stats
 
-from benchmarks import aggregate, html_charts, html_common, html_report, html_scene
-from benchmarks.results import load_results
+from spherebench.benchmarks.present.html import charts as html_charts
+from spherebench.benchmarks.present.html import common as html_common
+from spherebench.benchmarks.present.html import page as html_report
+from spherebench.benchmarks.present.html import scene as html_scene
+from spherebench.benchmarks.results import aggregate
+from spherebench.benchmarks.results.load import load_results
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = [
@@ -42,7 +46,11 @@ EVIL = "<b>x</b>\"' &amp; </script><!--<script>"
 
 def bench(*args, cwd=REPO, timeout=300):
     return subprocess.run(
-        [sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=timeout
+        [sys.executable, "-m", "spherebench.benchmarks", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
     )
 
 
@@ -448,7 +456,7 @@ def test_the_charts_render_their_traces(opened, run):
     assert page.locator("#progress-0 .scatterlayer .trace path.js-line").count() >= 1
     # the tables agree with the terminal's cells
     first = page.locator("#groups tbody tr").first.locator("td").all_inner_texts()
-    from benchmarks import report_text
+    from spherebench.benchmarks.present import report_tables as report_text
 
     assert [t.strip() for t in first] == [str(c) for c in report_text.group_cells(groups[0])]
 

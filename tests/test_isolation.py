@@ -42,7 +42,7 @@ def test_a_folder_named_like_the_package_in_the_current_directory_is_not_importe
         (here / package).mkdir(parents=True)
         (here / package / "__init__.py").write_text("SHADOW = True\n")
     runner = tmp_path / "bench_script.py"
-    runner.write_text("import sys\nfrom benchmarks.cli import main\nsys.exit(main())\n")
+    runner.write_text("import sys\nfrom spherebench.benchmarks.cli import main\nsys.exit(main())\n")
     out = tmp_path / "r.json"
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), sysconfig.get_paths()["purelib"]])}
     done = subprocess.run(
@@ -78,9 +78,9 @@ def test_a_worker_that_cannot_import_stops_the_benchmark_with_one_line_and_exit_
     done = run_python(
         f"""
         import sys
-        from toolkit import isolation
+        from spherebench import isolation
         isolation.preload("spherebench_no_such_module")
-        from benchmarks.cli import main
+        from spherebench.benchmarks.cli import main
         sys.exit(main(["run", {CROWDED!r}, "--planners", "astar", "--runs", "3", "--json", {str(out)!r}, "--quiet"]))
     """,
         tmp_path,
@@ -98,8 +98,9 @@ def test_a_script_without_a_main_guard_runs_once_and_plans(tmp_path):
     script = tmp_path / "study.py"
     script.write_text(
         textwrap.dedent(f"""
-        from benchmarks.runner import WorldEntry, run_benchmark
-        from toolkit.world import load_world
+        from spherebench.benchmarks.running.specs import WorldEntry
+        from spherebench.benchmarks.running.runner import run_benchmark
+        from spherebench.world import load_world
         result = run_benchmark([WorldEntry(load_world({CROWDED!r}))], ["astar", "rrtconnect"], runs=2,
                                time_limit_s=0.5, jobs=2)
         print("statuses", sorted({{r["status"] for r in result.records}}), len(result.records))
@@ -114,11 +115,11 @@ def test_a_planner_class_defined_in_the_script_is_refused_with_a_clear_message(t
     script = tmp_path / "custom.py"
     script.write_text(
         textwrap.dedent(f"""
-        from planners.astar import ModifiedAStar
-        from toolkit.errors import UsageError
-        from toolkit.isolation import run_isolated
-        from toolkit.planner import Budget, Problem
-        from toolkit.world import load_world
+        from spherebench.planners.lattice.astar import ModifiedAStar
+        from spherebench.errors import UsageError
+        from spherebench.isolation import run_isolated
+        from spherebench.planner import Budget, Problem
+        from spherebench.world import load_world
 
         class MyAStar(ModifiedAStar):
             name = "mine"
@@ -142,9 +143,9 @@ def test_runs_that_end_in_error_still_write_everything_and_exit_1(tmp_path):
         import sys
         sys.path.insert(0, {str(REPO / "tests")!r})
         import faulty_planners
-        from toolkit.planner import register
+        from spherebench.planner import register
         register("raiser", faulty_planners.RaisingPlanner)
-        from benchmarks.cli import main
+        from spherebench.benchmarks.cli import main
         sys.exit(main(["run", {str(WORLDS / "single.json")!r}, "--planners", "raiser,astar", "--runs", "2",
                        "--json", {str(out)!r}, "--csv", {str(table)!r}, "--quiet"]))
     """,

@@ -14,17 +14,17 @@ import textwrap
 import pytest
 from conftest import WORLDS
 
-from planners.ompl import THREADED
-from planners.ompl_table import OMPL_PLANNERS
+from spherebench.planners.ompl.adapter import THREADED
+from spherebench.planners.ompl.table import OMPL_PLANNERS
 
 SLICED = [name for name, info in OMPL_PLANNERS.items() if info.anytime and info.resumable and not info.threaded]
 
 CHILD = textwrap.dedent("""
     import json, os, sys, time
-    import planners
-    from planners.ompl import solve_here
-    from toolkit.planner import Budget, Problem, make_planner
-    from toolkit.world import load_world
+    import spherebench.planners
+    from spherebench.planners.ompl.adapter import solve_here
+    from spherebench.planner import Budget, Problem, make_planner
+    from spherebench.world import load_world
     world = load_world(sys.argv[1])
     out = []
     for name in sys.argv[2].split(","):

@@ -1,4 +1,4 @@
-"""toolkit.mesh: tubes with known volumes, the scene's pieces, every format read back, glTF validity."""
+"""spherebench.mesh: tubes with known volumes, the scene's pieces, every format read back, glTF validity."""
 
 from __future__ import annotations
 
@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 import trimesh
 
-from toolkit import mesh
-from toolkit.errors import UsageError
-from toolkit.geometry import check_path, segment_point_distances
-from toolkit.palette import BOUNDARY_COLOR, planner_colors
-from toolkit.world import world_from_dict
+from spherebench import mesh
+from spherebench.errors import UsageError
+from spherebench.geometry import check_path, segment_point_distances
+from spherebench.palette import BOUNDARY_COLOR, planner_colors
+from spherebench.world import world_from_dict
 
 REPO = Path(__file__).resolve().parents[1]
 SIDES = mesh.TUBE_SIDES
@@ -308,13 +308,13 @@ def test_khronos_validator_catches_a_broken_file(tmp_path, world, records):
 
 
 def test_every_planner_has_its_plot_colour_in_the_glb(world, records):
-    from toolkit import plot
-    from toolkit.palette import PLANNER_PALETTE
-    from toolkit.planner import planner_names
+    from spherebench import plot
+    from spherebench.palette import PLANNER_PALETTE
+    from spherebench.planner import planner_names
 
     over, under = records[0]["path"], records[2]["path"]
     names = planner_names()
-    assert len(names) <= len(PLANNER_PALETTE), "more planners than colours: grow toolkit.palette"
+    assert len(names) <= len(PLANNER_PALETTE), "more planners than colours: grow spherebench.palette"
     # planners still to come take the palette's other colours: all of them must survive the round trip
     names += [f"future{k}" for k in range(len(PLANNER_PALETTE) - len(names))]
     runs = [

@@ -1,4 +1,4 @@
-"""benchmarks.ompl_log: OMPL's own ompl_benchmark_statistics reads our logs into Planner Arena's database."""
+"""spherebench.benchmarks.results.ompl_log: ompl_benchmark_statistics reads our logs into Planner Arena's database."""
 
 from __future__ import annotations
 
@@ -11,10 +11,12 @@ from pathlib import Path
 
 import pytest
 
-from benchmarks import ompl_log, report
-from benchmarks.runner import WorldEntry, run_benchmark
-from toolkit.geometry import check_path
-from toolkit.world import load_world, world_from_dict
+from spherebench.benchmarks.results import ompl_log
+from spherebench.benchmarks.results.write import results_document
+from spherebench.benchmarks.running.runner import run_benchmark
+from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.geometry import check_path
+from spherebench.world import load_world, world_from_dict
 
 REPO = Path(__file__).resolve().parents[1]
 
@@ -113,7 +115,7 @@ def document():
         ),
     ]
     settings = {"runs": 2, "time_limit_s": 1.0, "seed": 1, "planners": ["astar", "rrtstar"]}
-    return report.results_document(records, [WorldEntry(WORLD, "worlds/ball.json")], settings)
+    return results_document(records, [WorldEntry(WORLD, "worlds/ball.json")], settings)
 
 
 def test_header_follows_ompls_layout(document):
@@ -187,7 +189,7 @@ def test_text_that_would_break_the_format_is_flattened(tmp_path, document):
 
 
 def test_a_world_not_in_the_results_is_refused(document):
-    from toolkit.errors import UsageError
+    from spherebench.errors import UsageError
 
     with pytest.raises(UsageError, match="no world named 'nowhere'.*'ball world'"):
         ompl_log.benchmark_log(document, "nowhere")
@@ -202,7 +204,7 @@ def test_real_benchmark_log_becomes_a_planner_arena_database(tmp_path):
         if record["path"] is not None:
             assert check_path(world, record["path"]).valid
     settings = {"runs": 2, "time_limit_s": 0.2, "seed": 3, "planners": planners}
-    document = report.results_document(result.records, [WorldEntry(world, "worlds/single.json")], settings)
+    document = results_document(result.records, [WorldEntry(world, "worlds/single.json")], settings)
     target = tmp_path / "single.log"
     ompl_log.write_benchmark_log(target, document, world.name)
     db = to_database(target.read_text(encoding="utf-8"), tmp_path)

@@ -1,6 +1,6 @@
 """OMPL's planners behind the toolkit interface: the table, the runs, the objective, the simplifier.
 
-Every plan() here runs in a worker process (toolkit.isolation).  Checks
+Every plan() here runs in a worker process (spherebench.isolation).  Checks
 that need OMPL objects themselves (getter defaults, the ported objective, the
 KPIECE trees) run in a throwaway interpreter, so this process never builds an
 OMPL object.
@@ -18,7 +18,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from planners.ompl import (
+from spherebench.errors import ParameterError
+from spherebench.geometry import check_path
+from spherebench.metrics import path_clearance, path_length
+from spherebench.planner import Budget, Problem, Status, make_planner, planner_names
+from spherebench.planners.ompl.adapter import (
     FIRST_SOLUTION_REPRODUCIBLE,
     OMPL_PLANNERS,
     PHASES,
@@ -28,11 +32,7 @@ from planners.ompl import (
     ompl_seed,
     progress_grid,
 )
-from toolkit.errors import ParameterError
-from toolkit.geometry import check_path
-from toolkit.metrics import path_clearance, path_length
-from toolkit.planner import Budget, Problem, Status, make_planner, planner_names
-from toolkit.world import load_world, world_from_dict
+from spherebench.world import load_world, world_from_dict
 
 ROOT = Path(__file__).resolve().parents[1]
 SINGLE = load_world(ROOT / "worlds" / "single.json")  # one sphere across the straight line
@@ -97,7 +97,7 @@ def test_capability_flags_are_the_tables_and_every_planner_reads_them():
 
 def test_declared_defaults_are_what_ompl_reports():
     got = run_script("""
-        from planners.ompl import OMPL_PLANNERS, ompl_getter_defaults
+        from spherebench.planners.ompl.adapter import OMPL_PLANNERS, ompl_getter_defaults
         print(json.dumps({name: ompl_getter_defaults(name) for name in OMPL_PLANNERS}))
     """)
     for name, info in OMPL_PLANNERS.items():
@@ -241,11 +241,11 @@ def test_ported_clearance_objective_behaves_like_ompls():
         import math
         import numpy as np
         from ompl import base as ob
-        from planners import ompl as P
-        from toolkit.metrics import path_clearance
-        from toolkit.planner import Problem
-        from toolkit.validity import ValidityChecker
-        from toolkit.world import load_world
+        from spherebench.planners.ompl import adapter as P
+        from spherebench.metrics import path_clearance
+        from spherebench.planner import Problem
+        from spherebench.validity import ValidityChecker
+        from spherebench.world import load_world
         world = load_world("worlds/crowded.json")
         scene = P._build_scene(Problem(world), ValidityChecker(world), "clearance")
         obj = scene.objective
@@ -277,11 +277,11 @@ def test_kpiece_trees_hold_only_states_and_motions_the_checker_accepted():
     got = run_script("""
         import numpy as np
         from ompl import base as ob, geometric as og, util as ou
-        from planners import ompl as P
-        from toolkit.geometry import motion_valid, point_valid
-        from toolkit.planner import Problem
-        from toolkit.validity import ValidityChecker
-        from toolkit.world import world_from_dict
+        from spherebench.planners.ompl import adapter as P
+        from spherebench.geometry import motion_valid, point_valid
+        from spherebench.planner import Problem
+        from spherebench.validity import ValidityChecker
+        from spherebench.world import world_from_dict
         ou.setLogLevel(ou.LOG_NONE)
         ou.RNG.setSeed(5)
         rng = np.random.default_rng(3)
@@ -318,10 +318,10 @@ def test_kpiece_trees_hold_only_states_and_motions_the_checker_accepted():
 
 def test_solve_here_is_the_workers_code_path_and_times_its_phases():
     got = run_script("""
-        from planners.ompl import PHASES, solve_here
-        from planners.ompl_scene import make_validators
-        from toolkit.planner import Budget, Problem, make_planner
-        from toolkit.world import load_world
+        from spherebench.planners.ompl.adapter import PHASES, solve_here
+        from spherebench.planners.ompl.scene import make_validators
+        from spherebench.planner import Budget, Problem, make_planner
+        from spherebench.world import load_world
         problem = Problem(load_world("worlds/crowded.json"))
         spent, calls = {}, []
         result = solve_here(make_planner("rrtconnect"), problem, Budget(5.0), seed=11, phases=spent)
@@ -348,7 +348,7 @@ def test_solve_here_is_the_workers_code_path_and_times_its_phases():
 
 
 def test_simplifier_shortens_any_planners_path_and_keeps_it_valid():
-    from benchmarks.runner import SimplifyingPlanner
+    from spherebench.benchmarks.running.simplify import SimplifyingPlanner
 
     for name in ("astar", "rrt"):
         result = SimplifyingPlanner(make_planner(name)).plan(Problem(CROWDED), Budget(1.0), seed=4)
@@ -362,7 +362,7 @@ def test_simplifier_shortens_any_planners_path_and_keeps_it_valid():
 
 
 def test_simplifier_is_deterministic_for_a_seed_and_smoothing_stays_valid():
-    from benchmarks.runner import SimplifyingPlanner
+    from spherebench.benchmarks.running.simplify import SimplifyingPlanner
 
     astar = make_planner("astar")
     runs = [

@@ -9,14 +9,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from benchmarks import paper
-from benchmarks.cli import main as bench
-from benchmarks.commands.run import safety_warnings
-from benchmarks.runner import WorldEntry
-from planners.astar import safety_condition_violations
-from toolkit.geometry import check_path, motion_valid
-from toolkit.metrics import path_length
-from toolkit.world import load_world, world_from_dict
+from spherebench.benchmarks.cli import main as bench
+from spherebench.benchmarks.commands.run import safety_warnings
+from spherebench.benchmarks.paper import table1 as paper
+from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.geometry import check_path, motion_valid
+from spherebench.metrics import path_length
+from spherebench.planners.lattice.astar import safety_condition_violations
+from spherebench.world import load_world, world_from_dict
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 STEP = 0.5  # the A* default the paper's safety condition is judged against

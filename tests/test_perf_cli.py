@@ -12,7 +12,7 @@ import sys
 import pytest
 from conftest import REPO
 
-from benchmarks.cli import main
+from spherebench.benchmarks.cli import main
 
 
 @pytest.mark.parametrize(
@@ -39,14 +39,16 @@ def test_an_out_folder_that_cannot_exist_is_refused(capsys, tmp_path):
 
 
 def test_without_the_speed_suite_bench_perf_says_where_it_runs(monkeypatch, capsys):
-    # An installed package holds no benchmarks.perf (it runs from a checkout): bench still
+    # An installed package holds no spherebench.benchmarks.perf (it runs from a checkout): bench still
     # builds its parser, and ``bench perf`` answers in one line with status 2.
-    for name in [n for n in sys.modules if n == "benchmarks.perf" or n.startswith("benchmarks.perf.")]:
+    for name in [
+        n for n in sys.modules if n == "spherebench.benchmarks.perf" or n.startswith("spherebench.benchmarks.perf.")
+    ]:
         monkeypatch.delitem(sys.modules, name)
-    monkeypatch.setitem(sys.modules, "benchmarks.perf", None)  # "import benchmarks.perf" fails
+    monkeypatch.setitem(sys.modules, "spherebench.benchmarks.perf", None)  # "import spherebench.benchmarks.perf" fails
     assert main(["perf", "--quick", "--out", "anywhere"]) == 2
     err = capsys.readouterr().err
-    assert "python -m benchmarks.perf" in err and "checkout" in err
+    assert "python -m spherebench.benchmarks.perf" in err and "checkout" in err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     with pytest.raises(SystemExit) as done:
         main(["--help"])
@@ -54,7 +56,7 @@ def test_without_the_speed_suite_bench_perf_says_where_it_runs(monkeypatch, caps
 
 
 def test_the_figure_is_drawn_from_a_results_file(tmp_path):
-    from benchmarks.perf.figure import write_perf_plot
+    from spherebench.benchmarks.perf.figure import write_perf_plot
 
     results = json.loads((REPO / "benchmarks" / "perf" / "results" / "perf.json").read_text())
     write_perf_plot(results, tmp_path / "perf.png")

@@ -13,10 +13,10 @@ import numpy as np
 import pytest
 from conftest import WORLDS, make_world, sealed_world
 
-from toolkit.geometry import check_path
-from toolkit.isolation import hard_limit_s
-from toolkit.planner import Budget, Problem, Status, make_planner, planner_names
-from toolkit.world import load_world
+from spherebench.geometry import check_path
+from spherebench.isolation import hard_limit_s
+from spherebench.planner import Budget, Problem, Status, make_planner, planner_names
+from spherebench.world import load_world
 
 ALL = planner_names()
 # How far past its limit a planner may report finishing (its last iteration, the
@@ -144,7 +144,7 @@ def test_every_returned_path_is_valid_on_crowded(name):
 @pytest.mark.parametrize("name", [n for n in ALL if reproducibility(n) != "no" and make_planner(n).uses_seed])
 def test_a_reused_worker_gives_the_path_a_fresh_one_gives(name):
     # workers are reused across runs: a run's path must depend on its seed only
-    from toolkit import isolation
+    from spherebench import isolation
 
     world = load_world(WORLDS / "multi.json")
     planner = make_planner(name)

@@ -1,4 +1,4 @@
-"""toolkit.plot: what is drawn (colours, markers, scaling, box plot statistics) and each format, headless."""
+"""spherebench.plot: what is drawn (colours, markers, scaling, box plot statistics) and each format, headless."""
 
 from __future__ import annotations
 
@@ -12,12 +12,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from toolkit import plot
-from toolkit.errors import UsageError
-from toolkit.geometry import check_path
-from toolkit.palette import GOAL_COLOR, OBSTACLE_COLOR, PLANNER_PALETTE, START_COLOR, planner_colors
-from toolkit.planner import planner_names
-from toolkit.world import world_from_dict
+from spherebench import plot
+from spherebench.errors import UsageError
+from spherebench.geometry import check_path
+from spherebench.palette import GOAL_COLOR, OBSTACLE_COLOR, PLANNER_PALETTE, START_COLOR, planner_colors
+from spherebench.planner import planner_names
+from spherebench.world import world_from_dict
 
 REPO = Path(__file__).resolve().parents[1]
 SMALL = {"dpi": 30}
@@ -109,7 +109,7 @@ def test_one_colour_per_planner_and_every_solved_path_drawn(world, records):
 
 
 def test_a_planner_keeps_its_colour_in_pictures_and_meshes_even_when_it_solved_nothing(world, records):
-    from toolkit import mesh
+    from spherebench import mesh
 
     unsolved_first = [records[-1]] + records[:-1]  # prm (no path) is named first: it takes the first colour
     expected = planner_colors(["prm", "astar", "rrtstar"])
@@ -180,7 +180,7 @@ def test_unknown_format_is_refused(tmp_path, world):
 def test_renders_headless_without_pyplot(tmp_path):
     # a display-less machine with an interactive backend asked for: still renders, never imports pyplot
     script = (
-        "import sys; from toolkit import plot; from toolkit.world import load_world; "
+        "import sys; from spherebench import plot; from spherebench.world import load_world; "
         f"plot.write_world_picture(sys.argv[1], load_world({str(REPO / 'worlds' / 'single.json')!r}), "
         "size_in=1, dpi=20); assert 'matplotlib.pyplot' not in sys.modules"
     )
@@ -201,7 +201,7 @@ def test_renders_headless_without_pyplot(tmp_path):
 # --------------------------------------------------------------------------- telling planners apart
 
 # Two planner colours closer than this (CIEDE2000) count as the same: the least
-# difference 24 colours from toolkit.palette's source list allow (its comments say
+# difference 24 colours from spherebench.palette's source list allow (its comments say
 # why).  The first 17 colours, from the unrelaxed rule, keep MIN_FIRST_DELTA_E.  The
 # 9-colour palette this replaced fails both: two of its colours are 13.7 apart, less
 # than 17, and with more planners than colours it gives planners one colour.
@@ -288,7 +288,7 @@ def test_the_colour_difference_is_ciede2000():
 
 def test_every_registered_planner_gets_a_clearly_different_colour():
     names = planner_names()
-    assert len(names) <= len(PLANNER_PALETTE), "more planners than colours: grow toolkit.palette"
+    assert len(names) <= len(PLANNER_PALETTE), "more planners than colours: grow spherebench.palette"
     colors = planner_colors(names)
     assert list(colors) == names
     distance, first, second = closest_pair(colors)

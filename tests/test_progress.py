@@ -1,12 +1,12 @@
-"""benchmarks.progress: drawn on a terminal only, names the run in progress, erases itself."""
+"""spherebench.benchmarks.present.progress: drawn on a terminal only, names the run in progress, erases itself."""
 
 from __future__ import annotations
 
 import io
 import time
 
-from benchmarks.cli import main
-from benchmarks.progress import ProgressBar, progress_line, wanted
+from spherebench.benchmarks.cli import main
+from spherebench.benchmarks.present.progress import ProgressBar, progress_line, wanted
 
 
 class Terminal(io.StringIO):
@@ -111,5 +111,7 @@ def test_bench_run_takes_a_folder_of_worlds_in_name_order(tmp_path):
     assert [w["name"] for w in json.loads(out.read_text())["worlds"]] == ["multi", "single", "crowded"]
     empty = tmp_path / "empty"
     empty.mkdir()
-    done = subprocess.run([sys.executable, "-m", "benchmarks", "run", str(empty)], capture_output=True, text=True)
+    done = subprocess.run(
+        [sys.executable, "-m", "spherebench.benchmarks", "run", str(empty)], capture_output=True, text=True
+    )
     assert done.returncode == 2 and done.stderr.strip().endswith("empty: a folder with no world files (*.json) in it")

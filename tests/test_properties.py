@@ -1,6 +1,6 @@
 """Property-based tests (hypothesis) on random small worlds.
 
-The reference for every property is the closed-form rule in toolkit.geometry,
+The reference for every property is the closed-form rule in spherebench.geometry,
 which shares no code with the shared checker or the A*.
 """
 
@@ -15,13 +15,13 @@ from conftest import make_world
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from planners.astar import DIRECTIONS, ModifiedAStar
-from toolkit import geometry
-from toolkit.errors import WorldError
-from toolkit.metrics import path_length
-from toolkit.planner import Budget, Problem, Status, make_planner
-from toolkit.validity import ValidityChecker
-from toolkit.world import world_from_dict
+from spherebench import geometry
+from spherebench.errors import WorldError
+from spherebench.metrics import path_length
+from spherebench.planner import Budget, Problem, Status, make_planner
+from spherebench.planners.lattice.astar import DIRECTIONS, ModifiedAStar
+from spherebench.validity import ValidityChecker
+from spherebench.world import world_from_dict
 
 coordinate = st.floats(-3.0, 3.0, allow_nan=False)
 point = st.tuples(coordinate, coordinate, coordinate)

@@ -16,9 +16,10 @@ import textwrap
 import pytest
 from conftest import WORLDS
 
-from benchmarks.runner import WorldEntry, run_benchmark
-from toolkit.validity import COMPILED
-from toolkit.world import load_world
+from spherebench.benchmarks.running.runner import run_benchmark
+from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.validity import COMPILED
+from spherebench.world import load_world
 
 pytestmark = pytest.mark.skipif(not COMPILED, reason="compares the compiled core with the fallback")
 
@@ -32,9 +33,10 @@ FIELDS = ("world", "planner", "run", "status", "path", "expanded", "graph_states
 
 SCRIPT = """
 import json, sys
-from benchmarks.runner import WorldEntry, run_benchmark
-from toolkit import validity
-from toolkit.world import load_world
+from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.benchmarks.running.runner import run_benchmark
+from spherebench import validity
+from spherebench.world import load_world
 worlds_dir, cases, fields = sys.argv[1], json.loads(sys.argv[2]), json.loads(sys.argv[3])
 assert not validity.COMPILED
 records = []
@@ -100,14 +102,14 @@ def test_bench_run_without_the_core_says_so_once_and_plans(tmp_path):
         cwd=tmp_path,
     )
     assert done.returncode == 0, done.stderr
-    assert done.stderr.count("the compiled core (toolkit._core) is not installed") == 1
+    assert done.stderr.count("the compiled core (spherebench._core) is not installed") == 1
     assert {r["status"] for r in json.loads(out.read_text())["runs"]} == {"exact"}
 
 
 def test_the_fallback_checker_refuses_the_grid_and_reports_its_broad_phase():
     code = textwrap.dedent("""
-        from toolkit.validity import ValidityChecker
-        from toolkit.world import load_world
+        from spherebench.validity import ValidityChecker
+        from spherebench.world import load_world
         import sys
         checker = ValidityChecker(load_world(sys.argv[1]))
         print(checker.broad_phase, checker.core)
@@ -122,5 +124,5 @@ def test_the_fallback_checker_refuses_the_grid_and_reports_its_broad_phase():
     )
     assert done.stdout.splitlines() == [
         "fcl None",
-        "broad_phase 'grid' needs the compiled core (toolkit._core), which is not installed",
+        "broad_phase 'grid' needs the compiled core (spherebench._core), which is not installed",
     ], done.stderr

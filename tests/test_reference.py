@@ -10,16 +10,16 @@ import sys
 import pytest
 from conftest import WORLDS
 
-from benchmarks.reference import Reference, with_reference
-from toolkit.errors import WorldError
-from toolkit.world import load_world, world_from_dict
+from spherebench.benchmarks.worlds.reference import Reference, with_reference
+from spherebench.errors import WorldError
+from spherebench.world import load_world, world_from_dict
 
 REFERENCE = Reference(length=19.5, planner="bitstar", time_limit_s=5.0, date="2026-01-02")
 
 
 def bench(*args, cwd):
     return subprocess.run(
-        [sys.executable, "-m", "benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
+        [sys.executable, "-m", "spherebench.benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
     )
 
 

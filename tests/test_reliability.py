@@ -13,10 +13,11 @@ import faulty_planners
 import pytest
 from conftest import REPO, WORLDS, make_world, sealed_world
 
-from benchmarks.journal import journal_path, read_journal
-from benchmarks.runner import WorldEntry, run_benchmark
-from toolkit.planner import register
-from toolkit.world import load_world, world_from_dict
+from spherebench.benchmarks.running.journal import journal_path, read_journal
+from spherebench.benchmarks.running.runner import run_benchmark
+from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.planner import register
+from spherebench.world import load_world, world_from_dict
 
 FAULTY = (
     faulty_planners.CheatingPlanner,
@@ -29,7 +30,7 @@ FAULTY = (
 @pytest.fixture(scope="module", autouse=True)
 def faulty_planners_registered():
     """Register the misbehaving planners for this module only (other suites list every planner)."""
-    from toolkit import planner as registry
+    from spherebench import planner as registry
 
     for cls in FAULTY:
         register(cls.name, cls)
@@ -40,7 +41,11 @@ def faulty_planners_registered():
 
 def bench(*args, timeout=300):
     return subprocess.run(
-        [sys.executable, "-m", "benchmarks", *args], cwd=REPO, capture_output=True, text=True, timeout=timeout
+        [sys.executable, "-m", "spherebench.benchmarks", *args],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
     )
 
 
@@ -154,7 +159,11 @@ def test_interrupt_keeps_finished_runs_and_resume_finishes(tmp_path, signal_numb
         str(results),
     ]
     process = subprocess.Popen(
-        [sys.executable, "-m", "benchmarks", *args], cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        [sys.executable, "-m", "spherebench.benchmarks", *args],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     _wait_for_journal_lines(journal_path(results), 4)
     process.send_signal(signal_number)
@@ -287,8 +296,8 @@ def test_unwritable_outputs_fail_before_planning(tmp_path):
 
 
 def test_all_worlds_all_planners_several_seeds_zero_invalid_paths():
-    from toolkit.geometry import check_path
-    from toolkit.planner import planner_names
+    from spherebench.geometry import check_path
+    from spherebench.planner import planner_names
 
     worlds = [WorldEntry(load_world(path), str(path)) for path in sorted(WORLDS.glob("*.json"))]
     planners = [name for name in planner_names() if name not in {cls.name for cls in FAULTY}]
@@ -304,7 +313,7 @@ def test_all_worlds_all_planners_several_seeds_zero_invalid_paths():
 
 
 def test_outputs_get_the_ordinary_file_mode(tmp_path):
-    from toolkit.files import write_atomic
+    from spherebench.files import write_atomic
 
     target = tmp_path / "out.json"
     write_atomic(target, "{}")
@@ -317,8 +326,8 @@ def test_outputs_get_the_ordinary_file_mode(tmp_path):
 def test_the_api_works_from_a_script_read_on_stdin():
     # a worker must not try to re-run "<stdin>" as the main module's file
     script = (
-        "from toolkit.world import load_world\n"
-        "from toolkit.planner import Budget, Problem, make_planner\n"
+        "from spherebench.world import load_world\n"
+        "from spherebench.planner import Budget, Problem, make_planner\n"
         f"world = load_world({str(WORLDS / 'single.json')!r})\n"
         "print(make_planner('rrtconnect').plan(Problem(world), Budget(1.0), seed=1).status)\n"
     )

@@ -1,4 +1,4 @@
-"""``bench run --sensing R``: the robot that discovers the world as it moves (benchmarks/sensing.py).
+"""``bench run --sensing R``: the robot that discovers the world as it moves (benchmarks/running/sensing/robot.py).
 
 Every travelled path is re-proven against the true world here too, and the
 model itself is checked from the records: every move is at most R / 2, every
@@ -16,12 +16,13 @@ import numpy as np
 import pytest
 from conftest import REPO, WORLDS, make_world, sealed_world
 
-from benchmarks.runner import WorldEntry, run_benchmark
-from benchmarks.sensing import SensingOptions, SensingResult, replan_seed, run_sensing
-from toolkit.geometry import check_path, norms
-from toolkit.metrics import path_length
-from toolkit.planner import Budget, Problem, Status, make_planner
-from toolkit.world import load_world
+from spherebench.benchmarks.running.runner import run_benchmark
+from spherebench.benchmarks.running.sensing.robot import SensingOptions, SensingResult, replan_seed, run_sensing
+from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.geometry import check_path, norms
+from spherebench.metrics import path_length
+from spherebench.planner import Budget, Problem, Status, make_planner
+from spherebench.world import load_world
 
 PLANNERS = ["astar", "astar-w1", "dstarlite", "rrtconnect"]
 TRAP_WORLDS = ["crowded", "cup", "wall", "pocket"]
@@ -148,7 +149,11 @@ def test_the_options_refuse_a_radius_that_is_not_a_finite_number_above_zero(valu
 
 def bench(*args, timeout=300):
     return subprocess.run(
-        [sys.executable, "-m", "benchmarks", *args], cwd=REPO, capture_output=True, text=True, timeout=timeout
+        [sys.executable, "-m", "spherebench.benchmarks", *args],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
     )
 
 
@@ -209,7 +214,7 @@ def test_increment_is_half_the_radius():
 
 
 def test_pictures_and_meshes_fade_the_obstacles_no_run_sensed():
-    from toolkit import mesh, palette, plot
+    from spherebench import mesh, palette, plot
 
     world = load_world(WORLDS / "multi.json")
     records = [
@@ -247,8 +252,8 @@ def test_a_run_out_of_time_is_a_timeout():
 
 
 def test_the_notices_say_how_anytime_planners_are_budgeted():
-    from benchmarks.sensing import THREADED_PLAN_SHARE
-    from benchmarks.sensing_runs import notices
+    from spherebench.benchmarks.running.sensing.robot import THREADED_PLAN_SHARE
+    from spherebench.benchmarks.running.sensing.runs import notices
 
     lines = notices(["astar", "rrtstar", "prm"], SensingOptions(2.0), None, 1.0)
     assert "within 2 of their grown surface" in lines[0] and "at most 1 between looks" in lines[0]

@@ -1,11 +1,11 @@
-"""Exact shortcutting (``planners/shortcut.py``) and the lattice planners' lengths, against known optima.
+"""Exact shortcutting (``planners/lattice/shortcut.py``) and the lattice planners' lengths, against known optima.
 
 Oracles: the free-space bound of 26-connected lattice paths (1.12809, reached in
 the direction (0.886, 0.367, 0.282)); the straight segment in an empty world; the
 closed-form shortest path round one sphere; the tangent construction for one
 vertex; the exact re-check of every path; the same path for the same input; and
 the compiled shortcutting against its plain-Python specification
-(``planners/shortcut_reference.py``): the same path bit for bit, the same checks.
+(``planners/spec/shortcut.py``): the same path bit for bit, the same checks.
 """
 
 from __future__ import annotations
@@ -16,12 +16,12 @@ import numpy as np
 import pytest
 from conftest import WORLDS, make_world
 
-from planners.shortcut import shortcut_path
-from planners.shortcut_reference import Shortcut, reference_shortcut
-from toolkit.geometry import check_path
-from toolkit.planner import Budget, Problem, Status, make_planner
-from toolkit.validity import COMPILED, ValidityChecker
-from toolkit.world import load_world
+from spherebench.geometry import check_path
+from spherebench.planner import Budget, Problem, Status, make_planner
+from spherebench.planners.lattice.shortcut import shortcut_path
+from spherebench.planners.spec.shortcut import Shortcut, reference_shortcut
+from spherebench.validity import COMPILED, ValidityChecker
+from spherebench.world import load_world
 
 # the cost of the cheapest lattice path per unit of straight distance is w . u for a unit u with
 # sorted components, w = (1, sqrt 2 - 1, sqrt 3 - sqrt 2); its maximum is |w|, at u = w / |w|

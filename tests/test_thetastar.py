@@ -1,7 +1,7 @@
 """Lazy Theta* (``thetastar``): the compiled core against its plain-Python specification, and what
 makes it any-angle.
 
-``planners/thetastar_reference.py`` is the specification; the core
+``planners/spec/thetastar.py`` is the specification; the core
 (``csrc/lattice_thetastar.c``) must give the same status, the same path bit for
 bit, the same expansion, generation, convergence-step and collision-check
 counts, on the paper's worlds and on many random ones, and so must the
@@ -21,11 +21,11 @@ import numpy as np
 import pytest
 from conftest import random_world
 
-from planners.thetastar_reference import ReferenceThetaSearch, reference_plan
-from toolkit.geometry import check_path
-from toolkit.planner import Budget, Problem, Status, make_planner
-from toolkit.validity import COMPILED
-from toolkit.world import load_world, world_from_dict
+from spherebench.geometry import check_path
+from spherebench.planner import Budget, Problem, Status, make_planner
+from spherebench.planners.spec.thetastar import ReferenceThetaSearch, reference_plan
+from spherebench.validity import COMPILED
+from spherebench.world import load_world, world_from_dict
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 PAPER = ("single", "multi", "crowded", "cup", "wall", "pocket")
@@ -100,7 +100,7 @@ class CountingSearch(ReferenceThetaSearch):
 def test_the_cases_exercise_both_outcomes_and_the_lazy_repair(monkeypatch):
     # the comparisons above prove less than they claim unless the searches end both ways and
     # SetVertex's repair (a parent out of sight replaced by the best expanded neighbour) happens
-    import planners.thetastar_reference as spec
+    import spherebench.planners.spec.thetastar as spec
 
     monkeypatch.setattr(spec, "ReferenceThetaSearch", CountingSearch)
     statuses = set()
@@ -197,9 +197,10 @@ FIELDS = ("world", "planner", "run", "status", "path", "expanded", "collision_ch
 
 SCRIPT = """
 import json, sys
-from benchmarks.runner import WorldEntry, run_benchmark
-from toolkit import validity
-from toolkit.world import load_world
+from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.benchmarks.running.runner import run_benchmark
+from spherebench import validity
+from spherebench.world import load_world
 worlds_dir, cases, fields = sys.argv[1], json.loads(sys.argv[2]), json.loads(sys.argv[3])
 assert not validity.COMPILED
 records = []
@@ -213,7 +214,8 @@ print(json.dumps(records))
 
 @needs_core
 def test_the_fallback_gives_the_same_paths_and_counts_as_the_compiled_core():
-    from benchmarks.runner import WorldEntry, run_benchmark
+    from spherebench.benchmarks.running.runner import run_benchmark
+    from spherebench.benchmarks.running.specs import WorldEntry
 
     env = {**os.environ, "SPHEREBENCH_PURE_PYTHON": "1"}
     done = subprocess.run(

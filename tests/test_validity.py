@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from conftest import make_world
 
-from toolkit import geometry
-from toolkit.metrics import path_clearance, path_length
-from toolkit.validity import ValidityChecker
+from spherebench import geometry
+from spherebench.metrics import path_clearance, path_length
+from spherebench.validity import ValidityChecker
 
 # One obstacle of radius 1 at the origin, rim 0.5: grown radius exactly 1.5.
 ONE = make_world([((0.0, 0.0, 0.0), 1.0)], rim=0.5)
@@ -152,7 +152,7 @@ def test_check_path_reasons():
 def test_fcl_and_grid_broad_phases_give_the_same_answers_and_counts(world_name):
     from conftest import WORLDS
 
-    from toolkit.world import load_world
+    from spherebench.world import load_world
 
     world = load_world(WORLDS / f"{world_name}.json")
     grid, tree = ValidityChecker(world), ValidityChecker(world, broad_phase="fcl")

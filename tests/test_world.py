@@ -8,8 +8,8 @@ import math
 import pytest
 from conftest import WORLDS
 
-from toolkit.errors import WorldError
-from toolkit.world import load_world, world_from_dict
+from spherebench.errors import WorldError
+from spherebench.world import load_world, world_from_dict
 
 BASE = {
     "boundary": {"center": [0, 0, 0], "radius": 10.0},
@@ -60,7 +60,7 @@ def test_shipped_worlds_load(name):
 
 @pytest.mark.parametrize("name", ["single", "multi", "crowded"])
 def test_shipped_worlds_block_the_straight_line(name):
-    from toolkit.geometry import motion_valid
+    from spherebench.geometry import motion_valid
 
     world = load_world(WORLDS / f"{name}.json")
     assert not motion_valid(world, world.start, world.goal)

@@ -1,6 +1,6 @@
 """The toolkit's one exception family.
 
-Outcomes of planning are values (see ``toolkit.planner.Status``); exceptions are
+Outcomes of planning are values (see ``spherebench.planner.Status``); exceptions are
 reserved for misuse and bad input, and all of them derive from
 ``SpherebenchError`` so the command line can turn any of them into one line
 and exit status 2.

@@ -8,7 +8,7 @@ import tempfile
 from pathlib import Path
 from typing import Any
 
-from toolkit.errors import SpherebenchError, UsageError
+from spherebench.errors import SpherebenchError, UsageError
 
 
 def check_writable(path: str | Path, what: str) -> Path:

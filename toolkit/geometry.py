@@ -1,7 +1,7 @@
 """The contract's validity rule and distances, in closed form with numpy.
 
 This module is the reference: it shares no broad phase with the checker in
-``toolkit.validity`` (the compiled grid or FCL's tree), so the two check each
+``spherebench.validity`` (the compiled grid or FCL's tree), so the two check each
 other, and every path a planner returns is re-proven here before it is
 recorded.  Its arithmetic is the checker's, operation for operation (see
 ``norms``), so they agree to the last bit.
@@ -22,7 +22,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from toolkit.world import World
+from spherebench.world import World
 
 
 def norms(vectors) -> np.ndarray:

@@ -48,14 +48,14 @@ from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from typing import TYPE_CHECKING
 
-from toolkit.errors import UsageError, WorkerStartError
-from toolkit.planner import Budget, PlanResult, Problem, Status
+from spherebench.errors import UsageError, WorkerStartError
+from spherebench.planner import Budget, PlanResult, Problem, Status
 
 if TYPE_CHECKING:
-    from toolkit.planner import Planner
+    from spherebench.planner import Planner
 
 # what the fork server imports before it forks (callers add theirs with ``preload``)
-_PRELOAD = ["numpy", "fcl", "toolkit.validity"]
+_PRELOAD = ["numpy", "fcl", "spherebench.validity"]
 # A run keeps its OMPL objects alive (destroying some of them crashes OMPL 2.0.1), so a
 # worker's memory grows with its runs: it is retired after this many.
 RUNS_PER_WORKER = 50
@@ -138,7 +138,7 @@ def _parent_import_path():
 def _imported_files() -> dict[str, str | None]:
     """Where each preloaded module that this process has imported came from, and whether the core is compiled."""
     files = {name: getattr(sys.modules[name], "__file__", None) for name in _PRELOAD if name in sys.modules}
-    validity = sys.modules.get("toolkit.validity")
+    validity = sys.modules.get("spherebench.validity")
     if validity is not None:
         files["compiled core"] = str(validity.COMPILED)
     return files

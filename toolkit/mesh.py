@@ -7,7 +7,7 @@ This is the only module that imports ``trimesh``.  The scene holds:
   safety rim, translucent): the surface a valid path may not cross;
 * start and goal markers (green and vermillion balls);
 * each solved run's path swept into a tube (STL and OBJ cannot hold a bare
-  polyline), one colour per planner (``toolkit.palette``).
+  polyline), one colour per planner (``spherebench.palette``).
 
 Node names say what each piece is: ``boundary``, ``obstacle 3``,
 ``rim shell 3``, ``start``, ``goal``, ``path astar run 0``; the paths of one
@@ -24,7 +24,7 @@ What each format keeps (chosen by the file's extension, see ``EXPORTERS``):
 * ``.ply``: one mesh, vertex colours with alpha.
 * ``.stl``: one mesh, geometry only.
 
->>> from toolkit.world import world_from_dict
+>>> from spherebench.world import world_from_dict
 >>> world = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
 ...     "obstacles": [{"center": [0, 0, 0], "radius": 2}], "safety_rim": 0.3,
 ...     "start": [-5, 0, 0], "goal": [5, 0, 0]})
@@ -47,9 +47,9 @@ from typing import Any, cast
 import numpy as np
 import trimesh
 
-from toolkit.errors import UsageError
-from toolkit.files import format_of, write_atomic
-from toolkit.palette import (
+from spherebench.errors import UsageError
+from spherebench.files import format_of, write_atomic
+from spherebench.palette import (
     BOUNDARY_COLOR,
     GOAL_COLOR,
     OBSTACLE_COLOR,
@@ -59,7 +59,7 @@ from toolkit.palette import (
     never_sensed,
     planner_colors,
 )
-from toolkit.world import World
+from spherebench.world import World
 
 # Sizes relative to the boundary radius R, so every world looks alike.
 TUBE_RADIUS_FRACTION = 0.01  # 0.1 in a world of radius 10: thinner than the usual 0.3 rim

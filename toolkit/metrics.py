@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from toolkit.geometry import segment_point_distances
-from toolkit.world import World
+from spherebench.geometry import segment_point_distances
+from spherebench.world import World
 
 
 def path_length(path) -> float:

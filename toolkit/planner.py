@@ -13,7 +13,7 @@ scikit-learn's estimator convention:
 * Constructors only store their keyword parameters; ``get_params()`` reads
   them back (with defaults filled in) for the benchmark record.
 
->>> from toolkit.planner import make_planner, planner_names
+>>> from spherebench.planner import make_planner, planner_names
 >>> 'astar' in planner_names() and 'rrtstar' in planner_names()
 True
 >>> make_planner('astar', step=0.25).get_params()['step']
@@ -29,8 +29,8 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from toolkit.errors import ParameterError
-from toolkit.world import World
+from spherebench.errors import ParameterError
+from spherebench.world import World
 
 
 class Status(str, enum.Enum):

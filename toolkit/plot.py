@@ -9,7 +9,7 @@ uses pyplot itself.
 
 * ``world_figure``: the world in 3D (obstacles as spheres, the boundary as a
   faint wire ball, start and goal marked, equal axis scaling) with each
-  solved run's path, one colour per planner (``toolkit.palette``).
+  solved run's path, one colour per planner (``spherebench.palette``).
 * ``benchmark_figure``: per world, that 3D view beside box plots of time,
   path length and clearance per planner (as Planner Arena draws them) and,
   when any run carries a ``cost_history``, the best cost over time.  The
@@ -20,7 +20,7 @@ uses pyplot itself.
 * ``write_figure`` / ``write_world_picture`` / ``write_benchmark_plot``: the
   format comes from the extension (``FORMATS``); files are written atomically.
 
->>> from toolkit.world import world_from_dict
+>>> from spherebench.world import world_from_dict
 >>> world = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
 ...     "obstacles": [{"center": [0, 0, 0], "radius": 2}], "start": [-5, 0, 0], "goal": [5, 0, 0]})
 >>> figure_bytes(world_figure(world, size_in=2, dpi=30), ".png")[:8]
@@ -43,10 +43,10 @@ from matplotlib.layout_engine import ConstrainedLayoutEngine
 from matplotlib.lines import Line2D
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" projection)
 
-from toolkit.errors import UsageError
-from toolkit.files import format_of, write_atomic
-from toolkit.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR, never_sensed, planner_colors
-from toolkit.world import World
+from spherebench.errors import UsageError
+from spherebench.files import format_of, write_atomic
+from spherebench.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR, never_sensed, planner_colors
+from spherebench.world import World
 
 # extension -> matplotlib format name
 FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf"}

@@ -5,13 +5,13 @@ OMPL planner) asks one ``ValidityChecker`` per run, so they all answer to the
 same rule and their collision checks are counted the same way.
 
 How a query is answered: point and motion questions go to the compiled core
-(``toolkit._core``, C sources in ``csrc/``).  Its broad phase is a uniform grid
+(``spherebench._core``, C sources in ``csrc/``).  Its broad phase is a uniform grid
 over the boundary's bounding cube, cells about one obstacle across and at most
 ~8 per obstacle, listing each obstacle (grown by the safety rim plus a
 hair-thin margin) in every cell its box touches; the obstacles listed in the
 cells a query touches are then decided in closed form, with the contract's
 strict inequalities, in the same order of floating-point operations as
-``toolkit.geometry`` (no sampling resolution, no tolerance).  For obstacles
+``spherebench.geometry`` (no sampling resolution, no tolerance).  For obstacles
 spread through the arena a query looks at O(1) obstacles whatever their
 number.  Clearance (a nearest-surface distance, rarely asked) uses FCL's
 dynamic AABB tree, built on the first such question.
@@ -24,7 +24,7 @@ no numpy, no Python frame per call.  They count exactly like ``point_valid`` and
 
 Without the compiled core (an install without a C compiler, or
 ``SPHEREBENCH_PURE_PYTHON=1``) the same class answers through FCL's AABB tree
-and the numpy closed form of ``toolkit.geometry`` (the same operations in the
+and the numpy closed form of ``spherebench.geometry`` (the same operations in the
 same order as the C code, so the same answers), and the entry points are
 Python functions: everything works, slower.
 """
@@ -37,27 +37,27 @@ from typing import Any
 import fcl
 import numpy as np
 
-from toolkit.geometry import norms
-from toolkit.world import World
+from spherebench.geometry import norms
+from spherebench.world import World
 
 
 def _compiled_core() -> Any:
-    """``toolkit._core``, or None without it (or when ``SPHEREBENCH_PURE_PYTHON`` asks for the fallback)."""
+    """``spherebench._core``, or None without it (or when ``SPHEREBENCH_PURE_PYTHON`` asks for the fallback)."""
     if os.environ.get("SPHEREBENCH_PURE_PYTHON", "") not in ("", "0"):
         return None
     try:
-        from toolkit import _core  # type: ignore[attr-defined]  # a C extension: no type information
+        from spherebench import _core  # type: ignore[attr-defined]  # a C extension: no type information
     except ImportError:  # an install without a C compiler: the pure-Python fallback
         return None
     return _core
 
 
 CORE: Any = _compiled_core()
-"""The compiled core module (``toolkit._core``), or None: the checker and the A* core in C."""
+"""The compiled core module (``spherebench._core``), or None: the checker and the A* core in C."""
 COMPILED = CORE is not None
 """Whether the compiled core is in use."""
 MISSING_CORE_NOTE = (
-    "note: the compiled core (toolkit._core) is not installed, so the checker runs on FCL's broad "
+    "note: the compiled core (spherebench._core) is not installed, so the checker runs on FCL's broad "
     "phase with numpy and the A* in plain Python: the same answers, slower (the A* 35-95x, "
     "OMPL's planners 4-13x); install with a C compiler to get it"
 )
@@ -117,7 +117,7 @@ class CheckCounts:
 class ValidityChecker:
     """Point, motion and clearance queries for one world.
 
-    >>> from toolkit.world import world_from_dict
+    >>> from spherebench.world import world_from_dict
     >>> w = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
     ...     "obstacles": [{"center": [0, 0, 0], "radius": 1}], "safety_rim": 0.5,
     ...     "start": [-5, 0, 0], "goal": [5, 0, 0]})
@@ -138,7 +138,7 @@ class ValidityChecker:
         if broad_phase not in BROAD_PHASES:
             raise ValueError(f"broad_phase must be one of {', '.join(BROAD_PHASES)}, got {broad_phase!r}")
         if broad_phase == "grid" and not COMPILED:
-            raise ValueError("broad_phase 'grid' needs the compiled core (toolkit._core), which is not installed")
+            raise ValueError("broad_phase 'grid' needs the compiled core (spherebench._core), which is not installed")
         self.world = world
         self.broad_phase = broad_phase
         self._wall = world.boundary.radius - world.safety_rim
@@ -168,7 +168,7 @@ class ValidityChecker:
 
     @property
     def core(self):
-        """The compiled checker (``toolkit._core.Checker``) the A* core searches with; None without it."""
+        """The compiled checker (``spherebench._core.Checker``) the A* core searches with; None without it."""
         return self._core if COMPILED else None
 
     def _build_tree(self) -> None:
@@ -219,7 +219,7 @@ class ValidityChecker:
         return np.array(sorted(k for k in found if k is not None), dtype=np.intp)
 
     def _fcl_motions_valid_from(self, p: np.ndarray, targets: np.ndarray) -> np.ndarray:
-        # The compiled checker's tests, term for term (see toolkit.geometry.norms): both
+        # The compiled checker's tests, term for term (see spherebench.geometry.norms): both
         # endpoints inside the wall and clear of every candidate, and the exact segment clear.
         ok = norms(targets - self._centre) <= self._wall
         ok &= norms(p - self._centre)[0] <= self._wall

@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 
-from toolkit.errors import WorldError
-from toolkit.files import read_json
+from spherebench.errors import WorldError
+from spherebench.files import read_json
 
 DEFAULT_GOAL_TOLERANCE = 0.02
 DEFAULT_SAFETY_RIM = 0.0
@@ -75,7 +75,7 @@ class World:
     """A sphere world, immutable.  Lengths are in the world's own units.
 
     ``obstacles`` are the real spheres; the safety rim is added when validity
-    is decided (see ``toolkit.geometry``), never stored in the radii.
+    is decided (see ``spherebench.geometry``), never stored in the radii.
     ``generator`` is how ``bench generate`` made the world (family, params,
     seed, index, solvable), or None for a world written by hand.
     ``reference`` is the shortest valid path length ``bench reference`` found

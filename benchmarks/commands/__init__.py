@@ -1,1 +1,1 @@
-"""One module per ``bench`` subcommand (see ``benchmarks.cli``)."""
+"""One module per ``bench`` subcommand (see ``spherebench.benchmarks.cli``)."""

@@ -2,8 +2,8 @@
 
 The format comes from the extension of --out:
 
-* ``.glb``, ``.gltf``, ``.obj``, ``.stl``, ``.ply``: the 3D scene (``toolkit.mesh``);
-* ``.png``, ``.svg``, ``.pdf``: the world drawn in 3D (``toolkit.plot``);
+* ``.glb``, ``.gltf``, ``.obj``, ``.stl``, ``.ply``: the 3D scene (``spherebench.mesh``);
+* ``.png``, ``.svg``, ``.pdf``: the world drawn in 3D (``spherebench.plot``);
 * ``.log``: the OMPL benchmark log of this world's runs (needs --results).
 
 With --results, the solved paths of this world's runs (matched by the world's
@@ -15,12 +15,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from benchmarks import ompl_log, options
-from benchmarks.bundled import resolve_world
-from benchmarks.results import load_results
-from toolkit.errors import UsageError
-from toolkit.files import check_writable
-from toolkit.world import load_world
+from spherebench.benchmarks.commands import arguments as options
+from spherebench.benchmarks.results import ompl_log
+from spherebench.benchmarks.results.load import load_results
+from spherebench.benchmarks.worlds.bundled import resolve_world
+from spherebench.errors import UsageError
+from spherebench.files import check_writable
+from spherebench.world import load_world
 
 MESH_FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")
 PICTURE_FORMATS = (".png", ".svg", ".pdf")
@@ -81,11 +82,11 @@ def main(args: argparse.Namespace) -> int:
             )
 
     if suffix in MESH_FORMATS:
-        from toolkit.mesh import write_mesh
+        from spherebench.mesh import write_mesh
 
         write_mesh(args.out, world, records, rim_shells=args.rim_shells, tube_radius=args.tube_radius)
     elif suffix in PICTURE_FORMATS:
-        from toolkit.plot import write_world_picture
+        from spherebench.plot import write_world_picture
 
         write_world_picture(args.out, world, records)
     else:

@@ -14,11 +14,11 @@ import sys
 import textwrap
 from pathlib import Path
 
-from benchmarks import report
-from benchmarks.families import FAMILIES, family, resolve_params
-from benchmarks.families.build import GenerationError, generate
-from toolkit.errors import UsageError
-from toolkit.files import write_atomic
+from spherebench.benchmarks.present.formats import columns, write_stdout
+from spherebench.benchmarks.worlds.families import FAMILIES, family, resolve_params
+from spherebench.benchmarks.worlds.families.build import GenerationError, generate
+from spherebench.errors import UsageError
+from spherebench.files import write_atomic
 
 
 def whole_number(text: str) -> int:
@@ -69,7 +69,7 @@ def family_text(name: str) -> str:
     rows = [("parameter", "type", "default", "range", "meaning")]
     for p in chosen.params:
         rows.append((p.name, p.kind.__name__, json.dumps(p.default), p.describe_range(), p.doc))
-    return f"{name}: {chosen.summary}\n" + report.columns(rows)
+    return f"{name}: {chosen.summary}\n" + columns(rows)
 
 
 def families_text(names=None) -> str:
@@ -78,7 +78,7 @@ def families_text(names=None) -> str:
 
 def main(args: argparse.Namespace) -> int:
     if args.list:
-        report.write_stdout(families_text([family(args.family).name] if args.family else None))
+        write_stdout(families_text([family(args.family).name] if args.family else None))
         return 0
     if args.family is None:
         raise UsageError(f"generate: name a family ({', '.join(FAMILIES)}), or see them with --list")

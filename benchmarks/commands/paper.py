@@ -6,11 +6,12 @@ import argparse
 import json
 import sys
 
-from benchmarks import options, paper
-from benchmarks.commands.run import safety_warnings
-from benchmarks.report import environment
-from toolkit.errors import UsageError
-from toolkit.files import check_writable, write_atomic
+from spherebench.benchmarks.commands import arguments as options
+from spherebench.benchmarks.commands.run import safety_warnings
+from spherebench.benchmarks.paper import table1 as paper
+from spherebench.benchmarks.results.machine import environment
+from spherebench.errors import UsageError
+from spherebench.files import check_writable, write_atomic
 
 DEFAULT_SWEEP = ",".join(f"{w:g}" for w in paper.SWEEP_WEIGHTS)
 

@@ -2,27 +2,27 @@
 
 The suite lives in the repository, not in the installed package (it needs the
 checkout's worlds, C++ harness and optional alternatives): from a checkout,
-``bench perf`` and ``python -m benchmarks.perf`` run it; in an installed
-package without ``benchmarks.perf``, ``bench perf`` says so in one line and
+``bench perf`` and ``python -m spherebench.benchmarks.perf`` run it; in an installed
+package without ``spherebench.benchmarks.perf``, ``bench perf`` says so in one line and
 exits with status 2.  Building the parser imports only the suite's options
-(``benchmarks.perf.options``, standard library only), never the suite.
+(``spherebench.benchmarks.perf.options``, standard library only), never the suite.
 """
 
 from __future__ import annotations
 
 import argparse
 
-from toolkit.errors import UsageError
+from spherebench.errors import UsageError
 
-ABSENT = "bench perf runs from a checkout of the repository: python -m benchmarks.perf"
+ABSENT = "bench perf runs from a checkout of the repository: python -m spherebench.benchmarks.perf"
 
 
 def _suite_options():
-    """``benchmarks.perf.options.add_arguments``, or None when the speed suite is not installed."""
+    """``spherebench.benchmarks.perf.options.add_arguments``, or None when the speed suite is not installed."""
     try:
-        from benchmarks.perf.options import add_arguments
+        from spherebench.benchmarks.perf.options import add_arguments
     except ModuleNotFoundError as error:
-        if error.name in ("benchmarks.perf", "benchmarks.perf.options"):
+        if error.name in ("spherebench.benchmarks.perf", "spherebench.benchmarks.perf.options"):
             return None
         raise  # something the suite needs is missing: say so
     return add_arguments
@@ -53,6 +53,6 @@ def absent(args: argparse.Namespace) -> int:
 
 
 def main(args: argparse.Namespace) -> int:
-    from benchmarks.perf.suite import main_with
+    from spherebench.benchmarks.perf.suite import main_with
 
     return main_with(args)

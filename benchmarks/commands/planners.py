@@ -6,9 +6,9 @@ import argparse
 import json
 from typing import Any
 
-from benchmarks import report
-from toolkit.errors import UsageError
-from toolkit.planner import make_planner, planner_names
+from spherebench.benchmarks.present.formats import columns, write_stdout
+from spherebench.errors import UsageError
+from spherebench.planner import make_planner, planner_names
 
 
 def add_parser(subparsers) -> None:
@@ -55,7 +55,7 @@ def planner_table(descriptions: list[dict[str, Any]]) -> str:
         rows.append(
             (d["name"], d["implementation"], _yes(d["asymptotically_optimal"]), _yes(d["anytime"]), d["reproducible"])
         )
-    return report.columns(rows)
+    return columns(rows)
 
 
 def parameter_table(description: dict[str, Any]) -> str:
@@ -64,7 +64,7 @@ def parameter_table(description: dict[str, Any]) -> str:
     for p in description["params"]:
         default = "auto" if p["default"] is None else json.dumps(p["default"])
         rows.append((p["name"], p["type"], default, p["range"], p["doc"]))
-    return report.columns(rows)
+    return columns(rows)
 
 
 def main(args: argparse.Namespace) -> int:
@@ -75,12 +75,12 @@ def main(args: argparse.Namespace) -> int:
             raise UsageError(f"unknown planner {name!r}; known planners: {', '.join(known)}")
     descriptions = [describe(name) for name in names]
     if args.json:
-        report.write_stdout(json.dumps(descriptions, indent=1))
+        write_stdout(json.dumps(descriptions, indent=1))
         return 0
     parts = [planner_table(descriptions)]
     for d in descriptions:
         parts.append(f"{d['name']}: {d['summary']}\n" + (parameter_table(d) if d["params"] else "(no parameters)"))
-    report.write_stdout("\n\n".join(parts))
+    write_stdout("\n\n".join(parts))
     return 0
 
 

@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import argparse
 
-from benchmarks.results import load_results
-from toolkit.errors import UsageError
-from toolkit.files import check_writable
+from spherebench.benchmarks.results.load import load_results
+from spherebench.errors import UsageError
+from spherebench.files import check_writable
 
 
 def add_parser(subparsers) -> None:
@@ -33,7 +33,7 @@ def add_parser(subparsers) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from toolkit.plot import plot_format, write_benchmark_plot
+    from spherebench.plot import plot_format, write_benchmark_plot
 
     plot_format(args.out, "--out")
     check_writable(args.out, "--out")

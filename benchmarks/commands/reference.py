@@ -6,12 +6,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from benchmarks import options, report
-from benchmarks.reference import REFERENCE_PLANNERS, find_reference, with_reference
-from benchmarks.runner import WorldEntry
-from toolkit.errors import UsageError
-from toolkit.files import check_writable, write_atomic
-from toolkit.world import load_world
+from spherebench.benchmarks.commands import arguments as options
+from spherebench.benchmarks.present.formats import columns, write_stdout
+from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.benchmarks.worlds.reference import REFERENCE_PLANNERS, find_reference, with_reference
+from spherebench.errors import UsageError
+from spherebench.files import check_writable, write_atomic
+from spherebench.world import load_world
 
 
 def add_parser(subparsers) -> None:
@@ -57,5 +58,5 @@ def main(args: argparse.Namespace) -> int:
         text = Path(entry.file).read_text(encoding="utf-8")
         write_atomic(entry.file, with_reference(text, reference, entry.file))
         rows.append((entry.world.name, f"{reference.length:.6g}", reference.planner))
-    report.write_stdout(report.columns(rows, left=1))
+    write_stdout(columns(rows, left=1))
     return 0

@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import argparse
 
-from benchmarks import report, report_text
-from benchmarks.results import load_results
-from toolkit.files import check_writable, write_atomic
+from spherebench.benchmarks.present import report_tables as report_text
+from spherebench.benchmarks.present.formats import write_stdout
+from spherebench.benchmarks.results.load import load_results
+from spherebench.files import check_writable, write_atomic
 
 
 def add_parser(subparsers) -> None:
@@ -40,7 +41,9 @@ def main(args: argparse.Namespace) -> int:
     for flag, path in outputs.items():
         if path:
             check_writable(path, flag)
-    from benchmarks import aggregate  # imported here: scipy and statsmodels take a second, bench --help need not
+    from spherebench.benchmarks import (
+        aggregate,  # imported here: scipy and statsmodels take a second, bench --help need not
+    )
 
     results = [load_results(path) for path in args.results]
     document = aggregate.report_document(results, against=args.against)
@@ -49,8 +52,8 @@ def main(args: argparse.Namespace) -> int:
     if args.markdown:
         write_atomic(args.markdown, report_text.markdown(document))
     if args.html:
-        from benchmarks import html_report  # imported here: plotly takes a moment to import
+        from spherebench.benchmarks import html_report  # imported here: plotly takes a moment to import
 
         html_report.write_html_report(args.html, results, against=args.against, document=document)
-    report.write_stdout(report_text.terminal_tables(document))
+    write_stdout(report_text.terminal_tables(document))
     return 0

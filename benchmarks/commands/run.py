@@ -10,25 +10,23 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from benchmarks import journal, options, report
-from benchmarks import outputs as extra_outputs
-from benchmarks import sensing_runs as sensing_mode
-from benchmarks.cluster import connect as connect_cluster
-from benchmarks.progress import ProgressBar, wanted
-from benchmarks.runner import (
-    DEFAULT_PLANNERS,
-    SensingOptions,
-    SimplifyOptions,
-    WorldEntry,
-    objective_spec,
-    plan_runs,
-    planner_params,
-    run_benchmark,
-)
-from toolkit.errors import UsageError
-from toolkit.files import check_writable, format_of, write_atomic
-from toolkit.planner import Problem, make_planner
-from toolkit.validity import COMPILED, MISSING_CORE_NOTE
+from spherebench.benchmarks.commands import arguments as options
+from spherebench.benchmarks.present import outputs as extra_outputs
+from spherebench.benchmarks.present.formats import columns, write_stdout
+from spherebench.benchmarks.present.progress import ProgressBar, wanted
+from spherebench.benchmarks.present.run_table import comparison_table, error_lines, unsolved_notes
+from spherebench.benchmarks.results.write import results_csv, results_document, results_json
+from spherebench.benchmarks.running import journal
+from spherebench.benchmarks.running.cluster import connect as connect_cluster
+from spherebench.benchmarks.running.runner import run_benchmark
+from spherebench.benchmarks.running.sensing import runs as sensing_mode
+from spherebench.benchmarks.running.sensing.robot import SensingOptions
+from spherebench.benchmarks.running.simplify import SimplifyOptions
+from spherebench.benchmarks.running.specs import DEFAULT_PLANNERS, WorldEntry, objective_spec, plan_runs, planner_params
+from spherebench.errors import UsageError
+from spherebench.files import check_writable, format_of, write_atomic
+from spherebench.planner import Problem, make_planner
+from spherebench.validity import COMPILED, MISSING_CORE_NOTE
 
 
 def add_parser(subparsers) -> None:
@@ -134,7 +132,7 @@ def main(args: argparse.Namespace) -> int:
         sys.stderr.write(line + "\n")
     if outcome.interrupted:
         return 130
-    return 1 if report.error_lines(outcome.records) else 0
+    return 1 if error_lines(outcome.records) else 0
 
 
 @dataclass(frozen=True)
@@ -157,7 +155,7 @@ class RunRequest:
     resume: bool
     quiet: bool
     report_path: str | None = None
-    cluster: Any = None  # --scheduler: an open benchmarks.cluster.client.ClusterSession
+    cluster: Any = None  # --scheduler: an open spherebench.benchmarks.running.cluster.client.ClusterSession
     sensing: SensingOptions | None = None  # --sensing R
 
     @property
@@ -312,14 +310,14 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
                 sensing=request.sensing,
             )
         records = _in_plan_order(previous + result.records, request.worlds, request.planners)
-        document = report.results_document(
+        document = results_document(
             records, request.worlds, settings, interrupted=result.interrupted, not_run=result.not_run
         )
         if request.json_path:
-            write_atomic(request.json_path, report.results_json(document))
+            write_atomic(request.json_path, results_json(document))
             saved = True
         if request.csv_path:
-            write_atomic(request.csv_path, report.results_csv(records))
+            write_atomic(request.csv_path, results_csv(records))
         extra_outputs.write_outputs(
             request.extra,
             document,
@@ -343,8 +341,8 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
 def write_run_report(request: RunRequest, document: dict[str, Any]) -> None:
     """``--report``: the HTML report of this run's results document (as ``bench report --html`` of its file)."""
     # imported here: plotly takes a moment to import, and most runs ask for no report
-    from benchmarks.html_report import write_html_report
-    from benchmarks.results import Results
+    from spherebench.benchmarks.present.html.page import write_html_report
+    from spherebench.benchmarks.results.load import Results
 
     source = request.json_path or "this run (no --json file)"
     write_html_report(request.report_path, [Results(document, [e.world for e in request.worlds], source)])
@@ -353,11 +351,11 @@ def write_run_report(request: RunRequest, document: dict[str, Any]) -> None:
 def summary(request: RunRequest, outcome: RunOutcome) -> list[str]:
     """Print the tables on stdout; return the lines for stderr (files written, notes, errors)."""
     references = {e.world.name: e.world.reference["length"] for e in request.worlds if e.world.reference}
-    report.write_stdout(report.comparison_table(outcome.records, references))
+    write_stdout(comparison_table(outcome.records, references))
     if request.simplify is not None:
-        report.write_stdout("\n" + simplification_table(outcome.records))
+        write_stdout("\n" + simplification_table(outcome.records))
     lines = [] if request.quiet else [f"wrote {path}" for path in request.extra.derived()]
-    lines += report.unsolved_notes(outcome.records) + report.error_lines(outcome.records)
+    lines += unsolved_notes(outcome.records) + error_lines(outcome.records)
     if outcome.reused:
         lines.append(f"resumed: {outcome.reused} runs reused from {request.json_path}, {outcome.ran} run now")
     if outcome.interrupted:
@@ -453,4 +451,4 @@ def simplification_table(records: list[dict]) -> str:
                 median((r["simplify_time_s"] or 0) * 1000 for r in done),
             )
         )
-    return report.columns(lines, left=2)
+    return columns(lines, left=2)

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import argparse
 
-from benchmarks import report
-from benchmarks.bundled import bundled_worlds, worlds_dir
-from toolkit.world import load_world
+from spherebench.benchmarks.present.formats import columns, write_stdout
+from spherebench.benchmarks.worlds.bundled import bundled_worlds, worlds_dir
+from spherebench.world import load_world
 
 
 def add_parser(subparsers) -> None:
@@ -25,9 +25,9 @@ def world_table() -> str:
         world = load_world(path)
         text = world.description if len(world.description) <= 72 else world.description[:71] + "…"
         rows.append((name, text, len(world.obstacles), f"{world.safety_rim:g}"))
-    return report.columns(rows, left=2) + f"\n\nfiles in {worlds_dir()}"
+    return columns(rows, left=2) + f"\n\nfiles in {worlds_dir()}"
 
 
 def main(args: argparse.Namespace) -> int:
-    report.write_stdout(world_table())
+    write_stdout(world_table())
     return 0

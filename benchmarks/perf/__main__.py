@@ -1,4 +1,4 @@
-"""``python -m benchmarks.perf``: the speed suites (see benchmarks/perf/suite.py)."""
+"""``python -m spherebench.benchmarks.perf``: the speed suites (see benchmarks/perf/suite.py)."""
 
 import os
 import sys
@@ -7,7 +7,7 @@ import sys
 # whatever is being timed (set before numpy is imported, for every method alike).
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-from benchmarks.cli import main  # noqa: E402
+from spherebench.benchmarks.cli import main  # noqa: E402
 
 if __name__ == "__main__":
     sys.exit(main(["perf", *sys.argv[1:]]))

@@ -4,7 +4,7 @@
 time and memory against lattice size (arena radius / step), the cost of a
 motion check and of a plan against the obstacle count, end-to-end times per
 world and method, and RRTConnect's time to first solution from Python and
-C++.  As ``toolkit.plot`` does, it never touches ``pyplot`` or the global
+C++.  As ``spherebench.plot`` does, it never touches ``pyplot`` or the global
 backend: the figure is a plain ``matplotlib.figure.Figure`` on its own Agg
 canvas, so it renders headless.  It lives with the suite, in the checkout,
 not in the installed package.

@@ -2,14 +2,14 @@
 //
 // Built and run by benchmarks/perf/ompl_cpp.py when Debian's libompl-dev is
 // installed.  The checker is csrc/sphere_checker.c, the very code behind
-// toolkit.validity, so both sides of the ratio decide validity identically.
+// spherebench.validity, so both sides of the ratio decide validity identically.
 //
 // Input (stdin), one world, whitespace separated:
 //   cx cy cz R rim  sx sy sz  gx gy gz  tolerance  n  then n lines "x y z r"
 // Arguments: runs seed time_limit_s
 // Output: one line per run: "run solved first_solution_us solve_us checks"
 //   first_solution_us: from before the checker is built to the end of solve(),
-//   the span planners/ompl.py reports as first_solution_s.
+//   the span planners/ompl/adapter.py reports as first_solution_s.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -97,7 +97,7 @@ int main(int argc, char **argv)
     for (int k = 0; k < n; k++) {
         double r;
         std::cin >> xyz[3 * k] >> xyz[3 * k + 1] >> xyz[3 * k + 2] >> r;
-        grown[k] = r + rim;  // as toolkit.validity: radius + rim, rounded once
+        grown[k] = r + rim;  // as spherebench.validity: radius + rim, rounded once
     }
     if (!std::cin) {
         std::fprintf(stderr, "could not read the world from stdin\n");

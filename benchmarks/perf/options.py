@@ -1,6 +1,6 @@
 """What one run of the speed suite is asked to do: its command-line options and the settings they make.
 
-``add_arguments`` declares the options of ``python -m benchmarks.perf`` and
+``add_arguments`` declares the options of ``python -m spherebench.benchmarks.perf`` and
 ``bench perf``; ``Settings`` is what the sections read (how many repeats,
 which sections, where the files go); ``say`` is their progress line on
 stderr.  Only the standard library is imported here, so ``bench`` can build

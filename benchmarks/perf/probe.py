@@ -1,7 +1,7 @@
 """One A* plan in a fresh process, reporting its time and the memory it added.
 
-``python -m benchmarks.perf.probe '{"radius": 100, "count": 2000, "seed": 7, "step": 1.0}'`` builds
-the world with ``benchmarks.perf.worlds.sphere_arena`` (or ``big_arena``
+``python -m spherebench.benchmarks.perf.probe '{"radius": 100, "count": 2000, "seed": 7, "step": 1.0}'`` builds
+the world with ``spherebench.benchmarks.perf.worlds.sphere_arena`` (or ``big_arena``
 parameters), plans, and prints one JSON line: status, expansions, plan
 seconds (median of ``repeats``), and memory: ``memory_mb``, the process's peak
 resident memory after the first plan minus its resident memory just before
@@ -46,8 +46,8 @@ def current_rss_mb() -> float:
 
 
 def probe(spec: dict) -> dict:
-    from benchmarks.perf.worlds import sphere_arena
-    from toolkit.planner import Budget, Problem, make_planner
+    from spherebench.benchmarks.perf.worlds import sphere_arena
+    from spherebench.planner import Budget, Problem, make_planner
 
     world = sphere_arena(
         spec["radius"],
@@ -79,10 +79,10 @@ def probe(spec: dict) -> dict:
 
 
 def alternative(spec: dict, world) -> dict:
-    """One of benchmarks.perf.alternatives on the world (the caller enforces the time limit)."""
+    """One of spherebench.benchmarks.perf.sections.alternatives on the world (the caller enforces the time limit)."""
     import dataclasses
 
-    from benchmarks.perf.alternatives import RUNNERS
+    from spherebench.benchmarks.perf.sections.alternatives import RUNNERS
 
     outcome = RUNNERS[spec["alternative"]](world, spec["step"])
     return {**dataclasses.asdict(outcome), "total_s": outcome.total_s, "process_peak_mb": peak_rss_mb()}

@@ -1,12 +1,12 @@
 """The speed suites, side by side in one run.
 
-``python -m benchmarks.perf`` (or ``bench perf``, from a checkout of the
+``python -m spherebench.benchmarks.perf`` (or ``bench perf``, from a checkout of the
 repository: the suite is not part of the installed package) measures, on this
 machine, in one process run:
 
 1. end to end (load the world file, set up, plan) for ``astar`` and
    ``astar-w1`` on the paper-sized worlds, against every installed
-   alternative (benchmarks.perf.alternatives) on the same worlds;
+   alternative (spherebench.benchmarks.perf.sections.alternatives) on the same worlds;
 2. search throughput of ``astar-w1`` (expansions per second) on worlds that
    need tens to hundreds of thousands of expansions, against a plain heapq
    loop with numpy checks and against the plain-Python reference search;
@@ -20,9 +20,9 @@ machine, in one process run:
 It prints the ratios, and writes ``perf.json``, ``perf.png`` (log-log) and
 ``perf.log`` to ``--out``.  Absolute times are for orientation only: the
 machine is shared; the ratios compare figures measured minutes apart.  This
-module runs the sections (``benchmarks.perf.astar_suite`` holds 1 to 3,
-``benchmarks.perf.ompl_suite`` 4), judges them (``benchmarks.perf.report``)
-and draws them (``benchmarks.perf.figure``).
+module runs the sections (``spherebench.benchmarks.perf.sections.astar_suite`` holds 1 to 3,
+``spherebench.benchmarks.perf.sections.ompl_suite`` 4), judges them (``spherebench.benchmarks.perf.verdicts``)
+and draws them (``spherebench.benchmarks.perf.figure``).
 """
 
 from __future__ import annotations
@@ -35,11 +35,11 @@ import sys
 import time
 from pathlib import Path
 
-from benchmarks.perf import alternatives, ompl_suite
-from benchmarks.perf.astar_suite import end_to_end, scale, throughput
-from benchmarks.perf.options import Settings, add_arguments, say
-from benchmarks.perf.report import report, targets
-from benchmarks.perf.worlds import PAPER_WORLDS, paper_sized, write_world
+from spherebench.benchmarks.perf import alternatives, ompl_suite
+from spherebench.benchmarks.perf.options import Settings, add_arguments, say
+from spherebench.benchmarks.perf.sections.astar_suite import end_to_end, scale, throughput
+from spherebench.benchmarks.perf.verdicts import report, targets
+from spherebench.benchmarks.perf.worlds import PAPER_WORLDS, paper_sized, write_world
 
 ROOT = Path(__file__).resolve().parents[2]
 FORMAT = "spherebench-perf/1"
@@ -111,8 +111,8 @@ def run(settings: Settings) -> dict:
 
 
 def main_with(args: argparse.Namespace) -> int:
-    from toolkit.errors import UsageError
-    from toolkit.files import check_writable, write_atomic
+    from spherebench.errors import UsageError
+    from spherebench.files import check_writable, write_atomic
 
     sections = Settings.sections if args.only is None else tuple(s.strip() for s in args.only.split(","))
     unknown = set(sections) - set(Settings.sections)
@@ -140,7 +140,7 @@ def main_with(args: argparse.Namespace) -> int:
     write_atomic(out / "perf.json", json.dumps(results, indent=1, default=float) + "\n")
     write_atomic(out / "perf.log", text)
     try:
-        from benchmarks.perf.figure import write_perf_plot as plot
+        from spherebench.benchmarks.perf.figure import write_perf_plot as plot
 
         plot(results, out / "perf.png")
     except ImportError as error:  # pragma: no cover - matplotlib is a dependency
@@ -150,6 +150,6 @@ def main_with(args: argparse.Namespace) -> int:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m benchmarks.perf", description=__doc__.split("\n\n")[0])
+    parser = argparse.ArgumentParser(prog="python -m spherebench.benchmarks.perf", description=__doc__.split("\n\n")[0])
     add_arguments(parser)
     return main_with(parser.parse_args(argv))

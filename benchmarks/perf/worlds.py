@@ -1,6 +1,6 @@
 """The worlds the speed suites run on: the paper's three, and seeded random arenas.
 
-Every generated world is a plain ``toolkit.world.World`` (and can be written as
+Every generated world is a plain ``spherebench.world.World`` (and can be written as
 a contract JSON file), so the alternatives, the A* and OMPL all plan on exactly
 the same spheres.  Obstacles that would cover the start or the goal are
 dropped, so every world is a valid problem; whether it is solvable is the
@@ -14,8 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
-from toolkit.files import write_atomic
-from toolkit.world import World, load_world, world_from_dict
+from spherebench.files import write_atomic
+from spherebench.world import World, load_world, world_from_dict
 
 WORLDS_DIR = Path(__file__).resolve().parents[2] / "worlds"
 PAPER_WORLDS = ("single", "multi", "crowded")

@@ -1,0 +1,173 @@
+"""The HTML report's 3D view: one world at a time with its paths, obstacles as coarse spheres.
+
+The obstacles travel as centres and radii; the page builds their meshes from
+one coarse unit sphere (an inscribed polyhedron: a drawn path never seems to
+cut one), so a world of hundreds of obstacles adds kilobytes, not megabytes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import plotly.graph_objects as go
+
+from spherebench.benchmarks.present.html.common import hex_color, plotly_text
+from spherebench.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR
+from spherebench.world import World
+
+# longitudes x latitude bands of a drawn sphere: coarse, so a crowded world stays small
+OBSTACLE_MESH = (12, 7)
+BOUNDARY_MESH = (24, 12)
+VIEW_HEIGHT = 620
+
+
+# --------------------------------------------------------------------------- the 3D view
+
+
+def sphere_mesh(center: Sequence[float], radius: float, longitudes: int, bands: int) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices (V x 3) and triangles (F x 3) of a polyhedron inscribed in a sphere: poles and latitude rings.
+
+    >>> vertices, faces = sphere_mesh((0, 0, 0), 2.0, 4, 2)
+    >>> vertices.shape, faces.shape, bool(np.allclose(np.linalg.norm(vertices, axis=1), 2.0))
+    ((6, 3), (8, 3), True)
+    """
+    theta = np.linspace(0.0, np.pi, bands + 1)[1:-1]
+    phi = np.linspace(0.0, 2.0 * np.pi, longitudes, endpoint=False)
+    ring = np.stack(
+        [
+            np.outer(np.sin(theta), np.cos(phi)),
+            np.outer(np.sin(theta), np.sin(phi)),
+            np.outer(np.cos(theta), np.ones_like(phi)),
+        ],
+        axis=-1,
+    )
+    unit = np.vstack([[0.0, 0.0, 1.0], ring.reshape(-1, 3), [0.0, 0.0, -1.0]])
+    vertices = np.asarray(center, dtype=float) + radius * unit
+    south = len(unit) - 1
+    faces = []
+    for j in range(longitudes):
+        k = (j + 1) % longitudes
+        faces.append((0, 1 + j, 1 + k))
+        for band in range(len(theta) - 1):
+            a, b = 1 + band * longitudes + j, 1 + band * longitudes + k
+            c, d = a + longitudes, b + longitudes
+            faces += [(a, c, b), (b, c, d)]
+        last = 1 + (len(theta) - 1) * longitudes
+        faces.append((last + j, south, last + k))
+    return vertices, np.asarray(faces)
+
+
+def unit_meshes() -> dict[str, dict[str, list]]:
+    """The unit spheres the page scales and moves into every boundary and obstacle: flat vertex and face lists."""
+    meshes = {}
+    for name, (longitudes, bands) in (("boundary", BOUNDARY_MESH), ("obstacle", OBSTACLE_MESH)):
+        vertices, faces = sphere_mesh((0.0, 0.0, 0.0), 1.0, longitudes, bands)
+        meshes[name] = {"vertices": np.round(vertices, 6).ravel().tolist(), "faces": faces.ravel().tolist()}
+    return meshes
+
+
+def _sphere_spec(trace: int, mesh: str, spheres: Sequence[tuple[Sequence[float], float]]) -> dict[str, Any]:
+    return {
+        "trace": trace,
+        "mesh": mesh,
+        "centers": [[float(v) for v in center] for center, _ in spheres],
+        "radii": [float(radius) for _, radius in spheres],
+    }
+
+
+def side_view(start: Sequence[float], goal: Sequence[float]) -> dict[str, float]:
+    """A camera position (plotly's ``eye``) looking across the start-goal line from a little above.
+
+    >>> side_view((-1, 0, 0), (1, 0, 0))
+    {'x': 0.0, 'y': -1.85, 'z': 0.65}
+    """
+    along = np.asarray(goal, dtype=float) - np.asarray(start, dtype=float)
+    up = np.array([0.0, 0.0, 1.0])
+    side = np.cross(along, up)
+    if np.linalg.norm(side) < 1e-9 * max(np.linalg.norm(along), 1.0):  # a vertical line: look along y
+        side = np.array([0.0, -1.0, 0.0])
+    side = side / np.linalg.norm(side)
+    eye = 1.85 * side + 0.65 * up
+    return {axis: round(float(v), 3) + 0.0 for axis, v in zip("xyz", eye)}
+
+
+def world_figure(
+    world: World, family: str, records: Sequence[dict[str, Any]], colors: dict[str, tuple]
+) -> tuple[go.Figure, list[dict[str, Any]]]:
+    """The world, its start and goal, and every solved run's path in its planner's colour.
+
+    The boundary's and the obstacles' mesh traces come without vertices: the
+    second value lists their spheres (``{"trace", "mesh", "centers", "radii"}``),
+    from which the page's script builds each mesh out of a ``unit_meshes``
+    sphere; a crowded world's file stays small that way.
+    """
+    boundary = world.boundary
+    figure = go.Figure()
+    empty = {axis: [] for axis in ("x", "y", "z", "i", "j", "k")}
+    figure.add_mesh3d(**empty, color=hex_color(BOUNDARY_COLOR), opacity=0.12, name="boundary", hoverinfo="skip")
+    spheres = [_sphere_spec(0, "boundary", [(boundary.center, boundary.radius)])]
+    if world.obstacles:
+        figure.add_mesh3d(
+            **empty,
+            color=hex_color(OBSTACLE_COLOR),
+            opacity=1.0,
+            name="obstacles",
+            hoverinfo="skip",
+            lighting={"ambient": 0.55, "diffuse": 0.7, "specular": 0.15},
+        )
+        spheres.append(_sphere_spec(1, "obstacle", [(o.center, o.radius) for o in world.obstacles]))
+    legend: set[str] = set()
+    for record in records:
+        if not record.get("solved") or not record.get("path"):
+            continue
+        planner = record["planner"]
+        path = np.asarray(record["path"], dtype=float).reshape(-1, 3)
+        length = record.get("path_length")
+        figure.add_scatter3d(
+            x=path[:, 0],
+            y=path[:, 1],
+            z=path[:, 2],
+            mode="lines",
+            line={"color": hex_color(colors[planner]), "width": 5},
+            name=plotly_text(planner),
+            legendgroup=plotly_text(planner),
+            showlegend=planner not in legend,
+            hovertemplate=f"run {record['run']}"
+            + (f", length {length:.4g}" if isinstance(length, (int, float)) else "")
+            + "<br>(%{x:.3g}, %{y:.3g}, %{z:.3g})",
+        )
+        legend.add(planner)
+    for point, color, symbol, name in (
+        (world.start, START_COLOR, "circle", "start"),
+        (world.goal, GOAL_COLOR, "diamond", "goal"),
+    ):
+        figure.add_scatter3d(
+            x=[point[0]],
+            y=[point[1]],
+            z=[point[2]],
+            mode="markers",
+            marker={"color": hex_color(color), "size": 7, "symbol": symbol, "line": {"color": "black", "width": 1}},
+            name=name,
+            hovertemplate=f"{name} (%{{x:.3g}}, %{{y:.3g}}, %{{z:.3g}})<extra></extra>",
+        )
+    low, high = np.asarray(boundary.center) - boundary.radius, np.asarray(boundary.center) + boundary.radius
+    title = plotly_text(world.name) + ("" if family == world.name else f" (family {plotly_text(family)})")
+    figure.update_layout(
+        title={"text": title, "x": 0.02},
+        height=VIEW_HEIGHT,
+        margin={"l": 0, "r": 0, "t": 50, "b": 0},
+        legend={"title": {"text": "click to hide"}},
+        scene={
+            "aspectmode": "cube",
+            "camera": {"eye": side_view(world.start, world.goal)},
+            "xaxis": {"range": [low[0], high[0]], "title": {"text": "x"}},
+            "yaxis": {"range": [low[1], high[1]], "title": {"text": "y"}},
+            "zaxis": {"range": [low[2], high[2]], "title": {"text": "z"}},
+        },
+    )
+    return figure, spheres
+
+
+# --------------------------------------------------------------------------- the page

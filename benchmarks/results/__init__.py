@@ -1,0 +1,1 @@
+"""The results file: writing it, loading it, its statistics (``bench report``), the OMPL log."""

@@ -1,0 +1,1 @@
+"""Worlds to benchmark: the bundled worlds, generated families, reference lengths."""
