@@ -41,9 +41,8 @@ def main(args: argparse.Namespace) -> int:
     for flag, path in outputs.items():
         if path:
             check_writable(path, flag)
-    from spherebench.benchmarks import (
-        aggregate,  # imported here: scipy and statsmodels take a second, bench --help need not
-    )
+    # heavy: scipy and statsmodels take a second, which bench --help need not wait for
+    from spherebench.benchmarks.results import aggregate
 
     results = [load_results(path) for path in args.results]
     document = aggregate.report_document(results, against=args.against)
@@ -52,7 +51,7 @@ def main(args: argparse.Namespace) -> int:
     if args.markdown:
         write_atomic(args.markdown, report_text.markdown(document))
     if args.html:
-        from spherebench.benchmarks import html_report  # imported here: plotly takes a moment to import
+        from spherebench.benchmarks.present.html import page as html_report  # heavy: plotly takes a moment to import
 
         html_report.write_html_report(args.html, results, against=args.against, document=document)
     write_stdout(report_text.terminal_tables(document))
