@@ -9,8 +9,8 @@ import sys
 import pytest
 from conftest import WORLDS
 
-from spherebench.benchmarks.worlds.bundled import bundled_worlds, resolve_world
 from spherebench.errors import WorldError
+from spherebench.world import bundled_worlds, resolve_world
 
 PAPER_WORLDS = ["crowded", "cup", "multi", "pocket", "single", "wall"]
 

@@ -25,7 +25,7 @@ from scipy import stats
 from spherebench.benchmarks.present.html import charts as html_charts
 from spherebench.benchmarks.present.html import common as html_common
 from spherebench.benchmarks.present.html import page as html_report
-from spherebench.benchmarks.present.html import scene as html_scene
+from spherebench.benchmarks.present.html import world_view as html_scene
 from spherebench.benchmarks.results import aggregate
 from spherebench.benchmarks.results.load import load_results
 

@@ -172,6 +172,35 @@ def test_no_module_imports_a_layer_above_its_own(layer):
     assert wrong == []
 
 
+# inside spherebench.benchmarks each folder may import only those before it (worlds and paper are peers)
+BENCHMARK_FOLDERS = ("running", "results", "present", ("worlds", "paper"), "commands")
+
+
+def _benchmark_rank(module: str) -> int | None:
+    parts = module.split(".")
+    if parts[:2] != ["spherebench", "benchmarks"] or len(parts) < 3:
+        return None
+    for rank, folders in enumerate(BENCHMARK_FOLDERS):
+        if parts[2] in (folders if isinstance(folders, tuple) else (folders,)):
+            return rank
+    return None
+
+
+def test_benchmark_folders_depend_in_one_order():
+    wrong = []
+    for module, found in GRAPH.items():
+        rank = _benchmark_rank(module)
+        for name in sorted(found["top"] | found["function"]):
+            other = _benchmark_rank(name)
+            if (
+                rank is not None
+                and other is not None
+                and (other > rank or (other == rank and name.split(".")[2] != module.split(".")[2]))
+            ):
+                wrong.append(f"{module} imports {name}")
+    assert wrong == []
+
+
 def test_nothing_inside_the_package_imports_its_front_door():
     # the front door imports from every layer: a module importing it would close a cycle through it
     wrong = [m for m, found in GRAPH.items() if FRONT_DOOR in found["top"] | found["function"]]
@@ -229,13 +258,14 @@ def test_module_names_are_not_repeated_for_different_jobs():
     by_name: dict[str, list[str]] = {}
     for module in module_files():
         *package, name = module.split(".")
-        if name not in ("__init__", "__main__"):
+        if package and name not in ("__init__", "__main__"):
             by_name.setdefault(name, []).append(package[-1])
     repeated = [
         f"{name}: in {', '.join(sorted(folders))}"
         for name, folders in by_name.items()
         if len(folders) > 1
-        and sorted(folders) not in (["lattice", "spec"], ["commands", *sorted(set(folders) - {"commands"})])
+        and sorted(folders) != ["lattice", "spec"]
+        and not (len(folders) == 2 and "commands" in folders)
     ]
     assert repeated == []
 

@@ -141,13 +141,44 @@ class World:
 # --------------------------------------------------------------------------- loading
 
 
-def load_world(path: str | Path) -> World:
-    """Read, validate and return the world in ``path``.
+def bundled_worlds_dir() -> Path:
+    """The folder of the worlds installed with the package (in a checkout, a link to ``worlds/``)."""
+    return Path(__file__).resolve().parent / "worlds"
 
-    Raises ``WorldError`` naming the file and the field for anything that
-    breaks the contract, including a start or goal that is not a valid point.
+
+def bundled_worlds() -> dict[str, Path]:
+    """Every bundled world file by name (its file's stem), sorted by name."""
+    return {path.stem: path for path in sorted(bundled_worlds_dir().glob("*.json"))}
+
+
+def resolve_world(argument: str | Path) -> Path:
+    """The world file an argument names: an existing file, else a bundled world of that name.
+
+    >>> resolve_world("crowded").name
+    'crowded.json'
     """
-    path = Path(path)
+    path = Path(argument)
+    if path.exists():
+        return path
+    found = bundled_worlds().get(str(argument))
+    if found is not None:
+        return found
+    raise WorldError(
+        f"{argument}: no such file, and no bundled world of that name (bundled: {', '.join(bundled_worlds())})"
+    )
+
+
+def load_world(path: str | Path) -> World:
+    """Read, validate and return the world in the file ``path``, or the bundled world of that name.
+
+    ``load_world("crowded")`` loads the bundled world when no file of that name exists
+    (``bundled_worlds()`` lists them).  Raises ``WorldError`` naming the file and the field
+    for anything that breaks the contract, including a start or goal that is not a valid point.
+
+    >>> load_world("crowded").name
+    'crowded'
+    """
+    path = resolve_world(path)
     data = read_json(path, WorldError, "world file")
     return world_from_dict(data, source=str(path), default_name=path.stem, check_points=True)
 

@@ -8,10 +8,9 @@ from pathlib import Path
 from typing import Any
 
 from spherebench.benchmarks.running.specs import WorldEntry
-from spherebench.benchmarks.worlds.bundled import resolve_world
 from spherebench.errors import ParameterError, UsageError, WorldError
 from spherebench.planner import Problem, make_planner, planner_names
-from spherebench.world import load_world
+from spherebench.world import load_world, resolve_world
 
 
 def positive_float(text: str) -> float:
@@ -120,7 +119,7 @@ def load_worlds(paths: list[str]) -> list[WorldEntry]:
     for argument in world_arguments(paths):
         path = resolve_world(argument)
         entries.append(WorldEntry(load_world(path), argument if str(path) == argument else str(path)))
-    seen: dict[str, str] = {}
+    seen: dict[str, str | None] = {}
     for entry in entries:
         if entry.world.name in seen:
             raise UsageError(

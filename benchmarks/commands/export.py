@@ -18,10 +18,9 @@ from pathlib import Path
 from spherebench.benchmarks.commands import arguments as options
 from spherebench.benchmarks.results import ompl_log
 from spherebench.benchmarks.results.load import load_results
-from spherebench.benchmarks.worlds.bundled import resolve_world
 from spherebench.errors import UsageError
 from spherebench.files import check_writable
-from spherebench.world import load_world
+from spherebench.world import load_world, resolve_world
 
 MESH_FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")
 PICTURE_FORMATS = (".png", ".svg", ".pdf")
@@ -90,5 +89,6 @@ def main(args: argparse.Namespace) -> int:
 
         write_world_picture(args.out, world, records)
     else:
+        assert results is not None  # refused above: an OMPL log needs --results
         ompl_log.write_benchmark_log(args.out, results.document, world.name)
     return 0

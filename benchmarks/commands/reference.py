@@ -38,7 +38,8 @@ def add_parser(subparsers) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    entries = []
+    entries: list[WorldEntry] = []
+    files: dict[str, str] = {}  # world name -> the file to write its reference into
     for argument in args.worlds:
         path = Path(argument)
         if not path.is_file():
@@ -47,7 +48,9 @@ def main(args: argparse.Namespace) -> int:
                 "world's name will not do: copy it first)"
             )
         check_writable(path, "WORLD")
-        entries.append(WorldEntry(load_world(path), argument))
+        entry = WorldEntry(load_world(path), argument)
+        entries.append(entry)
+        files[entry.world.name] = argument
     rows = [("world", "reference length", "found by")]
     for entry in entries:
         reference = find_reference(entry, time_limit_s=args.time_limit, seed=args.seed)
@@ -55,8 +58,9 @@ def main(args: argparse.Namespace) -> int:
             sys.stderr.write(f"note: {entry.file}: no planner found a path; the file is left as it was\n")
             rows.append((entry.world.name, "-", "-"))
             continue
-        text = Path(entry.file).read_text(encoding="utf-8")
-        write_atomic(entry.file, with_reference(text, reference, entry.file))
+        file = files[entry.world.name]
+        text = Path(file).read_text(encoding="utf-8")
+        write_atomic(file, with_reference(text, reference, file))
         rows.append((entry.world.name, f"{reference.length:.6g}", reference.planner))
     write_stdout(columns(rows, left=1))
     return 0

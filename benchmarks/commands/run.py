@@ -268,7 +268,7 @@ def notices(request: RunRequest) -> list[str]:
 def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
     """Run the benchmark (journaled when it has a results file) and write every output file."""
     settings = request.settings
-    previous = journal.finished_runs(request.json_path, settings) if request.resume else []
+    previous = journal.finished_runs(request.json_path, settings) if request.resume and request.json_path else []
     skip = {journal.run_key(r) for r in previous}
     run_journal = None
     if request.json_path:
@@ -340,6 +340,8 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
 
 def write_run_report(request: RunRequest, document: dict[str, Any]) -> None:
     """``--report``: the HTML report of this run's results document (as ``bench report --html`` of its file)."""
+    if request.report_path is None:
+        return
     # imported here: plotly takes a moment to import, and most runs ask for no report
     from spherebench.benchmarks.present.html.page import write_html_report
     from spherebench.benchmarks.results.load import Results

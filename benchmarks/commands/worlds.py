@@ -5,8 +5,7 @@ from __future__ import annotations
 import argparse
 
 from spherebench.benchmarks.present.formats import columns, write_stdout
-from spherebench.benchmarks.worlds.bundled import bundled_worlds, worlds_dir
-from spherebench.world import load_world
+from spherebench.world import bundled_worlds, bundled_worlds_dir, load_world
 
 
 def add_parser(subparsers) -> None:
@@ -20,12 +19,12 @@ def add_parser(subparsers) -> None:
 
 def world_table() -> str:
     """One row per bundled world (name, description, obstacles, safety rim), then their folder."""
-    rows = [("name", "description", "obstacles", "rim")]
+    rows: list[tuple[str, str, int | str, str]] = [("name", "description", "obstacles", "rim")]
     for name, path in bundled_worlds().items():
         world = load_world(path)
         text = world.description if len(world.description) <= 72 else world.description[:71] + "…"
         rows.append((name, text, len(world.obstacles), f"{world.safety_rim:g}"))
-    return columns(rows, left=2) + f"\n\nfiles in {worlds_dir()}"
+    return columns(rows, left=2) + f"\n\nfiles in {bundled_worlds_dir()}"
 
 
 def main(args: argparse.Namespace) -> int:

@@ -28,12 +28,11 @@ from typing import Any
 import numpy as np
 
 from spherebench.benchmarks.running.specs import WorldEntry, planner_params
-from spherebench.benchmarks.worlds import bundled
 from spherebench.errors import UsageError
 from spherebench.geometry import check_path
 from spherebench.metrics import goal_distance, path_clearance, path_length
 from spherebench.planner import Budget, Problem, Status, make_planner
-from spherebench.world import load_world
+from spherebench.world import bundled_worlds_dir, load_world
 
 # Which world file (worlds/<name>.json) models which figure of the paper.
 FIGURE_WORLDS = (
@@ -76,7 +75,7 @@ def load_paper_table() -> dict[str, dict[str, Any]]:
 
 def default_worlds_dir() -> Path:
     """The bundled worlds (installed with the package), which hold every figure's world."""
-    return bundled.worlds_dir()
+    return bundled_worlds_dir()
 
 
 def select_figures(text: str | None) -> list[str]:
@@ -177,7 +176,7 @@ def measure(
     status, message, path = first.status.value, first.message, first.path if first.solved else None
     for other in results[1:]:
         same_path = (other.path is None) == (first.path is None) and (
-            first.path is None or np.array_equal(other.path, first.path)
+            first.path is None or other.path is None or np.array_equal(other.path, first.path)
         )
         if other.status is not first.status or other.expanded != first.expanded or not same_path:
             status, message, path = Status.ERROR.value, "repeated runs disagree: the search is not deterministic", None

@@ -1,7 +1,7 @@
 """One A* plan in a fresh process, reporting its time and the memory it added.
 
 ``python -m spherebench.benchmarks.perf.probe '{"radius": 100, "count": 2000, "seed": 7, "step": 1.0}'`` builds
-the world with ``spherebench.benchmarks.perf.worlds.sphere_arena`` (or ``big_arena``
+the world with ``spherebench.benchmarks.perf.arenas.sphere_arena`` (or ``big_arena``
 parameters), plans, and prints one JSON line: status, expansions, plan
 seconds (median of ``repeats``), and memory: ``memory_mb``, the process's peak
 resident memory after the first plan minus its resident memory just before
@@ -46,7 +46,7 @@ def current_rss_mb() -> float:
 
 
 def probe(spec: dict) -> dict:
-    from spherebench.benchmarks.perf.worlds import sphere_arena
+    from spherebench.benchmarks.perf.arenas import sphere_arena
     from spherebench.planner import Budget, Problem, make_planner
 
     world = sphere_arena(

@@ -35,11 +35,11 @@ import sys
 import time
 from pathlib import Path
 
-from spherebench.benchmarks.perf import alternatives, ompl_suite
+from spherebench.benchmarks.perf.arenas import PAPER_WORLDS, paper_sized, write_world
 from spherebench.benchmarks.perf.options import Settings, add_arguments, say
+from spherebench.benchmarks.perf.sections import alternatives, ompl_suite
 from spherebench.benchmarks.perf.sections.astar_suite import end_to_end, scale, throughput
 from spherebench.benchmarks.perf.verdicts import report, targets
-from spherebench.benchmarks.perf.worlds import PAPER_WORLDS, paper_sized, write_world
 
 ROOT = Path(__file__).resolve().parents[2]
 FORMAT = "spherebench-perf/1"

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from spherebench.benchmarks.perf import alternatives
+from spherebench.benchmarks.perf.sections import alternatives
 
 TARGET_END_TO_END_RATIO = 25.0
 TARGET_CROWDED_MS = 5.0
@@ -31,10 +31,10 @@ def targets(results: dict) -> dict:
     found: dict = {}
     rows = results.get("end_to_end")
     if rows:
-        per_world = {}
+        per_world: dict[str, list[dict]] = {}
         for row in rows:
             per_world.setdefault(row["world"], []).append(row)
-        ratios = {"astar": {}, "astar-w1": {}}
+        ratios: dict[str, dict[str, dict]] = {"astar": {}, "astar-w1": {}}
         for world, entries in per_world.items():
             alts = [e for e in entries if e["method"] in alternatives.RUNNERS and e.get("total_s")]
             if not alts:

@@ -33,7 +33,7 @@ class OutputPlan:
 
     def derived(self) -> list[Path]:
         """Files whose names were made from a world's name (worth telling the user)."""
-        paths = []
+        paths: list[Path] = []
         for per_world in (self.meshes, self.ompl_logs):
             if len(per_world) > 1:
                 paths.extend(per_world.values())

@@ -63,7 +63,7 @@ def comparison_table(records: list[dict[str, Any]], references: dict[str, float]
         "expanded/states",
         "checks",
     )
-    lines = [header]
+    lines: list[tuple[str, ...]] = [header]
     for row in summarize(records):
         unsolved = {k: v for k, v in row["statuses"].items() if k != "exact"}
         solved = f"{row['solved']}/{row['runs']}"

@@ -61,7 +61,7 @@ STATUS_CODES = {
 
 
 def _status_code(record: dict[str, Any]) -> int:
-    return STATUS_CODES.get(record.get("status"), 0)
+    return STATUS_CODES.get(str(record.get("status")), 0)
 
 
 def _solved(record: dict[str, Any], value: Any) -> Any:

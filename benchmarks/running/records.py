@@ -57,7 +57,7 @@ def make_record(spec: RunSpec, plan: PlanResult, *, host: str | None = None) -> 
         "expanded": plan.expanded,
         "graph_states": plan.graph_states,
         "collision_checks": plan.collision_checks,
-        "waypoints": len(path) if solved else None,
+        "waypoints": len(path) if path is not None else None,
         "message": message or None,
         "cost_interval_s": plan.cost_interval_s if solved else None,
         "cost_interval_iterations": plan.cost_interval_iterations if solved else None,
@@ -65,7 +65,7 @@ def make_record(spec: RunSpec, plan: PlanResult, *, host: str | None = None) -> 
         "cost_history": (
             [[float(t), _finite(c)] for t, c in plan.cost_history] if solved and plan.cost_history else None
         ),
-        "path": path.tolist() if solved else None,
+        "path": path.tolist() if path is not None else None,
     }
     if spec.simplify is not None:
         record.update(_simplified_fields(world, plan.simplified if solved else None))

@@ -115,7 +115,7 @@ def plan_runs(
     ``objective`` None leaves each planner's own setting (length by default).
     """
     planners = list(planners)
-    specs = []
+    specs: list[RunSpec] = []
     for entry in worlds:
         for name in planners:
             params = with_objective(

@@ -26,9 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-from spherebench.benchmarks.perf import alternatives
+from spherebench.benchmarks.perf.arenas import big_arena, paper_world, sphere_arena
 from spherebench.benchmarks.perf.options import Settings, say
-from spherebench.benchmarks.perf.worlds import big_arena, paper_world, sphere_arena
+from spherebench.benchmarks.perf.sections import alternatives
 from spherebench.planner import Budget, Problem, make_planner
 from spherebench.validity import ValidityChecker
 from spherebench.world import load_world

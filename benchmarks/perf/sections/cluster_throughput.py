@@ -27,8 +27,7 @@ import time
 from spherebench.benchmarks.running.cluster import connect
 from spherebench.benchmarks.running.runner import run_benchmark
 from spherebench.benchmarks.running.specs import WorldEntry
-from spherebench.benchmarks.worlds.bundled import bundled_worlds
-from spherebench.world import load_world
+from spherebench.world import bundled_worlds, load_world
 
 RATIO_TARGET = 1.7
 COST_TARGET_MS = 5.0

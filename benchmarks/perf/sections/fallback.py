@@ -15,7 +15,7 @@ import os
 import subprocess
 import sys
 
-from spherebench.benchmarks.worlds.bundled import worlds_dir
+from spherebench.world import bundled_worlds_dir
 
 WORLDS = ("single", "multi", "crowded", "cup", "wall", "pocket")
 PLANNERS = ("astar", "astar-w1", "rrtconnect")
@@ -42,7 +42,7 @@ def measure(pure: bool) -> dict[str, float]:
     """Median time_s of each (world, planner) in a child process with or without the core."""
     env = {**os.environ, "SPHEREBENCH_PURE_PYTHON": "1" if pure else "0"}
     done = subprocess.run(
-        [sys.executable, "-c", _CHILD, str(worlds_dir()), ",".join(WORLDS), ",".join(PLANNERS), str(REPEATS)],
+        [sys.executable, "-c", _CHILD, str(bundled_worlds_dir()), ",".join(WORLDS), ",".join(PLANNERS), str(REPEATS)],
         env=env,
         capture_output=True,
         text=True,

@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from spherebench.benchmarks.worlds.bundled import bundled_worlds
 from spherebench.files import write_atomic
+from spherebench.world import bundled_worlds
 
 WORLDS, PLANNERS, RUNS = 200, ("astar", "astar-w1", "rrtconnect", "rrtstar", "prm"), 100
 

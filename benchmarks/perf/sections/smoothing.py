@@ -24,13 +24,12 @@ import numpy as np
 
 from spherebench.benchmarks.running.runner import run_benchmark
 from spherebench.benchmarks.running.specs import WorldEntry
-from spherebench.benchmarks.worlds.bundled import worlds_dir
 from spherebench.geometry import check_path
 from spherebench.metrics import path_length
 from spherebench.planner import Budget, Problem, make_planner
 from spherebench.planners.lattice.shortcut import shortcut_path
 from spherebench.validity import ValidityChecker
-from spherebench.world import World, load_world
+from spherebench.world import World, bundled_worlds_dir, load_world
 
 WORLDS = ("single", "multi", "crowded", "cup", "wall", "pocket")
 PLANNERS = ("astar", "astar-w1", "astar-sc", "thetastar", "thetastar-sc", "rrtstar")
@@ -61,7 +60,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--reference-s", type=float, default=10.0, help=f"seconds of the {REFERENCE} reference run")
     parser.add_argument("--repeats", type=int, default=25, help="in-process plans per lattice variant (default 25)")
     args = parser.parse_args(argv)
-    entries = [WorldEntry(load_world(worlds_dir() / f"{w}.json")) for w in WORLDS]
+    entries = [WorldEntry(load_world(bundled_worlds_dir() / f"{w}.json")) for w in WORLDS]
     same = {"runs": args.runs, "time_limit_s": args.time_limit, "seed": 1}
     main_run = run_benchmark(entries, PLANNERS, **same)
     coarse = run_benchmark(entries, ["thetastar-sc"], **same, overrides={"thetastar-sc": {"step": 1.0}})

@@ -200,7 +200,7 @@ def progress_charts(
         if record.get("solved") and record.get("cost_history"):
             family = aggregate.family_of(worlds[record["world"]])
             keyed[(family, record.get("objective") or "length")][record["planner"]].append(record)
-    charts = []
+    charts: list[dict[str, Any]] = []
     for (family, objective), by_planner in keyed.items():
         relative = objective == "length"
         steps = {

@@ -50,7 +50,7 @@ from plotly.offline import get_plotlyjs
 from spherebench.benchmarks.present import report_tables as report_text
 from spherebench.benchmarks.present.html.charts import CHART_HEIGHT, progress_charts, summary_charts
 from spherebench.benchmarks.present.html.common import data_json, figure_json, hex_color, text
-from spherebench.benchmarks.present.html.scene import VIEW_HEIGHT, unit_meshes, world_figure
+from spherebench.benchmarks.present.html.world_view import VIEW_HEIGHT, unit_meshes, world_figure
 from spherebench.benchmarks.results import aggregate
 from spherebench.benchmarks.results.load import Results
 from spherebench.files import write_atomic

@@ -86,7 +86,7 @@ def side_view(start: Sequence[float], goal: Sequence[float]) -> dict[str, float]
     along = np.asarray(goal, dtype=float) - np.asarray(start, dtype=float)
     up = np.array([0.0, 0.0, 1.0])
     side = np.cross(along, up)
-    if np.linalg.norm(side) < 1e-9 * max(np.linalg.norm(along), 1.0):  # a vertical line: look along y
+    if np.linalg.norm(side) < 1e-9 * max(float(np.linalg.norm(along)), 1.0):  # a vertical line: look along y
         side = np.array([0.0, -1.0, 0.0])
     side = side / np.linalg.norm(side)
     eye = 1.85 * side + 0.65 * up
@@ -105,7 +105,7 @@ def world_figure(
     """
     boundary = world.boundary
     figure = go.Figure()
-    empty = {axis: [] for axis in ("x", "y", "z", "i", "j", "k")}
+    empty: dict[str, list[float]] = {axis: [] for axis in ("x", "y", "z", "i", "j", "k")}
     figure.add_mesh3d(**empty, color=hex_color(BOUNDARY_COLOR), opacity=0.12, name="boundary", hoverinfo="skip")
     spheres = [_sphere_spec(0, "boundary", [(boundary.center, boundary.radius)])]
     if world.obstacles:

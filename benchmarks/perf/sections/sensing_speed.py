@@ -1,6 +1,6 @@
 """What repairing the search saves: D* Lite against replanning the optimal lattice A* from scratch.
 
-``python -m spherebench.benchmarks.perf.sections.sensing`` runs sensing benchmarks (``bench run
+``python -m spherebench.benchmarks.perf.sections.sensing_speed`` runs sensing benchmarks (``bench run
 --sensing R``) of ``dstarlite`` and ``astar-w1`` (weight 1: the optimal lattice
 A*, replanning from scratch), with ``astar`` (the paper's F*) beside them, on
 the paper's worlds for R in 1, 2 and 5, and prints two Markdown tables:
@@ -29,12 +29,11 @@ import time
 from spherebench.benchmarks.running.runner import run_benchmark
 from spherebench.benchmarks.running.sensing.robot import SensingOptions, run_sensing
 from spherebench.benchmarks.running.specs import WorldEntry
-from spherebench.benchmarks.worlds.bundled import worlds_dir
 from spherebench.benchmarks.worlds.families import family, resolve_params
 from spherebench.benchmarks.worlds.families.build import generate
 from spherebench.planner import Budget, Problem, Status, make_planner
 from spherebench.planners.lattice.dstarlite import DStarLite
-from spherebench.world import World, load_world, world_from_dict
+from spherebench.world import World, bundled_worlds_dir, load_world, world_from_dict
 
 WORLDS = ("crowded", "cup", "wall", "pocket", "single", "multi")
 RADII = (1.0, 2.0, 5.0)
@@ -143,13 +142,13 @@ def replay_table(worlds: list[World], repeats: int) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
-        prog="python -m spherebench.benchmarks.perf.sections.sensing", description=__doc__.split("\n\n")[0]
+        prog="python -m spherebench.benchmarks.perf.sections.sensing_speed", description=__doc__.split("\n\n")[0]
     )
     parser.add_argument("--runs", type=int, default=5, help="sensing runs per planner, world and R (default 5)")
     parser.add_argument("--repeats", type=int, default=5, help="replays of the same problems in this process")
     parser.add_argument("--time-limit", type=float, default=30.0, help="seconds per sensing run (default 30)")
     args = parser.parse_args(argv)
-    entries = [WorldEntry(load_world(worlds_dir() / f"{w}.json")) for w in WORLDS]
+    entries = [WorldEntry(load_world(bundled_worlds_dir() / f"{w}.json")) for w in WORLDS]
 
     print("### Each planner's own sensing runs (bench run, worker processes, medians)\n")
     columns = " | ".join(f"{p}: replans, total ms, max ms" for p in PLANNERS)
