@@ -15,8 +15,8 @@ repos:
         language: system
         types: [python]
       - id: mypy
-        name: mypy (toolkit, planners)
-        entry: mypy
+        name: mypy -p spherebench (.ci/typecheck)
+        entry: bash .ci/typecheck
         language: system
         types: [python]
         pass_filenames: false

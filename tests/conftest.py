@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +13,17 @@ from spherebench.world import world_from_dict
 
 REPO = Path(__file__).resolve().parent.parent
 WORLDS = REPO / "worlds"
+
+
+def bench(*args: str, cwd: str | Path = REPO, timeout: float = 300) -> subprocess.CompletedProcess:
+    """``bench ARGS`` as a user runs it (``python -m spherebench.benchmarks``), in ``cwd``, output captured."""
+    return subprocess.run(
+        [sys.executable, "-m", "spherebench.benchmarks", *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+    )
 
 
 def make_world(

@@ -3,12 +3,10 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import numpy as np
 import pytest
-from conftest import WORLDS
+from conftest import WORLDS, bench
 
 from spherebench.benchmarks.results import aggregate
 from spherebench.benchmarks.results.load import Results
@@ -121,12 +119,6 @@ def test_worlds_that_disagree_under_one_name_are_refused():
     b = results([changed], [record("w", "a", 0)], source="b.json")
     with pytest.raises(UsageError, match=r"^b.json: world 'w' differs from the world of that name in a.json"):
         aggregate.report_document([a, b])
-
-
-def bench(*args, cwd):
-    return subprocess.run(
-        [sys.executable, "-m", "spherebench.benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
-    )
 
 
 def test_bench_report_prints_and_writes_the_documented_fields(tmp_path):

@@ -3,22 +3,14 @@
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 
 import pytest
-from conftest import WORLDS
+from conftest import WORLDS, bench
 
 from spherebench.errors import WorldError
 from spherebench.world import bundled_worlds, resolve_world
 
 PAPER_WORLDS = ["crowded", "cup", "multi", "pocket", "single", "wall"]
-
-
-def bench(*args, cwd):
-    return subprocess.run(
-        [sys.executable, "-m", "spherebench.benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
-    )
 
 
 def test_every_world_of_the_repository_is_bundled_and_identical():

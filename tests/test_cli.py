@@ -5,27 +5,15 @@ from __future__ import annotations
 import csv
 import json
 import math
-import subprocess
-import sys
 
 import pytest
-from conftest import REPO, WORLDS
+from conftest import WORLDS, bench
 
 from spherebench.geometry import check_path
 from spherebench.metrics import mean_state_clearance, path_clearance, path_length
 from spherebench.world import world_from_dict
 
 CROWDED = str(WORLDS / "crowded.json")
-
-
-def bench(*args, cwd=REPO, timeout=300):
-    return subprocess.run(
-        [sys.executable, "-m", "spherebench.benchmarks", *args],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-    )
 
 
 @pytest.fixture(scope="module")

@@ -23,7 +23,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import REPO, WORLDS
+from conftest import REPO, WORLDS, bench
 
 if os.environ.get("CI", "").lower() == "true":
     import distributed  # noqa: F401  (CI installs the dask extra: missing there is a broken set-up, not a skip)
@@ -149,11 +149,9 @@ def crowded() -> list[WorldEntry]:
     return [WorldEntry(load_world(WORLDS / "crowded.json"), str(WORLDS / "crowded.json"))]
 
 
-def bench(*args: str) -> tuple[int, str, str]:
-    """``bench ARGS`` as a subprocess (its own session, so a test can send it Ctrl-C alone)."""
-    done = subprocess.run(
-        [sys.executable, "-m", "spherebench.benchmarks", *args], cwd=REPO, capture_output=True, text=True, timeout=300
-    )
+def bench_status(*args: str) -> tuple[int, str, str]:
+    """``bench ARGS`` as a subprocess: its exit status, stdout and stderr."""
+    done = bench(*args)
     return done.returncode, done.stdout, done.stderr
 
 
@@ -292,9 +290,9 @@ def test_a_cluster_run_equals_a_local_run(scheduler, tmp_path):
     """Same seeds, same paths, statuses and counts; the same files; each record names its host."""
     common = ["run", str(WORLDS / "crowded.json"), "--planners", ",".join(REPRODUCIBLE), "--runs", "3"]
     common += ["--iterations", "300", "--quiet"]
-    status, table, stderr = bench(*common, "--json", str(tmp_path / "local.json"))
+    status, table, stderr = bench_status(*common, "--json", str(tmp_path / "local.json"))
     assert status == 0, stderr
-    status, cluster_table, stderr = bench(
+    status, cluster_table, stderr = bench_status(
         *common, "--json", str(tmp_path / "cluster.json"), "--csv", str(tmp_path / "cluster.csv"), "--scheduler",
         scheduler,
     )  # fmt: skip
@@ -396,19 +394,19 @@ def test_ctrl_c_writes_what_finished_and_resume_finishes_on_the_cluster_or_here(
     assert 0 < done < 24 and document["interrupted"] == {"runs_not_finished": 24 - done}
     assert f"interrupted: {done} runs finished and kept in {out}" in stderr
     # the rest on the cluster, then again here: only what is missing is run
-    status, _, stderr = bench(*args, "--resume", "--scheduler", scheduler)
+    status, _, stderr = bench_status(*args, "--resume", "--scheduler", scheduler)
     assert status == 0, stderr
     assert f"resumed: {done} runs reused from {out}, {24 - done} run now" in stderr
     document = json.loads(out.read_text())
     keys = [(r["planner"], r["run"]) for r in document["runs"]]
     assert keys == [(p, r) for p in ("rrtstar", "astar") for r in range(12)] and "interrupted" not in document
-    status, _, stderr = bench(*args, "--resume")
+    status, _, stderr = bench_status(*args, "--resume")
     assert status == 0 and "resumed: 24 runs reused" in stderr and ", 0 run now" in stderr
 
 
 def test_local_workers_for_one_call(tmp_path):
     out = tmp_path / "out.json"
-    status, table, stderr = bench(
+    status, table, stderr = bench_status(
         "run", "crowded", "--planners", "astar,rrtconnect", "--runs", "3", "--json", str(out), "--scheduler", "local:2"
     )
     assert status == 0, stderr

@@ -11,14 +11,12 @@ import io
 import json
 import os
 import re
-import subprocess
-import sys
 from html.parser import HTMLParser
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import REPO, WORLDS
+from conftest import WORLDS, bench
 from plotly.offline import get_plotlyjs
 from scipy import stats
 
@@ -42,16 +40,6 @@ CHROMIUM_ARGS = [
 ]
 PLANNERS = ("astar", "rrtconnect", "rrtstar")
 EVIL = "<b>x</b>\"' &amp; </script><!--<script>"
-
-
-def bench(*args, cwd=REPO, timeout=300):
-    return subprocess.run(
-        [sys.executable, "-m", "spherebench.benchmarks", *args],
-        cwd=cwd,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-    )
 
 
 @pytest.fixture(scope="module")

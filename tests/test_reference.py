@@ -4,23 +4,15 @@ from __future__ import annotations
 
 import json
 import shutil
-import subprocess
-import sys
 
 import pytest
-from conftest import WORLDS
+from conftest import WORLDS, bench
 
 from spherebench.benchmarks.worlds.reference import Reference, with_reference
 from spherebench.errors import WorldError
 from spherebench.world import load_world, world_from_dict
 
 REFERENCE = Reference(length=19.5, planner="bitstar", time_limit_s=5.0, date="2026-01-02")
-
-
-def bench(*args, cwd):
-    return subprocess.run(
-        [sys.executable, "-m", "spherebench.benchmarks", *args], cwd=cwd, capture_output=True, text=True, timeout=300
-    )
 
 
 def test_adding_and_replacing_the_key_changes_nothing_else():

@@ -11,7 +11,7 @@ import time
 
 import faulty_planners
 import pytest
-from conftest import REPO, WORLDS, make_world, sealed_world
+from conftest import REPO, WORLDS, bench, make_world, sealed_world
 
 from spherebench.benchmarks.running.journal import journal_path, read_journal
 from spherebench.benchmarks.running.runner import run_benchmark
@@ -37,16 +37,6 @@ def faulty_planners_registered():
     yield
     for cls in FAULTY:
         registry._REGISTRY.pop(cls.name, None)
-
-
-def bench(*args, timeout=300):
-    return subprocess.run(
-        [sys.executable, "-m", "spherebench.benchmarks", *args],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-    )
 
 
 def records_for(planner, world=None, **kw):

@@ -9,12 +9,10 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
-import sys
 
 import numpy as np
 import pytest
-from conftest import REPO, WORLDS, make_world, sealed_world
+from conftest import WORLDS, bench, make_world, sealed_world
 
 from spherebench.benchmarks.running.runner import run_benchmark
 from spherebench.benchmarks.running.sensing.robot import SensingOptions, SensingResult, replan_seed, run_sensing
@@ -145,16 +143,6 @@ def test_the_options_refuse_a_radius_that_is_not_a_finite_number_above_zero(valu
 
 
 # --------------------------------------------------------------------------- the command line
-
-
-def bench(*args, timeout=300):
-    return subprocess.run(
-        [sys.executable, "-m", "spherebench.benchmarks", *args],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=timeout,
-    )
 
 
 @pytest.mark.parametrize("value", ["0", "-1", "nan", "inf", "-inf", "two", ""])

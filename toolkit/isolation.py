@@ -21,7 +21,7 @@ that times out, dies or is interrupted is never reused.
 
 Imports.  CPython's fork server runs ``python -c`` with the current directory
 first on its path and ignores the parent's ``sys.path``, so a folder named
-``toolkit`` where the user stands would shadow the installed package.  The
+``spherebench`` where the user stands would shadow the installed package.  The
 server is started with ``PYTHONSAFEPATH`` and the parent's own leading path
 entries instead, and every new worker reports the files of the modules it
 imported: a worker that imports something else, or cannot import at all,
@@ -309,7 +309,7 @@ class RunningPlan:
 
 def start_isolated(planner: Planner, problem: Problem, budget: Budget, seed: int | None) -> RunningPlan:
     """Start ``planner.plan(problem, budget, seed=seed)`` in a worker."""
-    _check_sendable(planner)
+    check_sendable(planner, "worker processes do not import it: define the class in a module and import it")
     worker = _take_worker()
     worker.runs += 1
     try:
@@ -322,13 +322,15 @@ def start_isolated(planner: Planner, problem: Problem, budget: Budget, seed: int
     return RunningPlan(worker, time.monotonic(), hard_limit_s(budget))
 
 
-def _check_sendable(planner: Planner) -> None:
-    """Refuse a planner whose class a worker could not import (workers never run the user's script)."""
+def check_sendable(planner: Planner, advice: str) -> None:
+    """Refuse a planner whose class another process could not import: it never runs the user's script.
+
+    ``advice`` ends the one-line UsageError: who cannot import the class, and what to do.
+    """
     for obj in (planner, getattr(planner, "planner", None)):
         if obj is not None and type(obj).__module__ == "__main__":
             raise UsageError(
-                f"planner class {type(obj).__name__} is defined in the script being run (__main__); "
-                "worker processes do not import it: define the class in a module and import it"
+                f"planner class {type(obj).__name__} is defined in the script being run (__main__); {advice}"
             )
 
 

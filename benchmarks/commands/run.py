@@ -22,7 +22,14 @@ from spherebench.benchmarks.running.runner import run_benchmark
 from spherebench.benchmarks.running.sensing import runs as sensing_mode
 from spherebench.benchmarks.running.sensing.robot import SensingOptions
 from spherebench.benchmarks.running.simplify import SimplifyOptions
-from spherebench.benchmarks.running.specs import DEFAULT_PLANNERS, WorldEntry, objective_spec, plan_runs, planner_params
+from spherebench.benchmarks.running.specs import (
+    DEFAULT_PLANNERS,
+    WorldEntry,
+    check_run_options,
+    objective_spec,
+    plan_runs,
+    planner_params,
+)
 from spherebench.errors import UsageError
 from spherebench.files import check_writable, format_of, write_atomic
 from spherebench.planner import Problem, make_planner
@@ -210,8 +217,7 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         raise UsageError("--resume needs --json FILE: the results file (or its journal) to continue")
     sensing = None
     if getattr(args, "sensing", None) is not None:
-        if args.simplify:
-            raise UsageError("--simplify: not with --sensing (the record's path is the path the robot travelled)")
+        check_run_options(args.simplify, args.sensing)
         if getattr(args, "scheduler", None) is not None:
             raise UsageError("--scheduler: not with --sensing (sensing runs use this machine's worker processes)")
         sensing = SensingOptions(args.sensing)

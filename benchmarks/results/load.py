@@ -73,7 +73,7 @@ def _check_record(record: Any, where: str) -> None:
         if (
             not isinstance(path, list)
             or not path
-            or not all(isinstance(p, list) and len(p) == 3 and all(_finite(v) for v in p) for p in path)
+            or not all(isinstance(p, list) and len(p) == 3 and all(_is_finite_number(v) for v in p) for p in path)
         ):
             raise UsageError(f"{where}.path: must be null or a non-empty list of [x, y, z] numbers")
     history = record.get("cost_history")
@@ -82,12 +82,12 @@ def _check_record(record: Any, where: str) -> None:
         if not isinstance(history, list) or not all(
             isinstance(s, list)
             and len(s) == 2
-            and _finite(s[0])
+            and _is_finite_number(s[0])
             and (s[1] is None or isinstance(s[1], (int, float)) and not isinstance(s[1], bool))
             for s in history
         ):
             raise UsageError(f"{where}.cost_history: must be null or a list of [seconds, cost or null] pairs")
 
 
-def _finite(value: Any) -> bool:
+def _is_finite_number(value: Any) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)

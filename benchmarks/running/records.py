@@ -49,7 +49,7 @@ def make_record(spec: RunSpec, plan: PlanResult, *, host: str | None = None) -> 
         "time_s": plan.time_s,
         "solve_time_s": plan.solve_time_s,
         "first_solution_s": plan.first_solution_s if solved else None,
-        "first_solution_cost": _finite(plan.first_solution_cost) if solved else None,
+        "first_solution_cost": _finite_or_none(plan.first_solution_cost) if solved else None,
         "path_length": path_length(path) if solved else None,
         "min_clearance": path_clearance(world, path) if solved else None,
         "mean_state_clearance": mean_state_clearance(world, path) if solved else None,
@@ -63,7 +63,7 @@ def make_record(spec: RunSpec, plan: PlanResult, *, host: str | None = None) -> 
         "cost_interval_iterations": plan.cost_interval_iterations if solved else None,
         "stopped_by": plan.stopped_by if solved else None,
         "cost_history": (
-            [[float(t), _finite(c)] for t, c in plan.cost_history] if solved and plan.cost_history else None
+            [[float(t), _finite_or_none(c)] for t, c in plan.cost_history] if solved and plan.cost_history else None
         ),
         "path": path.tolist() if path is not None else None,
     }
@@ -103,7 +103,7 @@ def _simplified_fields(world: World, simplified: Simplification | None) -> dict[
     return fields
 
 
-def _finite(value: Any) -> float | None:
+def _finite_or_none(value: Any) -> float | None:
     """A float for the JSON file, or None (JSON has no infinities)."""
     if value is None:
         return None

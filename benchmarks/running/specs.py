@@ -42,6 +42,12 @@ def with_objective(
     return {**params, "objective": objective}
 
 
+def check_run_options(simplify: SimplifyOptions | bool | None, sensing: SensingOptions | float | None) -> None:
+    """UsageError for options that cannot go together: a sensing run's path is the path the robot travelled."""
+    if sensing is not None and simplify:
+        raise UsageError("--simplify: not with --sensing (the record's path is the path the robot travelled)")
+
+
 @dataclass(frozen=True)
 class WorldEntry:
     """A loaded world and the file it came from (None when built in code)."""
@@ -66,9 +72,8 @@ class RunSpec:
     def make_planner(self) -> Planner:
         """The planner this run uses (parameters only: it is pickled into the run's process)."""
         planner = make_planner(self.planner, **self.params)
+        check_run_options(self.simplify, self.sensing)
         if self.sensing is not None:
-            if self.simplify is not None:
-                raise UsageError("--simplify: not with --sensing (the record's path is the path the robot travelled)")
             return SensingPlanner(planner, self.sensing)
         if self.simplify is None:
             return planner

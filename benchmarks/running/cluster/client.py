@@ -35,6 +35,7 @@ from spherebench.benchmarks.running.cluster import active as cluster
 from spherebench.benchmarks.running.cluster.protocol import Address, describe, make_batches, versions
 from spherebench.benchmarks.running.cluster.worker import RunnerPlugin, abort, probe, run_batch
 from spherebench.errors import UsageError, WorkerStartError
+from spherebench.isolation import check_sendable
 from spherebench.planner import Budget, PlanResult, Status
 
 # how long to wait for a scheduler's answer, and for a first worker to join
@@ -250,19 +251,11 @@ def _payload(specs: list, indices: list[int], budget: Budget) -> bytes:
             position[id(world)] = len(worlds)
             worlds.append(world)
         planner = spec.make_planner()
-        _check_sendable(planner)
+        check_sendable(
+            planner, "Dask workers do not import it: define the class in a module installed on every machine"
+        )
         runs.append((index, planner, position[id(world)], spec.seed))
     return pickle.dumps({"budget": budget, "worlds": worlds, "runs": runs}, protocol=pickle.HIGHEST_PROTOCOL)
-
-
-def _check_sendable(planner) -> None:
-    """Refuse a planner class defined in the script being run: no other machine can import it."""
-    for obj in (planner, getattr(planner, "planner", None)):
-        if obj is not None and type(obj).__module__ == "__main__":
-            raise UsageError(
-                f"planner class {type(obj).__name__} is defined in the script being run (__main__); "
-                "Dask workers do not import it: define the class in a module installed on every machine"
-            )
 
 
 def _reachable(address: Address) -> None:
