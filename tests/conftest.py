@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -24,6 +25,22 @@ def bench(*args: str, cwd: str | Path = REPO, timeout: float = 300) -> subproces
         text=True,
         timeout=timeout,
     )
+
+
+def installed_copy(root: Path) -> Path:
+    """The package copied as a non-editable install lays it out, in ``root / "site"`` (compiled core included).
+
+    toolkit/ becomes spherebench/, with planners/ and benchmarks/ inside it (the bundled worlds as files).
+    An editable install answers imports through its own finder, ahead of sys.path, so it never shows what
+    an installed package meets; run with ``python -S`` and this folder on PYTHONPATH, a process sees only
+    the copy.
+    """
+    site = root / "site"
+    ignore = shutil.ignore_patterns("__pycache__")
+    shutil.copytree(REPO / "toolkit", site / "spherebench", ignore=ignore)  # follows the worlds/ link
+    shutil.copytree(REPO / "planners", site / "spherebench" / "planners", ignore=ignore)
+    shutil.copytree(REPO / "benchmarks", site / "spherebench" / "benchmarks", ignore=ignore)
+    return site
 
 
 def make_world(

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import signal
 import socket
 import subprocess
@@ -23,7 +22,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import REPO, WORLDS, bench
+from conftest import REPO, WORLDS, bench, installed_copy
 
 if os.environ.get("CI", "").lower() == "true":
     import distributed  # noqa: F401  (CI installs the dask extra: missing there is a broken set-up, not a skip)
@@ -265,22 +264,14 @@ def test_a_batch_lost_with_its_workers_is_an_error_for_each_of_its_runs():
     assert record["status"] == "error" and record["host"] is None
 
 
-def in_cluster_package(path: Path) -> bool:
-    parts = path.relative_to(REPO).parts
-    return parts[0] == "benchmarks" and parts[1].startswith("cluster")
+def test_dask_is_imported_only_in_the_cluster_client_and_worker():
+    from test_layers import GRAPH
 
-
-def test_dask_is_imported_only_in_benchmarks_cluster():
-    from test_layers import LAYERS, imported_modules, sources
-
-    wrong = [
-        f"{path.relative_to(REPO)} imports {name}"
-        for layer in LAYERS
-        for path in sources(layer)
-        for name in sorted(imported_modules(path))
-        if name.split(".")[0] in ("dask", "distributed") and not in_cluster_package(path)
+    importers = sorted(m for m, found in GRAPH.items() if found["external"] & {"dask", "distributed"})
+    assert importers == [
+        "spherebench.benchmarks.running.cluster.client",
+        "spherebench.benchmarks.running.cluster.worker",
     ]
-    assert wrong == []
 
 
 # --------------------------------------------------------------------------- on a real cluster
@@ -429,11 +420,9 @@ def test_a_cluster_without_workers_is_one_line_and_no_file(processes, capsys, tm
 
 def test_a_worker_with_another_version_is_refused(processes, capsys, tmp_path):
     """A real mismatch: the worker's Python imports a copy of the packages with another version."""
-    copy = tmp_path / "other-spherebench"
-    for package in ("toolkit", "planners", "benchmarks"):
-        shutil.copytree(REPO / package, copy / package, symlinks=True, ignore=shutil.ignore_patterns("__pycache__"))
-    init = copy / "toolkit" / "__init__.py"
-    init.write_text(init.read_text().replace('__version__ = "', '__version__ = "9.9.9-other-', 1))
+    copy = installed_copy(tmp_path / "other")
+    version = copy / "spherebench" / "version.py"
+    version.write_text(version.read_text().replace('__version__ = "', '__version__ = "9.9.9-other-', 1))
     address = processes.scheduler("mismatch-scheduler")
     processes.worker(address, "mismatch-worker", env={"PYTHONPATH": str(copy)})
     wait_for_workers(address, 1)

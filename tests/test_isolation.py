@@ -4,14 +4,12 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 import sysconfig
 import textwrap
-from pathlib import Path
 
-from conftest import REPO, WORLDS
+from conftest import REPO, WORLDS, installed_copy
 
 CROWDED = str(WORLDS / "crowded.json")
 
@@ -22,23 +20,10 @@ def run_python(code: str, cwd, *args, timeout=300):
     )
 
 
-def installed_copy(root: Path) -> Path:
-    """The three packages copied as a non-editable install lays them out (compiled core included).
-
-    An editable install answers imports through its own finder, ahead of sys.path, so it
-    never shows what an installed package meets; run with ``python -S`` and this folder
-    on PYTHONPATH, a process sees only the copy.
-    """
-    site = root / "site"
-    for package in ("toolkit", "planners", "benchmarks"):
-        shutil.copytree(REPO / package, site / package, ignore=shutil.ignore_patterns("__pycache__"))
-    return site
-
-
 def test_a_folder_named_like_the_package_in_the_current_directory_is_not_imported(tmp_path):
     site = installed_copy(tmp_path)
     here = tmp_path / "checkout"  # e.g. a checkout without the compiled core
-    for package in ("toolkit", "planners"):
+    for package in ("spherebench", "toolkit", "planners"):
         (here / package).mkdir(parents=True)
         (here / package / "__init__.py").write_text("SHADOW = True\n")
     runner = tmp_path / "bench_script.py"

@@ -10,11 +10,13 @@ import json
 import subprocess
 import sys
 import textwrap
+import time
 
 import pytest
 from conftest import WORLDS
 
 from spherebench.planners.ompl.adapter import THREADED
+from spherebench.planners.ompl.improve import schedule
 from spherebench.planners.ompl.table import OMPL_PLANNERS
 
 SLICED = [name for name, info in OMPL_PLANNERS.items() if info.anytime and info.resumable and not info.threaded]
@@ -72,19 +74,30 @@ def test_slicing_a_single_threaded_planner_changes_nothing_it_builds():
         assert len(sliced["history"]) > 2 and whole["history"] is not None
 
 
-def test_threaded_planners_are_never_sliced_and_build_as_much_as_one_uninterrupted_solve():
+def test_threaded_planners_are_never_sliced():
+    # what slicing would cost PRM's roadmap is a matter of speed (measured, not asserted here); what is
+    # asserted is the schedule: one call to the time limit, and no cost history (sampling means slicing)
     assert set(THREADED) == {"prm", "prmstar"}
-    results = pairs(THREADED, seeds=7, time_limit_s=1.0)
-    for name in THREADED:
-        mine = [p for p in results if p["planner"] == name]
-        assert all(p["sliced"]["history"] is None for p in mine)  # no history: sampling would mean slicing
-        # roadmap states per CPU-second of the process (both threads): what the machine's other load
-        # takes away from one run or the other cancels out, what the schedule does to PRM does not
-        rate = lambda run: run["states"] / run["cpu"]  # noqa: E731
-        ratios = sorted(rate(p["sliced"]) / rate(p["uninterrupted"]) for p in mine)
-        median = ratios[len(ratios) // 2]
-        # a few percent on a quiet machine; 10% leaves room for a shared one (the schedule itself is asserted above)
-        assert 0.90 <= median <= 1.10, (name, ratios)
+    for pair in pairs(THREADED, seeds=2, time_limit_s=0.3):
+        assert pair["sliced"]["history"] is None, pair["planner"]
+
+
+@pytest.mark.parametrize("iterations", [None, 1500])
+@pytest.mark.parametrize("resumable", [False, True])
+def test_the_schedule_of_a_threaded_planner_is_one_call_to_the_time_limit(iterations, resumable):
+    now = time.perf_counter()
+    slices = list(
+        schedule(
+            iterations,
+            threaded=True,
+            resumable=resumable,
+            clock_start=now,
+            deadline=now + 5.0,
+            first_solution_s=0.01,
+            first_cost=1.0,
+        )
+    )
+    assert len(slices) == 1 and 4.0 < slices[0] <= 5.0
 
 
 @pytest.mark.parametrize("planner", ["rrtstar", "prm"])

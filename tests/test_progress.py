@@ -91,7 +91,7 @@ def test_bench_run_takes_a_folder_of_worlds_in_name_order(tmp_path):
         [
             sys.executable,
             "-m",
-            "benchmarks",
+            "spherebench.benchmarks",
             "run",
             str(folder),
             str(worlds / "crowded.json"),
