@@ -6,11 +6,10 @@ import csv
 import json
 import math
 
+import oracle
 import pytest
 from conftest import WORLDS, bench
 
-from spherebench.geometry import check_path
-from spherebench.metrics import mean_state_clearance, path_clearance, path_length
 from spherebench.world import world_from_dict
 
 CROWDED = str(WORLDS / "crowded.json")
@@ -90,15 +89,17 @@ def test_results_file_has_the_contract_fields(crowded_run):
             "error",
         }
         if record["solved"]:
-            # the recorded metrics agree with an independent recomputation from the recorded path
-            assert check_path(world, record["path"]).valid
-            assert record["path_length"] == pytest.approx(path_length(record["path"]))
-            assert record["min_clearance"] == pytest.approx(path_clearance(world, record["path"]))
+            # the recorded metrics agree with an independent recomputation from the recorded path: the
+            # exact rational oracle of tests/oracle.py, which shares no code with the product
+            assert oracle.path_violation(world, record["path"]) is None
+            assert record["path_length"] == pytest.approx(oracle.path_length(record["path"]), rel=1e-12)
+            assert record["min_clearance"] == pytest.approx(oracle.path_clearance(world, record["path"]), abs=1e-9)
             assert record["min_clearance"] >= world.safety_rim
             assert record["first_solution_s"] <= record["time_s"] + 1e-9
             # OMPL's time (inside solve()) is part of the whole; OMPL's mean state clearance is >= the minimum
             assert 0 < record["solve_time_s"] <= record["time_s"]
-            assert record["mean_state_clearance"] == pytest.approx(mean_state_clearance(world, record["path"]))
+            expected = oracle.mean_state_clearance(world, record["path"])
+            assert record["mean_state_clearance"] == pytest.approx(expected, abs=1e-9)
             assert record["mean_state_clearance"] >= record["min_clearance"] - 1e-12
         else:
             assert record["path"] is None and record["path_length"] is None

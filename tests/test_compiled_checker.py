@@ -1,4 +1,4 @@
-"""The compiled checker (spherebench._core behind ValidityChecker) against the closed form.
+"""The checker (spherebench._core's grid behind ValidityChecker, or FCL without the core) against the closed form.
 
 Every answer must be spherebench.geometry's: strict > for obstacles, <= for the
 wall, exact segment distances; counted one per point, one per motion, the
@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from spherebench import geometry
-from spherebench.validity import ValidityChecker
+from spherebench.validity import COMPILED, ValidityChecker
 from spherebench.world import world_from_dict
 
 
@@ -208,6 +208,11 @@ def test_bad_arguments_raise_instead_of_guessing():
         checker.point_valid_xyz(1.0, 2.0)
     with pytest.raises(TypeError):
         checker.state_valid(object())
+
+
+@pytest.mark.skipif(not COMPILED, reason="an argument check of the compiled core's own entry point: needs the core")
+def test_the_core_refuses_an_output_buffer_of_the_wrong_size():
+    checker = ValidityChecker(ONE)
     with pytest.raises(ValueError):
         checker.core.motions_valid_from(np.zeros(3), np.zeros((2, 3)), np.empty(3, dtype=bool), True)
 
@@ -276,10 +281,12 @@ def near_tangent_cases(seed: int, count: int):
 @pytest.mark.parametrize("seed", [0, 1])
 def test_checker_and_re_check_agree_exactly_near_tangency(seed):
     world, motions, points = near_tangent_cases(seed, 20000)
-    grid, tree = ValidityChecker(world, broad_phase="grid"), ValidityChecker(world, broad_phase="fcl")
+    checkers = [ValidityChecker(world, broad_phase="fcl")]
+    if COMPILED:  # without the core there is only FCL's broad phase
+        checkers.append(ValidityChecker(world, broad_phase="grid"))
     reference = [geometry.motion_valid(world, p, q) for p, q in motions]
     assert 0.1 < np.mean(reference) < 0.9  # both answers occur: the cases sit on the boundary
-    for checker in (grid, tree):
+    for checker in checkers:
         answers = [checker.motion_valid(p, q) for p, q in motions]
         disagreements = sum(a != b for a, b in zip(answers, reference))
         assert disagreements == 0, f"{checker.broad_phase}: {disagreements} of {len(motions)} motions disagree"

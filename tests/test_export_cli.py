@@ -9,10 +9,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import oracle
 import pytest
 
 from spherebench.benchmarks.cli import main
-from spherebench.geometry import check_path
 from spherebench.mesh import load_scene
 from spherebench.world import load_world
 
@@ -62,7 +62,7 @@ def test_run_writes_a_scene_with_every_solved_path(benchmark):
     solved = [r for r in benchmark["document"]["runs"] if r["solved"]]
     assert solved
     for record in solved:
-        assert check_path(world, record["path"]).valid
+        assert oracle.path_violation(world, record["path"]) is None
     scene = load_scene(benchmark["out.glb"].read_bytes(), ".glb")
     paths = sorted(name for name in scene.geometry if name.startswith("path "))
     assert paths == sorted(f"path {r['planner']} run {r['run']}" for r in solved)

@@ -10,6 +10,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import oracle
 import pytest
 
 from spherebench.benchmarks.cli import main as bench
@@ -19,7 +20,7 @@ from spherebench.benchmarks.running.simplify import SimplifyOptions
 from spherebench.benchmarks.running.specs import WorldEntry, plan_runs, with_objective
 from spherebench.errors import UsageError
 from spherebench.geometry import check_path
-from spherebench.metrics import path_clearance, path_length
+from spherebench.metrics import path_length
 from spherebench.planner import PlanResult, Simplification, Status, planner_names
 from spherebench.planners.ompl.adapter import FIRST_SOLUTION_REPRODUCIBLE, REPRODUCIBLE
 from spherebench.world import load_world
@@ -93,12 +94,14 @@ def test_simplify_treats_every_planner_the_same_and_rechecks_every_path():
     for record in records:
         assert record["solved"], record
         simplified = record["simplified_path"]
-        assert simplified is not None and check_path(CROWDED.world, simplified).valid, record["simplify_message"]
-        assert record["simplified_path_length"] == pytest.approx(path_length(simplified))
-        assert record["simplified_min_clearance"] == pytest.approx(path_clearance(CROWDED.world, simplified))
+        assert simplified is not None, record["simplify_message"]
+        assert oracle.path_violation(CROWDED.world, simplified) is None
+        assert record["simplified_path_length"] == pytest.approx(oracle.path_length(simplified), rel=1e-12)
+        clearance = oracle.path_clearance(CROWDED.world, simplified)
+        assert record["simplified_min_clearance"] == pytest.approx(clearance, abs=1e-9)
         assert record["simplified_path_length"] <= record["path_length"] + 1e-9
         assert record["simplify_time_s"] > 0 and record["simplify_checks"] > 0
-        assert record["path_length"] == pytest.approx(path_length(record["path"]))  # raw stays raw
+        assert record["path_length"] == pytest.approx(oracle.path_length(record["path"]), rel=1e-12)  # raw stays raw
 
 
 def test_a_simplified_path_that_fails_the_recheck_is_left_out():

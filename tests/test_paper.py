@@ -15,6 +15,7 @@ from spherebench.benchmarks.paper import table1 as paper
 from spherebench.benchmarks.running.specs import WorldEntry
 from spherebench.geometry import check_path, motion_valid
 from spherebench.metrics import path_length
+from spherebench.planner import Budget, Problem, make_planner
 from spherebench.planners.lattice.astar import safety_condition_violations
 from spherebench.world import load_world, world_from_dict
 
@@ -72,8 +73,14 @@ def test_row_has_the_shape_the_issue_fixes(rows):
     for label in ("F", "F*"):
         assert {"time_s", "path_length", "expanded", "final_goal_distance", "path"} <= set(row[label])
         assert set(row["paper"][label]) == {"time_s", "path_length"}
-        assert isinstance(row[label]["expanded"], int) and row[label]["time_s"] > 0
         assert np.asarray(row[label]["path"]).shape[1] == 3
+    # the counts and the path are the planner's own: the same planner called directly gives them again
+    world = load_world(WORLDS / f"{row['world']}.json")
+    for label, planner in (("F", "astar-w1"), ("F*", "astar")):
+        direct = make_planner(planner, **world.planners.get(planner, {})).plan(Problem(world), Budget(30.0))
+        assert row[label]["expanded"] == direct.expanded, label
+        assert np.array_equal(np.asarray(row[label]["path"]), direct.path), label
+        assert 0 < row[label]["time_s"]
     assert row["paper"] == {k: v for k, v in paper.load_paper_table()["1-a"].items() if k in ("F", "F*")}
     json.dumps(rows, allow_nan=False)  # every value is plain JSON
 

@@ -58,7 +58,12 @@ def test_solves_a_free_world(name):
     assert_valid(world, result)
     assert result.first_solution_s is not None and 0 < result.first_solution_s <= result.time_s
     assert result.collision_checks > 0
-    assert result.params == planner.get_params() or result.params  # recorded, with OMPL's resolved defaults
+    # recorded: every parameter with the value the planner was given, except those left for the planner to
+    # choose (None, or OMPL's 0 for "work it out"), which are recorded as resolved
+    given = planner.get_params()
+    assert set(given) <= set(result.params)
+    for key, value in given.items():
+        assert result.params[key] == value or (value in (None, 0) and result.params[key] is not None), (key, value)
 
 
 @pytest.mark.parametrize("name", ALL)
@@ -117,7 +122,7 @@ def test_same_seed_same_path_under_an_iteration_budget(name):
     assert_valid(world, first)
     assert first.stopped_by == "iterations"
     assert np.array_equal(first.path, second.path)
-    assert first.cost_history == [] or [c for _, c in first.cost_history] == [c for _, c in second.cost_history]
+    assert [c for _, c in first.cost_history or []] == [c for _, c in second.cost_history or []]
 
 
 def test_only_the_multi_threaded_planners_are_declared_not_reproducible():

@@ -46,7 +46,7 @@ def test_bench_reference_writes_a_bound_every_planner_respects(tmp_path):
         "run",
         str(path),
         "--planners",
-        "astar,thetastar-sc,rrtconnect",
+        "astar,astar-w1,rrtconnect,rrtstar",  # none of them is one of the planners bench reference runs
         "--runs",
         "2",
         "--json",
@@ -57,7 +57,8 @@ def test_bench_reference_writes_a_bound_every_planner_respects(tmp_path):
     assert done.returncode == 0, done.stderr
     assert "length / ref" in done.stdout
     lengths = [r["path_length"] for r in json.loads(out.read_text())["runs"] if r["solved"]]
-    # the reference is the best any planner found, so no run beats it by more than rounding
+    # the reference is the shortest path found by other planners (shortcut lattice planners, simplified
+    # informed planners): none of these beats it
     assert min(lengths) >= world.reference["length"] - 1e-9
 
 

@@ -10,6 +10,7 @@ import sys
 import time
 
 import faulty_planners
+import oracle
 import pytest
 from conftest import REPO, WORLDS, bench, make_world, sealed_world
 
@@ -286,7 +287,6 @@ def test_unwritable_outputs_fail_before_planning(tmp_path):
 
 
 def test_all_worlds_all_planners_several_seeds_zero_invalid_paths():
-    from spherebench.geometry import check_path
     from spherebench.planner import planner_names
 
     worlds = [WorldEntry(load_world(path), str(path)) for path in sorted(WORLDS.glob("*.json"))]
@@ -299,7 +299,7 @@ def test_all_worlds_all_planners_several_seeds_zero_invalid_paths():
     solved = [r for r in result.records if r["solved"]]
     assert {r["world"] for r in solved} == set(by_name)  # every world solved by someone: paths were checked
     for record in solved:
-        assert check_path(by_name[record["world"]], record["path"]).valid
+        assert oracle.path_violation(by_name[record["world"]], record["path"]) is None
 
 
 def test_outputs_get_the_ordinary_file_mode(tmp_path):

@@ -15,7 +15,7 @@ import pytest
 from conftest import WORLDS, bench, make_world, sealed_world
 
 from spherebench.benchmarks.running.runner import run_benchmark
-from spherebench.benchmarks.running.sensing.robot import SensingOptions, SensingResult, replan_seed, run_sensing
+from spherebench.benchmarks.running.sensing.robot import SensingOptions, replan_seed, run_sensing
 from spherebench.benchmarks.running.specs import WorldEntry
 from spherebench.geometry import check_path, norms
 from spherebench.metrics import path_length
@@ -59,7 +59,8 @@ def assert_follows_the_model(world, record, radius):
     nearest = gaps(world, path).min(axis=0)  # per obstacle: how close the robot came
     assert record["known_obstacles"] == [int(k) for k in np.flatnonzero(nearest <= radius)]
     assert 0 <= record["planning_time_max_s"] <= record["planning_time_total_s"] <= record["time_s"]
-    assert record["replans"] >= 0 and record["collision_checks"] > 0
+    # a replan needs a newly known obstacle: never more replans than obstacles learned
+    assert 0 <= record["replans"] <= len(record["known_obstacles"]) and record["collision_checks"] > 0
 
 
 @pytest.mark.parametrize("radius", [1.0, 2.0, 5.0])
@@ -96,7 +97,7 @@ def test_obstacles_out_of_range_of_the_straight_line_give_the_straight_path_and_
 def test_an_obstacle_found_on_the_way_makes_the_robot_replan():
     world = make_world([((0.0, 0.0, 0.0), 1.5)], rim=0.2)
     result = run_sensing(make_planner("astar"), Problem(world), Budget(10.0), 1, 1.0)
-    assert isinstance(result, SensingResult) and result.status is Status.EXACT
+    assert result.status is Status.EXACT
     assert result.replans == 1 and result.known_obstacles == [0]
     assert check_path(world, result.path).valid
     assert result.planning_time_max_s <= result.planning_time_total_s <= result.time_s

@@ -8,7 +8,7 @@ from conftest import make_world
 
 from spherebench import geometry
 from spherebench.metrics import path_clearance, path_length
-from spherebench.validity import ValidityChecker
+from spherebench.validity import COMPILED, ValidityChecker
 
 # One obstacle of radius 1 at the origin, rim 0.5: grown radius exactly 1.5.
 ONE = make_world([((0.0, 0.0, 0.0), 1.0)], rim=0.5)
@@ -20,15 +20,18 @@ def checker():
 
 
 def both_points(world, p):
-    grid, tree = ValidityChecker(world), ValidityChecker(world, broad_phase="fcl")
-    assert grid.point_valid(p) == tree.point_valid(p)
-    return grid.point_valid(p), geometry.point_valid(world, p)
+    """The checker's answer (each broad phase there is) and the closed form's."""
+    tree = ValidityChecker(world, broad_phase="fcl")
+    if COMPILED:
+        assert ValidityChecker(world, broad_phase="grid").point_valid(p) == tree.point_valid(p)
+    return tree.point_valid(p), geometry.point_valid(world, p)
 
 
 def both_motions(world, p, q):
-    grid, tree = ValidityChecker(world), ValidityChecker(world, broad_phase="fcl")
-    assert grid.motion_valid(p, q) == tree.motion_valid(p, q)
-    return grid.motion_valid(p, q), geometry.motion_valid(world, p, q)
+    tree = ValidityChecker(world, broad_phase="fcl")
+    if COMPILED:
+        assert ValidityChecker(world, broad_phase="grid").motion_valid(p, q) == tree.motion_valid(p, q)
+    return tree.motion_valid(p, q), geometry.motion_valid(world, p, q)
 
 
 @pytest.mark.parametrize(
@@ -148,6 +151,7 @@ def test_check_path_reasons():
     assert not geometry.check_path(world, [(-5, 0, 0), (-5, 3, 0), (5, 3, 0), (5, 0, 0.0201)]).valid
 
 
+@pytest.mark.skipif(not COMPILED, reason="compares the compiled core's grid broad phase with FCL's: needs the core")
 @pytest.mark.parametrize("world_name", ["crowded", "wall", "cup", "pocket"])
 def test_fcl_and_grid_broad_phases_give_the_same_answers_and_counts(world_name):
     from conftest import WORLDS
@@ -155,7 +159,7 @@ def test_fcl_and_grid_broad_phases_give_the_same_answers_and_counts(world_name):
     from spherebench.world import load_world
 
     world = load_world(WORLDS / f"{world_name}.json")
-    grid, tree = ValidityChecker(world), ValidityChecker(world, broad_phase="fcl")
+    grid, tree = ValidityChecker(world, broad_phase="grid"), ValidityChecker(world, broad_phase="fcl")
     rng = np.random.default_rng(8)
     points = rng.uniform(-10, 10, (1500, 3))
     valid = grid.points_valid(points)
