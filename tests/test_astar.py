@@ -137,7 +137,16 @@ def test_weight_two_expands_fewer_nodes_on_the_crowded_world():
     original = solve(make_planner("astar-w1"), world)
     assert weighted.status is original.status is Status.EXACT
     assert weighted.expanded < original.expanded
-    assert path_length(weighted.path) >= path_length(original.path) - 0.5
+
+    def lattice_cost(result):
+        # g + h where convergence began: the lattice part's length plus its last node's goal distance
+        lattice = result.path[: len(result.path) - result.convergence_steps]
+        return path_length(lattice) + float(np.linalg.norm(lattice[-1] - world.goal))
+
+    # with a consistent heuristic, F = g + h stops at the least g + h of any lattice path into the
+    # convergence radius; F* = g + 2h cannot do better (equal up to the sum's rounding)
+    assert lattice_cost(weighted) >= lattice_cost(original) - 1e-9
+    assert lattice_cost(weighted) > lattice_cost(original) + 0.1  # and on this world it does worse
 
 
 @pytest.mark.parametrize("name", ["single", "multi", "crowded"])

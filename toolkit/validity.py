@@ -37,7 +37,6 @@ from typing import Any
 import fcl
 import numpy as np
 
-from spherebench.geometry import norms
 from spherebench.world import World
 
 
@@ -112,6 +111,17 @@ class CheckCounts:
         if not isinstance(other, CheckCounts):
             return NotImplemented
         return (self.points, self.motions, self.clearances) == (other.points, other.motions, other.clearances)
+
+
+def _norms(vectors: np.ndarray) -> np.ndarray:
+    """Each row's length (n, 3) -> (n,), summed as the compiled checker sums: sqrt((x*x + y*y) + z*z).
+
+    Written here, not taken from ``spherebench.geometry``: the closed form there is the independent
+    reference these answers are tested against.  numpy's ``norm`` may hand the sums to BLAS, whose
+    order (and fused multiply-adds) differ at the last bit, where near-tangent motions sit.
+    """
+    v = vectors.reshape(-1, 3)
+    return np.sqrt((v[:, 0] * v[:, 0] + v[:, 1] * v[:, 1]) + v[:, 2] * v[:, 2])
 
 
 class ValidityChecker:
@@ -219,17 +229,17 @@ class ValidityChecker:
         return np.array(sorted(k for k in found if k is not None), dtype=np.intp)
 
     def _fcl_motions_valid_from(self, p: np.ndarray, targets: np.ndarray) -> np.ndarray:
-        # The compiled checker's tests, term for term (see spherebench.geometry.norms): both
+        # The compiled checker's tests, term for term (``_norms``: its order of sums): both
         # endpoints inside the wall and clear of every candidate, and the exact segment clear.
-        ok = norms(targets - self._centre) <= self._wall
-        ok &= norms(p - self._centre)[0] <= self._wall
+        ok = _norms(targets - self._centre) <= self._wall
+        ok &= _norms(p - self._centre)[0] <= self._wall
         if not len(targets) or not self.world.obstacles:
             return ok
         near = self.fcl_candidates(np.minimum(targets.min(axis=0), p), np.maximum(targets.max(axis=0), p))
         if not near.size:
             return ok
         centers, grown = self._centers[near], self._grown[near]  # (m, 3), (m,)
-        ok &= bool(np.all(norms(centers - p) > grown))
+        ok &= bool(np.all(_norms(centers - p) > grown))
         d = targets - p  # (n, 3)
         dd = (d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1]) + d[:, 2] * d[:, 2]  # (n,)
         r = centers - p  # (m, 3)
@@ -238,17 +248,17 @@ class ValidityChecker:
             t = np.clip(np.where(dd[:, None] != 0.0, dot / dd[:, None], 0.0), 0.0, 1.0)
         closest = p + t[:, :, None] * d[:, None, :]  # (n, m, 3)
         shape = (len(targets), len(near))
-        ok &= np.all(norms(centers[None, :, :] - targets[:, None, :]).reshape(shape) > grown, axis=1)
-        ok &= np.all(norms(centers[None, :, :] - closest).reshape(shape) > grown, axis=1)
+        ok &= np.all(_norms(centers[None, :, :] - targets[:, None, :]).reshape(shape) > grown, axis=1)
+        ok &= np.all(_norms(centers[None, :, :] - closest).reshape(shape) > grown, axis=1)
         return ok
 
     def _fcl_points_valid(self, points: np.ndarray) -> np.ndarray:
-        inside = norms(points - self._centre) <= self._wall
+        inside = _norms(points - self._centre) <= self._wall
         if not len(points) or not self.world.obstacles:
             return inside
         near = self.fcl_candidates(points.min(axis=0), points.max(axis=0))
         for k in near:
-            inside &= norms(self._centers[k] - points) > self._grown[k]
+            inside &= _norms(self._centers[k] - points) > self._grown[k]
         return inside
 
     # ------------------------------------------------------------------ candidates
