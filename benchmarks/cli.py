@@ -3,7 +3,7 @@
 Each subcommand lives in ``benchmarks/commands/<name>.py`` with two functions,
 ``add_parser(subparsers)`` and ``main(args) -> int``; this module only builds
 the parser and turns the toolkit's own errors into one line: exit status 2 for bad input, 1 for a
-benchmark that cannot run (``WorkerStartError``).
+benchmark that cannot run or go on (``InfrastructureError``: a worker that cannot start, a lost cluster).
 """
 
 from __future__ import annotations
@@ -12,7 +12,7 @@ import argparse
 import importlib
 import sys
 
-from spherebench.errors import SpherebenchError, WorkerStartError
+from spherebench.errors import InfrastructureError, SpherebenchError
 
 # subcommand modules, in the order ``bench --help`` lists them
 COMMANDS = ("run", "planners", "worlds", "generate", "reference", "paper", "report", "export", "plot", "perf")
@@ -46,7 +46,7 @@ def main(argv: list[str] | None = None) -> int:
         # one line, whatever the message holds; bad input is 2, a benchmark that cannot run is 1
         text = str(error).replace("\r", "\\r").replace("\n", "\\n")
         sys.stderr.write(f"{type(error).__name__}: {text}\n")
-        return 1 if isinstance(error, WorkerStartError) else 2
+        return 1 if isinstance(error, InfrastructureError) else 2
     except BrokenPipeError:
         return 0  # e.g. `bench run ... | head`
     except KeyboardInterrupt:

@@ -241,27 +241,65 @@ def test_each_run_is_recorded_once_whatever_comes_back():
     assert calls == [1, 2, 3] and result.not_run == 0
 
 
-def test_a_batch_lost_with_its_workers_is_an_error_for_each_of_its_runs():
+def test_a_batch_lost_with_its_workers_stops_the_benchmark_and_is_no_planner_error():
     from types import SimpleNamespace
 
     from distributed.scheduler import KilledWorker
+    from distributed.utils import CancelledError
 
     from spherebench.benchmarks.running.cluster.client import ClusterSession
-    from spherebench.benchmarks.running.records import make_record
+    from spherebench.errors import InfrastructureError
 
     class Lost:
-        def result(self):
-            raise KilledWorker("spherebench-batch-x", SimpleNamespace(address="tcp://127.0.0.1:1"), 3)
+        def __init__(self, error):
+            self.error = error
 
-    state = SimpleNamespace(batches=0, batch_s=0.0, workers={})
-    outcome = list(ClusterSession._outcome(state, Lost(), [4, 5]))
-    assert [index for index, _, _ in outcome] == [4, 5]
-    for _, result, _ in outcome:
-        assert result.status.value == "error" and result.message.startswith("lost: every Dask worker")
-        assert "4 of them, the last tcp://127.0.0.1:1" in result.message
-    spec = RunSpec(crowded()[0], "astar", {}, 4, 5)
-    record = make_record(spec, outcome[0][1], host=outcome[0][2])
-    assert record["status"] == "error" and record["host"] is None
+        def result(self):
+            raise self.error
+
+    state = SimpleNamespace(batches=0, batch_s=0.0, workers={}, address=parse_scheduler("tcp://127.0.0.1:9"))
+    killed = KilledWorker("spherebench-batch-x", SimpleNamespace(address="tcp://127.0.0.1:1"), 3)
+    with pytest.raises(InfrastructureError, match="every Dask worker that ran a batch died .4 of them, the last tcp"):
+        list(ClusterSession._outcome(state, Lost(killed), [4, 5]))
+    with pytest.raises(InfrastructureError, match="cancelled a batch .CancelledError: scheduler-connection-lost"):
+        list(ClusterSession._outcome(state, Lost(CancelledError("scheduler-connection-lost")), [4]))
+    with pytest.raises(InfrastructureError, match="could not run a batch .ZeroDivisionError"):
+        list(ClusterSession._outcome(state, Lost(ZeroDivisionError("a bug")), [4]))
+
+
+def test_a_scheduler_killed_mid_run_stops_the_benchmark_and_resume_runs_the_rest(processes, tmp_path):
+    address = processes.scheduler("doomed-scheduler")
+    processes.worker(address, "doomed-worker")
+    wait_for_workers(address, 1)
+    out = tmp_path / "out.json"
+    args = ["run", str(WORLDS / "crowded.json"), "--planners", "rrtstar", "--runs", "30", "--time-limit", "0.2"]
+    args += ["--json", str(out), "--quiet"]
+    process = subprocess.Popen(
+        [sys.executable, "-m", "spherebench.benchmarks", *args, "--scheduler", address],
+        cwd=REPO,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    journal = Path(f"{out}.journal")
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and (not journal.exists() or len(journal.read_text().splitlines()) < 4):
+        time.sleep(0.05)  # a few runs journaled: the benchmark is under way
+    scheduler = processes.started[-2]
+    os.killpg(scheduler.pid, signal.SIGKILL)
+    _, stderr = process.communicate(timeout=120)
+    assert process.returncode == 1, stderr
+    errors = [line for line in stderr.splitlines() if not line.startswith("note:")]
+    assert len(errors) == 1 and errors[0].startswith("InfrastructureError: --scheduler " + address), stderr
+    assert not out.exists()
+    kept = [json.loads(line) for line in journal.read_text().splitlines()[1:]]
+    assert kept and all(r["status"] != "error" for r in kept if "status" in r)  # the lost runs are no results
+    # the rest, here: every run once, none an error
+    status, _, stderr = bench_status(*args, "--resume")
+    assert status == 0, stderr
+    runs = json.loads(out.read_text())["runs"]
+    assert sorted(r["run"] for r in runs) == list(range(30)) and all(r["status"] != "error" for r in runs)
 
 
 def test_dask_is_imported_only_in_the_cluster_client_and_worker():

@@ -1,9 +1,10 @@
 """The toolkit's one exception family.
 
 Outcomes of planning are values (see ``spherebench.planner.Status``); exceptions are
-reserved for misuse and bad input, and all of them derive from
-``SpherebenchError`` so the command line can turn any of them into one line
-and exit status 2.
+reserved for misuse, bad input and broken infrastructure, and all of them derive
+from ``SpherebenchError`` so the command line can turn any of them into one line:
+exit status 2 for bad input, 1 for ``InfrastructureError`` (the benchmark could not
+run or go on).
 """
 
 
@@ -23,5 +24,13 @@ class UsageError(SpherebenchError):
     """A command-line option or API argument is wrong."""
 
 
-class WorkerStartError(SpherebenchError):
+class InfrastructureError(SpherebenchError):
+    """What the runs need failed, not a planner: the benchmark stops (exit 1), its finished runs are kept.
+
+    Runs that never ran for this reason are not results: they are not recorded, and
+    ``bench run --resume`` runs them.
+    """
+
+
+class WorkerStartError(InfrastructureError):
     """A worker process could not start or import what it needs: the benchmark cannot run (exit 1)."""

@@ -289,6 +289,8 @@ class RunningPlan:
             if self.connection.poll(remaining):
                 result = self.connection.recv()
                 _give_back(self.worker)
+                if isinstance(result, tuple):  # ("unreadable", why): not the planner's doing
+                    raise WorkerStartError(f"a worker process could not read its run ({result[1]})")
                 return result
         except (EOFError, OSError):
             self.process.join(2)  # the pipe closed without an answer: the worker is dying
@@ -362,9 +364,7 @@ def _worker_main(connection: Connection, modules: list[str]) -> None:
         except (EOFError, OSError):
             job = None
         except Exception as exc:  # a job that cannot be unpickled here (e.g. a class this process lacks)
-            connection.send(
-                PlanResult(Status.ERROR, message=f"the worker could not read the run: {type(exc).__name__}: {exc}")
-            )
+            connection.send(("unreadable", f"{type(exc).__name__}: {exc}"))  # the parent stops the benchmark
             continue
         if job is None:
             # Skip interpreter teardown: a run's OMPL objects are kept alive on purpose, and

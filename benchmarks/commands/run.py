@@ -30,7 +30,7 @@ from spherebench.benchmarks.running.specs import (
     plan_runs,
     planner_params,
 )
-from spherebench.errors import UsageError
+from spherebench.errors import InfrastructureError, UsageError
 from spherebench.files import check_writable, format_of, write_atomic
 from spherebench.planner import Problem, make_planner
 from spherebench.validity import COMPILED, MISSING_CORE_NOTE
@@ -134,7 +134,16 @@ def main(args: argparse.Namespace) -> int:
     request = build_request(args)  # everything that can be refused is refused here, before any run
     for line in notices(request):
         sys.stderr.write(line + "\n")
-    outcome = execute(request, show_progress=wanted(sys.stderr, quiet=args.quiet))
+    try:
+        outcome = execute(request, show_progress=wanted(sys.stderr, quiet=args.quiet))
+    except InfrastructureError as error:
+        kept = journal.journal_path(request.json_path) if request.json_path else None
+        if kept is None or not kept.exists() or len(kept.read_text(encoding="utf-8").splitlines()) < 2:
+            raise  # nothing finished: nothing to resume
+        # the runs that finished are in the journal; the ones the failure stopped were never recorded
+        raise type(error)(
+            f"{error}; the finished runs are kept in {kept}: run the same command with --resume"
+        ) from error
     for line in summary(request, outcome):
         sys.stderr.write(line + "\n")
     if outcome.interrupted:

@@ -23,6 +23,7 @@ import atexit
 import logging
 import pickle
 import socket
+import sys
 import uuid
 from collections.abc import Iterator
 from typing import Any
@@ -34,14 +35,16 @@ from distributed.utils import CancelledError
 from spherebench.benchmarks.running.cluster import active as cluster
 from spherebench.benchmarks.running.cluster.protocol import Address, describe, make_batches, versions
 from spherebench.benchmarks.running.cluster.worker import RunnerPlugin, abort, probe, run_batch
-from spherebench.errors import UsageError, WorkerStartError
+from spherebench.errors import InfrastructureError, UsageError
 from spherebench.isolation import check_sendable
 from spherebench.planner import Budget, PlanResult, Status
 
 # how long to wait for a scheduler's answer, and for a first worker to join
 CONNECT_TIMEOUT_S = 10.0
 WORKER_WAIT_S = 3.0
-_LOG_LEVEL = logging.ERROR  # distributed's own warnings (a lost worker, a closed comm) stay off the terminal
+# distributed's own log (a lost worker, a closed comm, a failed reconnect with its traceback) stays off the
+# terminal: what matters of it reaches the user as one line from here (InfrastructureError, or a note)
+_LOG_LEVEL = logging.CRITICAL
 
 
 class ClusterSession:
@@ -82,7 +85,7 @@ class ClusterSession:
                 client = Client(address.text, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
             except (OSError, TimeoutError) as exc:
                 raise UsageError(
-                    f"--scheduler {address.text}: no Dask scheduler answered there ({type(exc).__name__}: {exc})"
+                    f"--scheduler {address.text}: no Dask scheduler answered there ({_cause(exc)})"
                 ) from None
             session = cls(address, client)
         try:
@@ -174,45 +177,47 @@ class ClusterSession:
                 self._cancel(token, pending)
 
     def _outcome(self, future, indices: list[int]) -> Iterator[tuple[int, PlanResult, str]]:
-        """A finished batch's runs, or for a batch that failed, an ``error`` result per run with the reason."""
+        """A finished batch's runs; InfrastructureError when the cluster could not run it.
+
+        Runs that never ran because the cluster failed (its scheduler lost, every worker that took
+        the batch dead, a task that raised) are not results: the benchmark stops with the cause,
+        the runs already finished are kept, and ``--resume`` runs the rest.
+        """
+        where = f"--scheduler {self.address.text}"
         try:
             out = future.result()
         except KilledWorker as exc:
             last = getattr(exc.last_worker, "address", exc.last_worker)
-            reason = (
-                f"lost: every Dask worker that ran this batch died ({exc.allowed_failures + 1} of them, "
-                f"the last {last}); distributed.scheduler.allowed-failures limits the tries"
-            )
-        except WorkerStartError:
+            raise InfrastructureError(
+                f"{where}: every Dask worker that ran a batch died ({exc.allowed_failures + 1} of them, the last "
+                f"{last}; distributed.scheduler.allowed-failures limits the tries)"
+            ) from exc
+        except InfrastructureError:
             raise  # a worker process that cannot start stops the benchmark, as locally
         except CancelledError as exc:
-            reason = f"the Dask cluster cancelled this batch ({type(exc).__name__}: {exc})"
+            raise InfrastructureError(f"{where}: the Dask cluster cancelled a batch ({_cause(exc)})") from exc
         except Exception as exc:
-            reason = f"the Dask cluster could not run this batch: {type(exc).__name__}: {exc}"
-        else:
-            self.batches += 1
-            self.batch_s += out["batch_s"]
-            self.workers.setdefault(
-                out["worker"], {"address": out["worker"], "host": out["host"], "nthreads": out["nthreads"]}
-            )
-            for index in indices:
-                if index in out["results"]:
-                    yield index, pickle.loads(out["results"][index]), out["host"]
-                elif index in out["errors"]:
-                    yield index, PlanResult(Status.ERROR, message=out["errors"][index]), out["host"]
-                else:
-                    yield index, PlanResult(Status.ERROR, message="the batch came back without this run"), out["host"]
-            return
+            raise InfrastructureError(f"{where}: the Dask cluster could not run a batch ({_cause(exc)})") from exc
+        self.batches += 1
+        self.batch_s += out["batch_s"]
+        self.workers.setdefault(
+            out["worker"], {"address": out["worker"], "host": out["host"], "nthreads": out["nthreads"]}
+        )
         for index in indices:
-            yield index, PlanResult(Status.ERROR, message=reason), ""
+            if index in out["results"]:
+                yield index, pickle.loads(out["results"][index]), out["host"]
+            elif index in out["errors"]:
+                yield index, PlanResult(Status.ERROR, message=out["errors"][index]), out["host"]
+            else:
+                raise RuntimeError(f"internal error: batch {future.key} came back without run {index}")
 
     def _cancel(self, token: str, pending: list) -> None:
         """Cancel the batches not finished and stop the runners already working on them."""
         try:
             self.client.cancel(pending, force=True)
             self.client.run(abort, token, on_error="ignore")
-        except Exception:
-            pass  # the cluster is going away anyway; nothing of it is needed any more
+        except Exception as exc:  # a lost cluster cannot be asked to stop: say so, the runs are ended anyway
+            _note(f"could not cancel the unfinished batches ({_cause(exc)})")
 
     # ------------------------------------------------------------------ closing
 
@@ -224,13 +229,13 @@ class ClusterSession:
             cluster.set_active(None)
         try:
             self.client.close()
-        except Exception:
-            pass
+        except Exception as exc:  # closing a connection to a lost scheduler can fail; nothing is lost by it
+            _note(f"closing the connection failed ({_cause(exc)})")
         if self.local is not None:
             try:
                 self.local.close()
-            except Exception:
-                pass
+            except Exception as exc:
+                _note(f"stopping the local Dask workers failed ({_cause(exc)})")
 
     def __enter__(self) -> ClusterSession:
         return self
@@ -256,6 +261,15 @@ def _payload(specs: list, indices: list[int], budget: Budget) -> bytes:
         )
         runs.append((index, planner, position[id(world)], spec.seed))
     return pickle.dumps({"budget": budget, "worlds": worlds, "runs": runs}, protocol=pickle.HIGHEST_PROTOCOL)
+
+
+def _cause(exc: BaseException) -> str:
+    """``Type: message`` on one line (distributed's messages can hold line breaks)."""
+    return " ".join(f"{type(exc).__name__}: {exc}".split())
+
+
+def _note(text: str) -> None:
+    sys.stderr.write(f"note: --scheduler: {text}\n")
 
 
 def _reachable(address: Address) -> None:

@@ -17,6 +17,7 @@ gives the batch to another worker.
 
 from __future__ import annotations
 
+import logging
 import os
 import pickle
 import platform
@@ -34,6 +35,7 @@ from spherebench.benchmarks.running.cluster.protocol import describe, versions
 from spherebench.errors import UsageError, WorkerStartError
 
 PLUGIN_NAME = "spherebench-runner"
+logger = logging.getLogger("distributed.worker")  # where a Dask worker's own log goes
 
 
 def _leading_path() -> list[str]:
@@ -142,8 +144,8 @@ class RunnerPlugin(WorkerPlugin):
         runner = None
         try:
             runner = Runner()
-        except Exception:
-            pass  # the first batch starts its own and reports why it cannot
+        except Exception as exc:  # the first batch starts its own runner and stops the benchmark with why
+            logger.warning("spherebench: a runner process could not start in advance (%s: %s)", type(exc).__name__, exc)
         with self._cond:
             self._starting -= 1
             if runner is not None:
@@ -259,9 +261,8 @@ def run_batch(token: str, expected: dict[str, str], indices: list[int], payload:
                 elif kind == "failed":
                     raise WorkerStartError(message[1])
                 elif kind == "unreadable":
-                    for index in indices:
-                        if index not in results:
-                            errors[index] = f"the runner on {host} could not read the run: {message[1]}"
+                    # the worker cannot import what the runs need: not the planners' fault
+                    raise WorkerStartError(f"the runner on {host} could not read a batch: {message[1]}")
                 elif kind == "died":
                     if plugin.aborted(token):
                         return {"aborted": True}
