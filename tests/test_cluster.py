@@ -267,6 +267,26 @@ def test_a_batch_lost_with_its_workers_stops_the_benchmark_and_is_no_planner_err
         list(ClusterSession._outcome(state, Lost(ZeroDivisionError("a bug")), [4]))
 
 
+def test_a_runner_that_cannot_start_on_a_dask_worker_stops_the_benchmark(processes, tmp_path):
+    # the worker's Python path holds a sitecustomize that ends any runner process at once
+    site = tmp_path / "site"
+    site.mkdir()
+    (site / "sitecustomize.py").write_text(
+        "import os, sys\nif 'spherebench.benchmarks.running.cluster.helper' in sys.orig_argv:\n    os._exit(3)\n"
+    )
+    address = processes.scheduler("runnerless-scheduler")
+    processes.worker(address, "runnerless-worker", env={"PYTHONPATH": str(site)})
+    wait_for_workers(address, 1)
+    out = tmp_path / "out.json"
+    status, stdout, stderr = bench_status(
+        "run", "crowded", "--planners", "astar", "--runs", "2", "--json", str(out), "--scheduler", address
+    )
+    errors = [line for line in stderr.splitlines() if not line.startswith("note:")]
+    assert status == 1 and len(errors) == 1, stderr
+    assert errors[0].startswith("WorkerStartError: ") and "exited with code 3 before it could plan" in errors[0]
+    assert not out.exists()
+
+
 def test_a_scheduler_killed_mid_run_stops_the_benchmark_and_resume_runs_the_rest(processes, tmp_path):
     address = processes.scheduler("doomed-scheduler")
     processes.worker(address, "doomed-worker")
