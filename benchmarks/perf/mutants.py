@@ -1,0 +1,270 @@
+"""The mutation check: break one result-deciding line at a time and see the tests fail.
+
+``python -m spherebench.benchmarks.perf.mutants`` (from a checkout, after an editable install) applies
+each mutant of ``MUTANTS`` below to a scratch copy of the package, one at a time, and runs the tests
+that guard that line against it: a mutant is *killed* when they fail, and *survives* when they pass.
+The copy is laid out as an installed package (toolkit/ as spherebench/, planners/ and benchmarks/
+inside it) and put first on PYTHONPATH, so the tests and every worker process import the mutated
+code; a mutant of the C core builds the core from the mutated sources first.
+
+The mutants are chosen, not generated: each is a single-point change to a line that decides a result
+(the closed-form geometry in Python and C, the lattice, the convergence phase, the heuristic and the
+heap order, line of sight, the shortcut, D* Lite's keys, the metrics, the statistics), the kind of
+slip a change could bring. General-purpose tools (mutmut, cosmic-ray) mutate Python only and import
+the package from its source folder by its own name, which this layout (one import root over three
+folders) and the C core rule out. A mutant that cannot change any result is marked ``equivalent``
+with the reason, and counts as neither killed nor survived.
+
+Exit status 0 when every mutant that is not equivalent is killed, 1 otherwise, 2 when a mutant no
+longer matches the code (its ``old`` text is gone: update the list).
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[2]
+TIMEOUT_S = 900  # a mutant that makes a search run forever is killed by the tests' own limits, or by this
+
+
+@dataclass(frozen=True)
+class Mutant:
+    name: str
+    file: str  # a repository path
+    old: str  # text that occurs exactly once in ``file``
+    new: str
+    tests: tuple[str, ...]  # pytest arguments: the tests that guard this line
+    equivalent: str | None = None  # why no result can change, for a mutant no test can kill
+
+
+GEOMETRY_TESTS = ("tests/test_validity.py", "tests/test_properties.py", "tests/test_compiled_checker.py")
+CHECKER_TESTS = ("tests/test_compiled_checker.py", "tests/test_validity.py", "tests/test_properties.py")
+METRIC_TESTS = ("tests/test_metrics.py",)
+STATISTICS_TESTS = ("tests/test_aggregate.py",)
+
+MUTANTS: tuple[Mutant, ...] = (
+    # ------------------------------------------------------------------ the closed form (Python)
+    Mutant(
+        "geometry: segment parameter clamped to [0, 2]",
+        "toolkit/geometry.py",
+        "r[:, 2] * d[2]) / dd, 0.0, 1.0)",
+        "r[:, 2] * d[2]) / dd, 0.0, 2.0)",
+        GEOMETRY_TESTS,
+    ),
+    Mutant(
+        "geometry: segment parameter not clamped below",
+        "toolkit/geometry.py",
+        "r[:, 2] * d[2]) / dd, 0.0, 1.0)",
+        "r[:, 2] * d[2]) / dd, -1.0, 1.0)",
+        GEOMETRY_TESTS,
+    ),
+    Mutant(
+        "geometry: obstacle point test not strict",
+        "toolkit/geometry.py",
+        "return bool(np.all(gaps > world.obstacle_radii + world.safety_rim))",
+        "return bool(np.all(gaps >= world.obstacle_radii + world.safety_rim))",
+        GEOMETRY_TESTS,
+    ),
+    Mutant(
+        "geometry: wall test strict",
+        "toolkit/geometry.py",
+        "<= world.boundary.radius - world.safety_rim:",
+        "< world.boundary.radius - world.safety_rim:",
+        GEOMETRY_TESTS,
+    ),
+    Mutant(
+        "geometry: the rim left out of the wall test",
+        "toolkit/geometry.py",
+        "<= world.boundary.radius - world.safety_rim:",
+        "<= world.boundary.radius:",
+        GEOMETRY_TESTS,
+    ),
+    Mutant(
+        "geometry: segment test against the bare radius",
+        "toolkit/geometry.py",
+        "return bool(np.all(distances > world.obstacle_radii + world.safety_rim))",
+        "return bool(np.all(distances > world.obstacle_radii))",
+        GEOMETRY_TESTS,
+    ),
+    # ------------------------------------------------------------------ the metrics of a record
+    Mutant(
+        "metrics: length of all but the last segment",
+        "toolkit/metrics.py",
+        "return float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())",
+        "return float(np.linalg.norm(np.diff(points, axis=0), axis=1)[:-1].sum())",
+        METRIC_TESTS,
+    ),
+    Mutant(
+        "metrics: clearance of the wall from the nearest point",
+        "toolkit/metrics.py",
+        "np.linalg.norm(points - centre, axis=1).max())",
+        "np.linalg.norm(points - centre, axis=1).min())",
+        METRIC_TESTS,
+    ),
+    Mutant(
+        "metrics: obstacle clearance at the segment ends only",
+        "toolkit/metrics.py",
+        "best = min(best, float((segment_point_distances(p, q, centers) - radii).min()))",
+        "best = min(best, float((np.linalg.norm(centers - p, axis=1) - radii).min()))",
+        METRIC_TESTS,
+    ),
+    Mutant(
+        "metrics: clearance with the rim subtracted",
+        "toolkit/metrics.py",
+        "best = min(best, float((segment_point_distances(p, q, centers) - radii).min()))",
+        "best = min(best, float((segment_point_distances(p, q, centers) - radii - world.safety_rim).min()))",
+        METRIC_TESTS,
+    ),
+    # ------------------------------------------------------------------ the statistics
+    Mutant(
+        "statistics: the Clopper-Pearson interval instead of Wilson's",
+        "benchmarks/results/aggregate.py",
+        'method="wilson"',
+        'method="exact"',
+        STATISTICS_TESTS,
+    ),
+    Mutant(
+        "statistics: Bonferroni instead of Holm",
+        "benchmarks/results/aggregate.py",
+        'method="holm"',
+        'method="bonferroni"',
+        STATISTICS_TESTS,
+    ),
+)
+
+
+def _apply(mutant: Mutant, root: Path) -> None:
+    target = root / mutant.file
+    text = target.read_text()
+    if text.count(mutant.old) != 1:
+        raise LookupError(f"{mutant.name}: {mutant.file} holds {text.count(mutant.old)} copies of {mutant.old!r}")
+    target.write_text(text.replace(mutant.old, mutant.new))
+
+
+def _lay_out(source: Path, site: Path, core: Path) -> None:
+    """``source`` (a copy of the repository) as an installed package in ``site``, with the core ``core``."""
+    ignore = shutil.ignore_patterns("__pycache__", "*.so")
+    shutil.copytree(source / "toolkit", site / "spherebench", ignore=ignore)
+    shutil.copytree(source / "planners", site / "spherebench" / "planners", ignore=ignore)
+    shutil.copytree(source / "benchmarks", site / "spherebench" / "benchmarks", ignore=ignore)
+    shutil.copy(core, site / "spherebench" / core.name)
+
+
+def _build_core(source: Path, scratch: Path) -> Path:
+    """The compiled core built from ``source``'s csrc/ (the mutated C), as setup.py builds it."""
+    subprocess.run(
+        [
+            sys.executable,
+            "setup.py",
+            "-q",
+            "build_ext",
+            "--build-temp",
+            str(scratch / "tmp"),
+            "--build-lib",
+            str(scratch / "lib"),
+        ],
+        cwd=source,
+        check=True,
+        capture_output=True,
+    )
+    return next((scratch / "lib" / "spherebench").glob("_core*.so"))
+
+
+def _copy_repository(scratch: Path) -> Path:
+    source = scratch / "repo"
+    keep = ("toolkit", "planners", "benchmarks", "csrc", "worlds")
+    source.mkdir()
+    for name in keep:
+        shutil.copytree(
+            REPO / name, source / name, symlinks=True, ignore=shutil.ignore_patterns("__pycache__", "*.so", "results")
+        )
+    for name in ("setup.py", "pyproject.toml", "README.md", "LICENSE", "MANIFEST.in"):
+        shutil.copy(REPO / name, source / name)
+    return source
+
+
+def run_mutant(mutant: Mutant | None, core: Path) -> tuple[str, float]:
+    """``killed``, ``survived`` or ``timeout`` for ``mutant`` (None: the unmutated code, which must pass)."""
+    with tempfile.TemporaryDirectory(prefix="spherebench-mutant-") as folder:
+        scratch = Path(folder)
+        source = _copy_repository(scratch)
+        if mutant is not None:
+            _apply(mutant, source)
+            if mutant.file.startswith("csrc/"):
+                core = _build_core(source, scratch)
+        _lay_out(source, scratch / "site", core)
+        tests = mutant.tests if mutant is not None else tuple(sorted({t for m in MUTANTS for t in m.tests}))
+        env = {**_environment(), "PYTHONPATH": str(scratch / "site")}
+        started = time.monotonic()
+        try:
+            done = subprocess.run(
+                [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *tests],
+                cwd=REPO,
+                env=env,
+                capture_output=True,
+                text=True,
+                timeout=TIMEOUT_S,
+            )
+        except subprocess.TimeoutExpired:
+            return "timeout", time.monotonic() - started
+        return ("killed" if done.returncode != 0 else "survived"), time.monotonic() - started
+
+
+def _environment() -> dict[str, str]:
+    import os
+
+    return {k: v for k, v in os.environ.items() if k not in ("PYTHONPATH", "SPHEREBENCH_PURE_PYTHON")}
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(
+        prog="python -m spherebench.benchmarks.perf.mutants", description=__doc__.split("\n\n")[0]
+    )
+    parser.add_argument("--list", action="store_true", help="list the mutants and stop")
+    parser.add_argument("--only", metavar="TEXT", help="run only the mutants whose name contains TEXT")
+    args = parser.parse_args(argv)
+    chosen = [m for m in MUTANTS if args.only is None or args.only in m.name]
+    if args.list:
+        for mutant in chosen:
+            print(f"{mutant.name}  ({mutant.file}){'  equivalent: ' + mutant.equivalent if mutant.equivalent else ''}")
+        return 0
+    for mutant in chosen:  # every mutant must still match the code before any is run
+        copies = (REPO / mutant.file).read_text().count(mutant.old)
+        if copies != 1:
+            print(f"mutants: {mutant.name}: {mutant.file} holds {copies} copies of {mutant.old!r}", file=sys.stderr)
+            return 2
+    core = next((REPO / "toolkit").glob("_core*.so"), None)
+    if core is None:
+        print("mutants: no compiled core in toolkit/ (python -m pip install -e . first)", file=sys.stderr)
+        return 2
+    verdict, seconds = run_mutant(None, core)
+    if verdict != "survived":
+        print(f"mutants: the tests fail on the unmutated code ({verdict}); fix that first", file=sys.stderr)
+        return 2
+    survivors, killed, equivalent = [], 0, 0
+    for n, mutant in enumerate(chosen, start=1):
+        if mutant.equivalent:
+            equivalent += 1
+            print(f"[{n}/{len(chosen)}] equivalent  {mutant.name}: {mutant.equivalent}", flush=True)
+            continue
+        verdict, seconds = run_mutant(mutant, core)
+        killed += verdict != "survived"
+        if verdict == "survived":
+            survivors.append(mutant.name)
+        print(f"[{n}/{len(chosen)}] {verdict:9s} {mutant.name} ({seconds:.0f} s)", flush=True)
+    scored = len(chosen) - equivalent
+    print(f"\n{killed} of {scored} mutants killed ({equivalent} equivalent)")
+    for name in survivors:
+        print(f"survived: {name}")
+    return 0 if not survivors else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
