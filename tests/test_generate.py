@@ -123,12 +123,24 @@ def sphere_points(count: int) -> np.ndarray:
     return np.stack([np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar), np.cos(polar)], axis=1)
 
 
-def astar_path(world):
-    for step in (0.5, 0.25):
-        result = make_planner("astar", step=step).plan(Problem(world), Budget(60.0))
-        if result.solved:
-            return result.path
-    return None
+def proven_path(world):
+    """The world solved again as its recorded proof says (None for a world recorded unsolvable)."""
+    proof = world.generator.get("proof")
+    if proof is None:
+        return None
+    if proof["method"] == "astar-w1":
+        result = make_planner("astar-w1", step=proof["step"]).plan(Problem(world), Budget(60.0))
+    else:
+        assert proof["method"] == "rrtconnect", proof
+        result = make_planner("rrtconnect").plan(Problem(world), Budget(proof["time_limit_s"]), seed=proof["seed"])
+    return result.path if result.solved else None
+
+
+def unsolved_by_every_proof(world) -> bool:
+    """No path from the proof's planners at their settings, as the generator ran them."""
+    if make_planner("astar-w1", step=0.1).plan(Problem(world), Budget(60.0)).solved:
+        return False
+    return not any(make_planner("rrtconnect").plan(Problem(world), Budget(2.0), seed=s).solved for s in (1, 2, 3))
 
 
 # --------------------------------------------------------------------------- every family
@@ -141,13 +153,19 @@ def test_every_family_writes_valid_worlds_that_record_how_they_were_made(generat
         assert world.boundary.center == (0.0, 0.0, 0.0) and world.boundary.radius == 10.0
         assert world.safety_rim == 0.3 and world.obstacles
         assert point_valid(world, world.start) and point_valid(world, world.goal)
+        proof = world.generator["proof"]
         assert world.generator == {
             "family": family,
             "params": resolve_params(family, CASES[family]),
             "seed": SEED,
             "index": index,
             "solvable": True,
+            "proof": proof,
         }
+        # proven by the family's witness or by planners at settings no default uses
+        assert proof in ({"method": "witness"}, {"method": "astar-w1", "step": 0.1}) or (
+            proof["method"] == "rrtconnect" and proof["seed"] in (1, 2, 3)
+        ), proof
         for value in [*world.start, *world.goal, *world.obstacle_centers.ravel(), *world.obstacle_radii]:
             assert round(value, 3) == value  # every number to 0.001
 
@@ -174,7 +192,7 @@ def test_two_processes_write_the_same_bytes(processes):
 @pytest.mark.parametrize("family", ["random", "clutter", "trap"])
 def test_generated_worlds_are_solved_again(generated, family):
     for world in generated[family]:
-        path = astar_path(world)
+        path = proven_path(world)
         assert path is not None and check_path(world, path).valid
 
 
@@ -187,8 +205,11 @@ def test_allow_unsolvable_keeps_every_draw_and_says_which_are_proven(tmp_path):
     assert True in flags and False in flags  # both kinds occur, or this proves little
     assert f"{flags.count(False)} of 5 worlds have no proven path" in err
     for world, solvable in zip(worlds, flags):
-        path = astar_path(world)
-        assert (path is not None and check_path(world, path).valid) == solvable
+        if solvable:
+            path = proven_path(world)
+            assert path is not None and check_path(world, path).valid
+        else:
+            assert world.generator["proof"] is None and unsolved_by_every_proof(world)
     # without the flag every kept world is proven, and the unprovable draws are replaced
     status, out, _ = bench_here("random", "--count", "5", "--out", str(tmp_path / "kept"), *items)
     assert status == 0
@@ -457,6 +478,10 @@ def test_generator_key_round_trips(generated):
         ({**GENERATOR, "seed": 1.5}, "generator.seed: must be a whole number >= 0, got float 1.5"),
         ({**GENERATOR, "index": True}, "generator.index: must be a whole number >= 0, got boolean true"),
         ({**GENERATOR, "solvable": "yes"}, "generator.solvable: must be true or false, got string 'yes'"),
+        ({**GENERATOR, "proof": "astar"}, "generator.proof: must be null or an object with a method, got string"),
+        ({**GENERATOR, "proof": {"step": 0.1}}, "generator.proof: must be null or an object with a method"),
+        ({**GENERATOR, "solvable": True, "proof": None}, "generator.proof: must be given exactly when solvable"),
+        ({**GENERATOR, "proof": {"method": "witness"}}, "generator.proof: must be given exactly when solvable"),
     ],
 )
 def test_bad_generator_values_are_refused_naming_the_field(tmp_path, generator, expected):

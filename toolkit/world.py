@@ -57,6 +57,8 @@ BOUNDARY_KEYS = ("center", "radius")
 OBSTACLE_KEYS = ("center", "radius", "name")
 # what ``bench generate`` records about how a world was made (docs/families.md)
 GENERATOR_KEYS = ("family", "params", "seed", "index", "solvable")
+# optional in a generator record: how solvability was proven (files from before it was recorded lack it)
+GENERATOR_OPTIONAL_KEYS = ("proof",)
 # the shortest valid path ``bench reference`` found (docs/world-format.md): an upper bound on the true one
 REFERENCE_KEYS = ("length", "planner", "time_limit_s", "date")
 
@@ -361,7 +363,7 @@ def _generator(value: Any, where: _Where) -> dict[str, Any]:
     """The ``generator`` record: which family, parameters, seed and index made the world, and if it is solvable."""
     if not isinstance(value, dict):
         raise where.error("generator", f"must be an object with {', '.join(GENERATOR_KEYS)}, got {_kind(value)}")
-    _refuse_unknown_keys(value, GENERATOR_KEYS, where, "generator.")
+    _refuse_unknown_keys(value, GENERATOR_KEYS + GENERATOR_OPTIONAL_KEYS, where, "generator.")
     for key in GENERATOR_KEYS:
         _required(value, key, where, "generator.")
     family = value["family"]
@@ -372,13 +374,21 @@ def _generator(value: Any, where: _Where) -> dict[str, Any]:
         raise where.error("generator.params", f"must be an object of parameter values, got {_kind(value['params'])}")
     if not isinstance(value["solvable"], bool):
         raise where.error("generator.solvable", f"must be true or false, got {_kind(value['solvable'])}")
-    return {
+    record = {
         "family": family,
         "params": dict(value["params"]),
         "seed": _whole(value["seed"], where, "generator.seed"),
         "index": _whole(value["index"], where, "generator.index"),
         "solvable": value["solvable"],
     }
+    if "proof" in value:
+        proof = value["proof"]
+        if proof is not None and not (isinstance(proof, dict) and isinstance(proof.get("method"), str)):
+            raise where.error("generator.proof", f"must be null or an object with a method, got {_kind(proof)}")
+        if (proof is None) == value["solvable"]:
+            raise where.error("generator.proof", "must be given exactly when solvable is true")
+        record["proof"] = None if proof is None else dict(proof)
+    return record
 
 
 def _reference(value: Any, where: _Where) -> dict[str, Any]:

@@ -5,11 +5,13 @@
   ``default_rng(seed)``'s seed sequence), so every world can be remade alone
   from the seed and index its file records.
 * The proof: a world is solvable when some path passes the exact re-check
-  ``spherebench.geometry.check_path``: the family's own witness path (narrow,
-  shell) if it has one, else the A* at step 0.5, then at step 0.25 (in the
-  arena of radius 10; the steps scale with the arena, so the lattice has the
-  same number of nodes in every arena).  The A* is deterministic, so the same
-  draws are kept on every machine.
+  ``spherebench.geometry.check_path``, found without any planner at the
+  settings it is benchmarked with: the family's own witness path (narrow,
+  shell) if it has one, else ``astar-w1`` at step 0.1 (in the arena of radius
+  10: a fifth of every lattice planner's default step, scaled with the arena),
+  else seeded RRT-Connect runs.  The generator key records which (``proof``).
+  The searches are deterministic (RRT-Connect for its seed), so the same draws
+  are kept on every machine.
 * A draw without a proven path (or one that could not be completed) is
   replaced by the next draw from the same stream, at most ``MAX_DRAWS`` times.
 """
@@ -28,8 +30,13 @@ from spherebench.geometry import check_path
 from spherebench.world import World, world_from_dict
 
 MAX_DRAWS = 20
-# the A*'s steps, as fractions of the arena radius: 0.5 and 0.25 in the paper's arena of radius 10
-PROOF_STEPS = (0.05, 0.025)
+# the proving A*'s step as a fraction of the arena radius: 0.1 in the paper's arena of radius 10, five times
+# finer than the default step of every lattice planner, so no benchmarked configuration proves its own worlds
+PROOF_STEP = 0.01
+PROOF_PLANNER = "astar-w1"
+# then RRT-Connect, seeded: a sampling planner's proof for what a lattice that fine still misses
+PROOF_SEEDS = (1, 2, 3)
+PROOF_RRT_TIME_LIMIT_S = 2.0
 # generous on purpose: a search cut short by the clock would make the kept set depend on the machine,
 # so running out of time is an error, never "unsolvable" (a whole arena at step 0.25 takes 0.2 s compiled)
 PROOF_TIME_LIMIT_S = 600.0
@@ -73,9 +80,10 @@ def generate(
             why = str(failure)
             continue
         data = world_data(draw, name, family, params, seed, index)
-        path = prove(_checked(data, name, family), draw.witness, family)
+        path, proof = prove(_checked(data, name, family), draw.witness, family)
         if path is not None or allow_unsolvable:
             data["generator"]["solvable"] = path is not None
+            data["generator"]["proof"] = proof
             return Generated(name, world_json(data), data, path)
         why = "no path proven"
     settings = ", ".join(f"{k}={v}" for k, v in params.items())
@@ -113,24 +121,31 @@ def _checked(data: dict, name: str, family: Family) -> World:
         raise GenerationError(f"{family.name}: drew an invalid world ({error})") from None
 
 
-def prove(world: World, witness: np.ndarray | None, family: Family) -> np.ndarray | None:
-    """A path that passes the exact re-check, or None: the witness first, then the A* at each step."""
+def prove(world: World, witness: np.ndarray | None, family: Family) -> tuple[np.ndarray | None, dict | None]:
+    """A path that passes the exact re-check and how it was found (the generator's ``proof``), or (None, None).
+
+    The witness first, then ``astar-w1`` at a step finer than any default, then seeded RRT-Connect.
+    """
     if witness is not None and check_path(world, witness).valid:
-        return witness
+        return witness, {"method": "witness"}
+    # the planners, imported here: a family's drawing needs none of them
     import spherebench.planners  # noqa: F401  (registers the planners)
     from spherebench.planner import Budget, Problem, Status, make_planner
 
-    for share in PROOF_STEPS:
-        step = share * world.boundary.radius
-        result = make_planner("astar", step=step).plan(Problem(world), Budget(PROOF_TIME_LIMIT_S))
-        if result.status is Status.TIMEOUT:
-            raise GenerationError(
-                f"{family.name}: {world.name}: the A* at step {step:g} did not finish in {PROOF_TIME_LIMIT_S:g} s, "
-                "so solvability cannot be decided the same way on every machine"
-            )
+    step = round(PROOF_STEP * world.boundary.radius, 6)
+    result = make_planner(PROOF_PLANNER, step=step).plan(Problem(world), Budget(PROOF_TIME_LIMIT_S))
+    if result.status is Status.TIMEOUT:
+        raise GenerationError(
+            f"{family.name}: {world.name}: {PROOF_PLANNER} at step {step:g} did not finish in "
+            f"{PROOF_TIME_LIMIT_S:g} s, so solvability cannot be decided the same way on every machine"
+        )
+    if result.solved and check_path(world, result.path).valid:
+        return result.path, {"method": PROOF_PLANNER, "step": step}
+    for seed in PROOF_SEEDS:
+        result = make_planner("rrtconnect").plan(Problem(world), Budget(PROOF_RRT_TIME_LIMIT_S), seed=seed)
         if result.solved and check_path(world, result.path).valid:
-            return result.path
-    return None
+            return result.path, {"method": "rrtconnect", "seed": seed, "time_limit_s": PROOF_RRT_TIME_LIMIT_S}
+    return None, None
 
 
 def world_json(data: dict) -> str:
