@@ -4,6 +4,10 @@
 same status, the same path bit for bit, the same expansion, generation,
 convergence-step and collision-check counts, on the paper's worlds and on
 many random ones.  Every returned path is re-proven with the closed form.
+The specification computes its own convergence radius, edge costs and goal
+test from the parameters, so these comparisons also check what the planner
+hands the core.  Without the compiled core the planner is the specification
+and the comparisons are skipped.
 """
 
 from __future__ import annotations
@@ -16,10 +20,15 @@ from conftest import random_world
 
 from spherebench.geometry import check_path
 from spherebench.planner import Budget, Problem, Status, make_planner
-from spherebench.planners.spec.astar import reference_plan
+from spherebench.planners.lattice.astar import reference_plan
+from spherebench.validity import COMPILED
 from spherebench.world import load_world, world_from_dict
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
+
+needs_core = pytest.mark.skipif(
+    not COMPILED, reason="needs the compiled core (spherebench._core): compares it with its specification"
+)
 
 
 def same_search(world, **params):
@@ -42,6 +51,7 @@ def same_search(world, **params):
 
 @pytest.mark.parametrize("name", ["single", "multi", "crowded"])
 @pytest.mark.parametrize("weight", [2.0, 1.0])
+@needs_core
 def test_paper_worlds_match_the_reference(name, weight):
     result = same_search(load_world(WORLDS / f"{name}.json"), weight=weight)
     assert result.status is Status.EXACT
@@ -63,6 +73,7 @@ def random_case(seed: int):
 
 
 @pytest.mark.parametrize("seed", range(RANDOM_CASES))
+@needs_core
 def test_random_worlds_match_the_reference(seed):
     world, params = random_case(seed)
     same_search(world, **params)
@@ -86,6 +97,7 @@ def sealed_shell(radius: float, count: int, sphere_radius: float) -> list[dict]:
     return [{"center": c.round(6).tolist(), "radius": sphere_radius} for c in centres]
 
 
+@needs_core
 def test_enclosed_start_is_infeasible_with_the_same_counts():
     # a shell of spheres around the start: the reachable lattice runs out
     shell = sealed_shell(3.0, 200, 0.6)
@@ -97,6 +109,7 @@ def test_enclosed_start_is_infeasible_with_the_same_counts():
     assert result.expanded > 100
 
 
+@needs_core
 def test_no_convergence_phase_matches_the_reference():
     world = world_from_dict(
         {
@@ -112,6 +125,7 @@ def test_no_convergence_phase_matches_the_reference():
     assert np.array_equal(result.path[-1], [2.0, 1.0, -0.5])  # a lattice node lies on the goal
 
 
+@needs_core
 def test_convergence_ties_go_to_the_first_direction():
     # the straight move to the goal is blocked; four diagonal moves tie exactly, and the first
     # of them in direction order, (+1, -1, 0), must win
@@ -158,6 +172,7 @@ def test_work_grows_with_the_search_not_the_arena():
     assert np.array_equal(small.path, huge.path)
 
 
+@needs_core
 def test_invalid_start_and_goal_are_statuses_not_errors():
     base = {"boundary": {"center": [0, 0, 0], "radius": 5}, "obstacles": [{"center": [0, 0, 0], "radius": 1}]}
     inside = world_from_dict({**base, "start": [0, 0, 0.5], "goal": [3, 0, 0]}, check_points=False)

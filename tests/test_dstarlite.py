@@ -108,7 +108,15 @@ def lattice_optimum(known: World, anchor, params: dict) -> float:
     checker = ValidityChecker(known)
     goal = np.asarray(known.goal, dtype=float)
     tails = ReferenceSearch(
-        Problem(known), checker, {**params, "weight": 1.0, "accurate_convergence": True}, tolerance, math.inf
+        known.start,
+        known.goal,
+        checker,
+        step=step,
+        weight=1.0,
+        threshold=params["threshold"],
+        tolerance=tolerance,
+        accurate_convergence=True,
+        deadline=math.inf,
     )
 
     def point(index):
@@ -226,7 +234,9 @@ def assert_same_runs(world, params, radius, *, time_limit_s=120.0):
     return first
 
 
-needs_core = pytest.mark.skipif(not COMPILED, reason="compares the compiled core with its specification")
+needs_core = pytest.mark.skipif(
+    not COMPILED, reason="needs the compiled core (spherebench._core): compares it with its specification"
+)
 
 
 @needs_core

@@ -82,7 +82,7 @@ def test_bench_run_without_the_core_says_so_once_and_plans(tmp_path):
         [
             sys.executable,
             "-m",
-            "benchmarks",
+            "spherebench.benchmarks",
             "run",
             str(WORLDS / "crowded.json"),
             "--planners",

@@ -232,7 +232,7 @@ def test_shortcut_paths_are_valid_shorter_deterministic_and_keep_their_ends(name
 
 def test_the_compiled_shortcutting_matches_its_specification_on_the_paper_worlds():
     if not COMPILED:
-        pytest.skip("compares the compiled core with the specification")
+        pytest.skip("needs the compiled core (spherebench._core): compares it with its specification")
     for name in ("single", "multi", "crowded", "cup", "wall", "pocket"):
         world = load_world(WORLDS / f"{name}.json")
         for planner, params in (("astar", {}), ("astar-w1", {}), ("thetastar", {}), ("astar", {"step": 0.3})):

@@ -23,14 +23,17 @@ from conftest import random_world
 
 from spherebench.geometry import check_path
 from spherebench.planner import Budget, Problem, Status, make_planner
-from spherebench.planners.spec.thetastar import ReferenceThetaSearch, reference_plan
+from spherebench.planners.lattice.thetastar import reference_plan
+from spherebench.planners.spec.thetastar import ReferenceThetaSearch
 from spherebench.validity import COMPILED
 from spherebench.world import load_world, world_from_dict
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 PAPER = ("single", "multi", "crowded", "cup", "wall", "pocket")
 
-needs_core = pytest.mark.skipif(not COMPILED, reason="compares the compiled core with the specification")
+needs_core = pytest.mark.skipif(
+    not COMPILED, reason="needs the compiled core (spherebench._core): compares it with its specification"
+)
 
 
 def length(path) -> float:
@@ -100,12 +103,12 @@ class CountingSearch(ReferenceThetaSearch):
 def test_the_cases_exercise_both_outcomes_and_the_lazy_repair(monkeypatch):
     # the comparisons above prove less than they claim unless the searches end both ways and
     # SetVertex's repair (a parent out of sight replaced by the best expanded neighbour) happens
-    import spherebench.planners.spec.thetastar as spec
+    import spherebench.planners.lattice.thetastar as planner
 
-    monkeypatch.setattr(spec, "ReferenceThetaSearch", CountingSearch)
+    monkeypatch.setattr(planner, "ReferenceThetaSearch", CountingSearch)
     statuses = set()
     for world, params in map(random_case, range(RANDOM_CASES)):
-        statuses.add(spec.reference_plan(Problem(world), **params).status)
+        statuses.add(planner.reference_plan(Problem(world), **params).status)
     assert Status.EXACT in statuses
     assert statuses & {Status.INFEASIBLE, Status.INVALID_START, Status.INVALID_GOAL}
     assert CountingSearch.replaced > 0

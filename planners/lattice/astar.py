@@ -31,7 +31,10 @@ by ``pip install``), a port of the plain-Python specification kept in
 ``planners/spec/astar.py``; nodes exist only once reached (a hash table of
 packed keys), so work grows with the search, not with the arena.  Without the
 compiled core the planner runs that specification itself: the same paths and
-counts, slower.
+counts, slower.  The two share only the lattice's layout
+(``planners/lattice/constants.py``: directions, packed keys, clock interval);
+each computes its own edge costs, convergence radius and goal test from the
+parameters.
 """
 
 from __future__ import annotations
@@ -43,36 +46,16 @@ import numpy as np
 
 from spherebench.errors import ParameterError
 from spherebench.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, invalid_endpoint
+from spherebench.planners.lattice.constants import BIAS
+from spherebench.planners.lattice.constants import DIRECTIONS as DIRECTIONS  # re-exported: the planner's lattice
+from spherebench.planners.lattice.constants import pack as pack
+from spherebench.planners.lattice.constants import unpack as unpack
 from spherebench.planners.lattice.shortcut import shortcut_path
+from spherebench.planners.spec.astar import ReferenceSearch
 from spherebench.validity import COMPILED, CORE, ValidityChecker
 
-# Packed lattice keys: each of i, j, k is offset by _BIAS and given _BITS bits,
-# so neighbour keys are the node key plus a constant (see _OFFSET_KEYS).
-_BITS = 21
-_BIAS = 1 << (_BITS - 1)
-_MASK = (1 << _BITS) - 1
-
-# The 26 lattice directions, in a fixed order (x slowest): also the tie order of
-# the convergence phase.
-DIRECTIONS = np.array(
-    [(dx, dy, dz) for dx in (-1, 0, 1) for dy in (-1, 0, 1) for dz in (-1, 0, 1) if (dx, dy, dz) != (0, 0, 0)],
-    dtype=np.int64,
-)
-_OFFSET_KEYS = [(int(dx) << (2 * _BITS)) + (int(dy) << _BITS) + int(dz) for dx, dy, dz in DIRECTIONS]
+# the length of each of the 26 moves, in direction order (the compiled core's edge costs are step times these)
 _DIRECTION_LENGTHS = np.linalg.norm(DIRECTIONS, axis=1)
-
-# how many expansions between two looks at the clock
-_CLOCK_EVERY = 64
-
-
-def pack(i: int, j: int, k: int) -> int:
-    """The integer key of lattice index (i, j, k)."""
-    return ((i + _BIAS) << (2 * _BITS)) | ((j + _BIAS) << _BITS) | (k + _BIAS)
-
-
-def unpack(key: int) -> tuple[int, int, int]:
-    """The lattice index (i, j, k) of ``key``."""
-    return ((key >> (2 * _BITS)) & _MASK) - _BIAS, ((key >> _BITS) & _MASK) - _BIAS, (key & _MASK) - _BIAS
 
 
 def safety_condition_violations(world, step: float) -> list[str]:
@@ -167,10 +150,10 @@ class ModifiedAStar(Planner):
                 f"{problem.goal_tolerance:g}; its paths would not count as reaching the goal"
             )
         radius = problem.world.boundary.radius
-        if 2 * radius / params["step"] >= _BIAS - 2:
+        if 2 * radius / params["step"] >= BIAS - 2:
             raise ParameterError(
                 f"{self.name}: step {params['step']:g} is too small for a boundary of radius "
-                f"{radius:g} (at most {_BIAS - 2} lattice steps per axis)"
+                f"{radius:g} (at most {BIAS - 2} lattice steps per axis)"
             )
         return params
 
@@ -178,28 +161,47 @@ class ModifiedAStar(Planner):
         """The obstacles that break the paper's safety condition at this step."""
         return safety_condition_violations(problem.world, self.get_params()["step"])
 
-    def search_type(self) -> type[_Search]:
+    def search_type(self) -> type[_Search] | type[ReferenceSearch]:
         """The search that ``plan`` runs: the compiled core's, or its plain-Python specification without it."""
-        if COMPILED:
-            return _Search
-        from spherebench.planners.spec.astar import ReferenceSearch
-
-        return ReferenceSearch
+        return _Search if COMPILED else ReferenceSearch
 
     def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
         """Search; ``seed`` is accepted for the interface and unused (A* is deterministic)."""
         return self.plan_with(self.search_type(), problem, budget)
 
-    def plan_with(self, search_type: type[_Search], problem: Problem, budget: Budget) -> PlanResult:
-        """``plan`` with a given search class (the tests run the specifications through this too)."""
+    def plan_with(
+        self, search_type: type[_Search] | type[ReferenceSearch], problem: Problem, budget: Budget
+    ) -> PlanResult:
+        """``plan`` with a given search class (the tests run the specifications through this too).
+
+        The search is made from the raw parameters, ``search_type(start, goal, checker, step=...,
+        weight=..., threshold=..., tolerance=..., accurate_convergence=..., deadline=...)``, and its
+        ``run()`` returns (status string, path or None); this method checks the start and the goal,
+        turns the status into ``Status`` and words the message.
+        """
         clock_start = time.perf_counter()
         params = self.check_problem(problem)
-        tolerance = params["tolerance"]
         world = problem.world
         checker = ValidityChecker(world)
-        search = search_type(problem, checker, params, tolerance, clock_start + budget.time_limit_s)
+        search = search_type(
+            problem.start,
+            problem.goal,
+            checker,
+            step=params["step"],
+            weight=params["weight"],
+            threshold=params["threshold"],
+            tolerance=params["tolerance"],
+            accurate_convergence=params["accurate_convergence"],
+            deadline=clock_start + budget.time_limit_s,
+        )
         search_start = time.perf_counter()
-        status, path, message = search.run()
+        invalid = invalid_endpoint(checker.point_valid, problem)
+        if invalid is not None:
+            (status, message), path = invalid, None
+        else:
+            outcome, path = search.run()
+            status = Status(outcome)
+            message = _message(status, search.expanded, params["step"])
         solve_time_s = time.perf_counter() - search_start  # OMPL's measure: the search, without the set-up
         if params["shortcut"] and status is Status.EXACT and path is not None:
             path = shortcut_path(world, checker, path)
@@ -221,43 +223,69 @@ class ModifiedAStar(Planner):
         )
 
 
+def _message(status: Status, expanded: int, step: float) -> str:
+    """The words of a search's outcome: none for a path, else what ended the search."""
+    if status is Status.TIMEOUT:
+        return f"time limit reached after {expanded} expansions"
+    if status is Status.INFEASIBLE:
+        # what an exhausted search proves: no path on this lattice, not that no path exists
+        return f"no lattice path at step {step:g}: all {expanded} reachable nodes expanded; a smaller step may find one"
+    return ""
+
+
 class _Search:
     """One A* search, run by the compiled core (``csrc/lattice_astar.c``).
 
     The core is a port of ``spherebench.planners.spec.astar.ReferenceSearch`` (the
-    plain-Python specification): same lattice, directions, heap order, close
-    list, convergence phase, exact edge checks, counters and statuses; tests
-    demand identical paths and counts from both.  It asks the same compiled
-    checker as every other planner and adds to the same check counters, and
-    it reads the clock while it searches (every 64 expansions and at every
-    convergence step), so the budget holds.
+    plain-Python specification), made the same way and answering the same way: same
+    lattice, directions, heap order, close list, convergence phase, exact edge checks,
+    counters and statuses; tests demand identical paths and counts from both.  What
+    the core starts from (convergence radius, edge costs, the start's goal distance)
+    is computed here, apart from the specification's own, so that a mistake in either
+    shows.  It asks the same compiled checker as every other planner and adds to the
+    same check counters, and it reads the clock while it searches (every 64
+    expansions and at every convergence step), so the budget holds.
     """
 
-    def __init__(self, problem: Problem, checker: ValidityChecker, params: dict, tolerance: float, deadline: float):
-        self.problem = problem
-        self.start = problem.start
-        self.goal = problem.goal
+    def __init__(
+        self,
+        start,
+        goal,
+        checker: ValidityChecker,
+        *,
+        step: float,
+        weight: float,
+        threshold: float,
+        tolerance: float,
+        accurate_convergence: bool,
+        deadline: float,
+    ):
+        self.start = np.asarray(start, dtype=float)
+        self.goal = np.asarray(goal, dtype=float)
         self.checker = checker
-        self.step = params["step"]
-        self.weight = params["weight"]
+        self.step = step
+        self.weight = weight
         self.tolerance = tolerance
-        self.convergence = params["accurate_convergence"]
-        self.convergence_radius = max(params["threshold"], self.step) if self.convergence else tolerance
+        self.convergence = accurate_convergence
+        self.convergence_radius = max(threshold, step) if accurate_convergence else tolerance
         self.deadline = deadline
         self.expanded = 0
         self.generated = 0
         self.convergence_steps = 0
-        # computed here with numpy, as the reference does, so every float the core starts from is the same
-        self.edge_costs = self.step * _DIRECTION_LENGTHS
+        # apart from the specification's own math.sqrt; both round the lengths 1, sqrt(2), sqrt(3) correctly
+        self.edge_costs = step * _DIRECTION_LENGTHS
 
-    def run(self) -> tuple[Status, np.ndarray | None, str]:
-        checker = self.checker
-        invalid = invalid_endpoint(checker.point_valid, self.problem)
-        if invalid is not None:
-            return invalid[0], None, invalid[1]
-        h_start = float(np.linalg.norm(self.goal - self.start))
-        status, path, self.expanded, self.generated, self.convergence_steps = CORE.lattice_astar(
-            checker.core,
+    def start_distance(self) -> float:
+        """h at the start, as the core's search computes h everywhere else."""
+        return float(np.linalg.norm(self.goal - self.start))
+
+    def core_search(self):
+        """The compiled search this class runs."""
+        return CORE.lattice_astar
+
+    def run(self) -> tuple[str, np.ndarray | None]:
+        status, path, self.expanded, self.generated, self.convergence_steps = self.core_search()(
+            self.checker.core,
             self.start.tolist(),
             self.goal.tolist(),
             self.step,
@@ -265,25 +293,30 @@ class _Search:
             self.convergence_radius,
             self.tolerance,
             self.convergence,
-            h_start,
+            self.start_distance(),
             self.edge_costs.tolist(),
             self.deadline - time.perf_counter(),
         )
         if status == "exact":
-            return Status.EXACT, np.frombuffer(path, dtype=float).reshape(-1, 3), ""
-        if status == "timeout":
-            return Status.TIMEOUT, None, self.timeout_message()
-        return Status.INFEASIBLE, None, self.infeasible_message()
+            return status, np.frombuffer(path, dtype=float).reshape(-1, 3)
+        return status, None
 
-    def timeout_message(self) -> str:
-        return f"time limit reached after {self.expanded} expansions"
 
-    def infeasible_message(self) -> str:
-        """What an exhausted search proves: no path on this lattice, not that no path exists."""
-        return (
-            f"no lattice path at step {self.step:g}: all {self.expanded} reachable nodes expanded; "
-            "a smaller step may find one"
-        )
+def reference_plan(
+    problem: Problem,
+    *,
+    step: float = 0.5,
+    weight: float = 2.0,
+    threshold: float = 1.0,
+    tolerance: float | None = None,
+    accurate_convergence: bool = True,
+    time_limit_s: float = 60.0,
+) -> PlanResult:
+    """``astar`` planning with its plain-Python specification, even with the compiled core (for the tests)."""
+    planner = ModifiedAStar(
+        step=step, weight=weight, threshold=threshold, tolerance=tolerance, accurate_convergence=accurate_convergence
+    )
+    return planner.plan_with(ReferenceSearch, problem, Budget(time_limit_s))
 
 
 class OriginalAStar(ModifiedAStar):

@@ -40,7 +40,8 @@ import numpy as np
 
 from spherebench.planner import Budget, ParamSpec, PlanResult, Problem, Status, invalid_endpoint
 from spherebench.planners.lattice.astar import _DIRECTION_LENGTHS, ModifiedAStar
-from spherebench.planners.spec.dstarlite import EXACT, TIMEOUT, ReferenceDStarLite
+from spherebench.planners.spec.dstarlite import ReferenceDStarLite
+from spherebench.planners.spec.queries import EXACT, TIMEOUT
 from spherebench.validity import COMPILED, CORE, ValidityChecker
 from spherebench.world import World
 
@@ -90,13 +91,17 @@ class DStarLiteSession:
         self.params: dict[str, Any] = planner.check_problem(problem)
         self.step = float(self.params["step"])
         self.tolerance = float(self.params["tolerance"])
-        convergence = self.params["accurate_convergence"]
-        radius = max(self.params["threshold"], self.step) if convergence else self.tolerance
         self.anchor = problem.start
         self.goal = problem.goal
-        edge_costs = self.step * _DIRECTION_LENGTHS
         search_type = _search_type(reference)
-        self.search: Any = search_type(self.anchor, self.goal, self.step, self.tolerance, radius, edge_costs)
+        self.search: Any = search_type(
+            self.anchor,
+            self.goal,
+            step=self.step,
+            threshold=self.params["threshold"],
+            tolerance=self.tolerance,
+            accurate_convergence=self.params["accurate_convergence"],
+        )
         self.known: set[tuple] = set()
         self.checker: ValidityChecker | None = None
         self.started = False
@@ -174,17 +179,21 @@ class _CompiledDStarLite:
 
     The core is a port of ``spherebench.planners.spec.dstarlite.ReferenceDStarLite``: the same
     constructor, ``replan`` and counters, and tests demand identical paths and counts
-    from both.  It asks the checkers' compiled cores and adds to their counters.
+    from both.  The convergence radius and edge costs the core starts from are computed
+    here, apart from the specification's own.  It asks the checkers' compiled cores and
+    adds to their counters.
     """
 
-    def __init__(self, anchor, goal, step: float, tolerance: float, convergence_radius: float, edge_costs):
+    def __init__(self, anchor, goal, *, step: float, threshold: float, tolerance: float, accurate_convergence: bool):
+        convergence_radius = max(threshold, step) if accurate_convergence else tolerance
+        edge_costs = step * _DIRECTION_LENGTHS
         self.core = CORE.DStarLite(
             np.asarray(anchor, dtype=float).tolist(),
             np.asarray(goal, dtype=float).tolist(),
             float(step),
             float(tolerance),
             float(convergence_radius),
-            np.asarray(edge_costs, dtype=float).tolist(),
+            edge_costs.tolist(),
         )
         self.expanded = self.generated = self.convergence_steps = 0
         self.lattice_count = 0

@@ -25,14 +25,12 @@ shortcutting (``csrc/shortcut.c`` and ``planners/spec/shortcut.py``).
 
 from __future__ import annotations
 
-import time
 from typing import ClassVar
 
-import numpy as np
-
-from spherebench.planner import ParamSpec, Planner, Status, invalid_endpoint
+from spherebench.geometry import norms
+from spherebench.planner import Budget, ParamSpec, Planner, PlanResult, Problem
 from spherebench.planners.lattice.astar import ModifiedAStar, _Search
-from spherebench.planners.spec.thetastar import ReferenceThetaSearch, start_distance
+from spherebench.planners.spec.thetastar import ReferenceThetaSearch
 from spherebench.validity import COMPILED, CORE
 
 
@@ -63,6 +61,7 @@ class LazyThetaStar(ModifiedAStar):
 
     Examples
     --------
+    >>> import numpy as np
     >>> from spherebench.planner import Budget, Problem
     >>> from spherebench.world import world_from_dict
     >>> w = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
@@ -77,7 +76,7 @@ class LazyThetaStar(ModifiedAStar):
         ModifiedAStar.PARAMS, "weight", 1.0, "f = g + weight*h; 1 is Lazy Theta* itself"
     )
 
-    def search_type(self) -> type[_Search]:
+    def search_type(self) -> type[_Search] | type[ReferenceThetaSearch]:
         """The compiled Lazy Theta*, or its plain-Python specification without the compiled core."""
         return _ThetaSearch if COMPILED else ReferenceThetaSearch
 
@@ -101,32 +100,32 @@ class _ThetaSearch(_Search):
 
     The core is a port of ``spherebench.planners.spec.thetastar.ReferenceThetaSearch``;
     tests demand identical paths and counts from both.  It takes the A*'s
-    arguments and answers as the A* does.
+    arguments (``_Search`` computes them) and answers as the A* does.
     """
 
-    def run(self) -> tuple[Status, np.ndarray | None, str]:
-        checker = self.checker
-        invalid = invalid_endpoint(checker.point_valid, self.problem)
-        if invalid is not None:
-            return invalid[0], None, invalid[1]
-        status, path, self.expanded, self.generated, self.convergence_steps = CORE.lattice_thetastar(
-            checker.core,
-            self.start.tolist(),
-            self.goal.tolist(),
-            self.step,
-            self.weight,
-            self.convergence_radius,
-            self.tolerance,
-            self.convergence,
-            start_distance(self.start, self.goal),
-            self.edge_costs.tolist(),
-            self.deadline - time.perf_counter(),
-        )
-        if status == "exact":
-            return Status.EXACT, np.frombuffer(path, dtype=float).reshape(-1, 3), ""
-        if status == "timeout":
-            return Status.TIMEOUT, None, self.timeout_message()
-        return Status.INFEASIBLE, None, self.infeasible_message()
+    def start_distance(self) -> float:
+        """h at the start, as Lazy Theta*'s core computes every distance: sqrt((x*x + y*y) + z*z)."""
+        return float(norms(self.goal - self.start)[0])
+
+    def core_search(self):
+        return CORE.lattice_thetastar
+
+
+def reference_plan(
+    problem: Problem,
+    *,
+    step: float = 0.5,
+    weight: float = 1.0,
+    threshold: float = 1.0,
+    tolerance: float | None = None,
+    accurate_convergence: bool = True,
+    time_limit_s: float = 60.0,
+) -> PlanResult:
+    """``thetastar`` planning with its plain-Python specification, even with the compiled core (for the tests)."""
+    planner = LazyThetaStar(
+        step=step, weight=weight, threshold=threshold, tolerance=tolerance, accurate_convergence=accurate_convergence
+    )
+    return planner.plan_with(ReferenceThetaSearch, problem, Budget(time_limit_s))
 
 
 LATTICE_VARIANTS: tuple[type[Planner], ...] = (ShortcutAStar, LazyThetaStar, ShortcutLazyThetaStar)

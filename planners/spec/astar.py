@@ -4,15 +4,28 @@
 this module keeps the original heapq loop, line for line, so that
 ``tests/test_astar_core.py`` can demand identical paths, statuses, expansion
 and check counts from both on many worlds.  It is slow (a few thousand
-expansions per second): use it for checking, not for planning.
+expansions per second): use it for checking, not for planning.  Without the
+compiled core the planner runs it (through ``ModifiedAStar.plan_with``).
 
+It stands alone: from the raw parameters (step, weight, threshold, tolerance,
+accurate_convergence) it computes its own lattice points, edge costs
+(step * sqrt(dx*dx + dy*dy + dz*dz)), convergence radius and goal test; of the
+package it uses only the lattice's fixed layout
+(``spherebench.planners.lattice.constants``: the directions in their order, the
+packed keys, the clock interval) and the checker it is given.  So a mistake in
+what the planner hands the compiled core shows as a difference between the two.
+The planner checks the start and the goal before the search starts.
+
+>>> import math
+>>> from spherebench.validity import ValidityChecker
 >>> from spherebench.world import world_from_dict
->>> from spherebench.planner import Problem
 >>> w = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
 ...     "obstacles": [], "start": [0, 0, 0], "goal": [3.3, 0.2, 0]})
->>> r = reference_plan(Problem(w), step=0.5, weight=2.0)
->>> r.status.value, r.expanded
-('exact', 5)
+>>> search = ReferenceSearch(w.start, w.goal, ValidityChecker(w), step=0.5, weight=2.0, threshold=1.0,
+...     tolerance=w.goal_tolerance, accurate_convergence=True, deadline=math.inf)
+>>> status, path = search.run()
+>>> status, search.expanded, len(path)
+('exact', 5, 9)
 """
 
 from __future__ import annotations
@@ -23,52 +36,67 @@ import time
 
 import numpy as np
 
-from spherebench.planner import Budget, PlanResult, Problem, Status, invalid_endpoint
-from spherebench.planners.lattice.astar import (
-    _CLOCK_EVERY,
-    _OFFSET_KEYS,
-    DIRECTIONS,
-    ModifiedAStar,
-    _Search,
-    pack,
-    unpack,
-)
+from spherebench.planners.lattice.constants import CLOCK_EVERY, DIRECTIONS, OFFSET_KEYS, pack, unpack
+from spherebench.planners.spec.queries import EXACT, INFEASIBLE, TIMEOUT, Checker
 
 
-def reference_plan(
-    problem: Problem,
-    *,
-    step: float = 0.5,
-    weight: float = 2.0,
-    threshold: float = 1.0,
-    tolerance: float | None = None,
-    accurate_convergence: bool = True,
-    time_limit_s: float = 60.0,
-) -> PlanResult:
-    """Plan with the plain-Python search; the same parameters and result fields as ``astar``."""
-    planner = ModifiedAStar(
-        step=step, weight=weight, threshold=threshold, tolerance=tolerance, accurate_convergence=accurate_convergence
-    )
-    return planner.plan_with(ReferenceSearch, problem, Budget(time_limit_s))
+def lattice_edge_costs(step: float) -> list[float]:
+    """The cost of each of the 26 moves, in direction order: step times the move's length."""
+    return [step * math.sqrt(dx * dx + dy * dy + dz * dz) for dx, dy, dz in DIRECTIONS.tolist()]
 
 
-class ReferenceSearch(_Search):
+def convergence_radius(step: float, threshold: float, tolerance: float, accurate_convergence: bool) -> float:
+    """The goal distance at which an expanded node tries the goal.
+
+    With the convergence phase, max(threshold, step): every point is within step*sqrt(3)/2 of a
+    lattice node, so some node is always close enough.  Without it, the tolerance itself: a node
+    reaches the goal only by lying within it.
+    """
+    return max(threshold, step) if accurate_convergence else tolerance
+
+
+class ReferenceSearch:
     """One A* search in plain Python (the specification of the compiled core).
 
-    It shares ``_Search``'s set-up (the same parameters and starting floats) and
-    replaces the compiled ``run`` with the original heapq loop.
+    ``start`` and ``goal`` are points (3,); ``checker`` answers the validity queries
+    (``spherebench.planners.spec.queries.Checker``) and counts them; ``deadline`` is a
+    ``time.perf_counter()`` value.  ``run`` returns (status, path): status one of
+    ``queries.SEARCH_STATUSES``, path (n, 3) float or None.  ``expanded``, ``generated``
+    and ``convergence_steps`` count the search's work.
     """
+
+    def __init__(
+        self,
+        start,
+        goal,
+        checker: Checker,
+        *,
+        step: float,
+        weight: float,
+        threshold: float,
+        tolerance: float,
+        accurate_convergence: bool,
+        deadline: float,
+    ):
+        self.start = np.asarray(start, dtype=float)
+        self.goal = np.asarray(goal, dtype=float)
+        self.checker = checker
+        self.step = step
+        self.weight = weight
+        self.tolerance = tolerance
+        self.convergence_radius = convergence_radius(step, threshold, tolerance, accurate_convergence)
+        self.edge_costs = lattice_edge_costs(step)
+        self.deadline = deadline
+        self.expanded = 0
+        self.generated = 0
+        self.convergence_steps = 0
 
     def point_of(self, index) -> np.ndarray:
         # Always start + step * index (never accumulated), so a node has one exact position.
         return self.start + self.step * np.asarray(index, dtype=float)
 
-    def run(self) -> tuple[Status, np.ndarray | None, str]:
+    def run(self) -> tuple[str, np.ndarray | None]:
         checker = self.checker
-        invalid = invalid_endpoint(checker.point_valid, self.problem)
-        if invalid is not None:
-            return invalid[0], None, invalid[1]
-
         start_key = pack(0, 0, 0)
         h_start = float(np.linalg.norm(self.goal - self.start))
         g_cost = {start_key: 0.0}
@@ -78,8 +106,8 @@ class ReferenceSearch(_Search):
         open_heap = [(self.weight * h_start, h_start, counter, start_key)]
         directions = DIRECTIONS
         while open_heap:
-            if self.expanded % _CLOCK_EVERY == 0 and time.perf_counter() > self.deadline:
-                return Status.TIMEOUT, None, self.timeout_message()
+            if self.expanded % CLOCK_EVERY == 0 and time.perf_counter() > self.deadline:
+                return TIMEOUT, None
             _, h, _, key = heapq.heappop(open_heap)
             if key in closed:
                 continue  # a stale entry: this node was already expanded with a better g
@@ -89,10 +117,10 @@ class ReferenceSearch(_Search):
             if h <= self.convergence_radius:
                 tail = self.converge(point, h)
                 if tail is not None:
-                    return Status.EXACT, self.reconstruct(parent, key, tail), ""
+                    return EXACT, self.reconstruct(parent, key, tail)
             self.expanded += 1
             # close-list check first: it is free, the geometric checks are not
-            fresh = [n for n, off in enumerate(_OFFSET_KEYS) if key + off not in closed]
+            fresh = [n for n, off in enumerate(OFFSET_KEYS) if key + off not in closed]
             if not fresh:
                 continue
             successor_index = index + directions[fresh]
@@ -102,7 +130,7 @@ class ReferenceSearch(_Search):
             h_next = np.linalg.norm(successors - self.goal, axis=1)
             for slot in np.flatnonzero(valid):
                 n = fresh[slot]
-                next_key = key + _OFFSET_KEYS[n]
+                next_key = key + OFFSET_KEYS[n]
                 g_next = g_here + self.edge_costs[n]
                 if g_next < g_cost.get(next_key, math.inf):
                     g_cost[next_key] = g_next
@@ -111,13 +139,15 @@ class ReferenceSearch(_Search):
                     self.generated += 1
                     hn = float(h_next[slot])
                     heapq.heappush(open_heap, (g_next + self.weight * hn, hn, counter, next_key))
-        return Status.INFEASIBLE, None, self.infeasible_message()
+        return INFEASIBLE, None
 
     def converge(self, point: np.ndarray, distance: float) -> list[np.ndarray] | None:
         """The accurate-convergence tail from ``point``, or None if it is blocked.
 
         Each move is one of the 26 directions at step d / 2, chosen by the
-        distance to the goal alone; d then becomes the new distance.
+        distance to the goal alone; d then becomes the new distance.  The goal
+        test: done once d is within the tolerance (at once, for a node already
+        within it).
         """
         tail: list[np.ndarray] = []
         current = point

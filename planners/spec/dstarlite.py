@@ -49,15 +49,15 @@ import time
 
 import numpy as np
 
-from spherebench.planners.lattice.astar import _CLOCK_EVERY, _OFFSET_KEYS, DIRECTIONS, pack, unpack
-from spherebench.validity import ValidityChecker
+from spherebench.planners.lattice.constants import CLOCK_EVERY, DIRECTIONS, OFFSET_KEYS, pack, unpack
+from spherebench.planners.spec.astar import convergence_radius, lattice_edge_costs
+from spherebench.planners.spec.queries import EXACT, INFEASIBLE, TIMEOUT, Checker
 
 INF = math.inf
 # directions n and 25 - n are opposite (DIRECTIONS is symmetric about its middle)
 OPPOSITE = [25 - n for n in range(26)]
 # how far from the goal a convergence tail's moves can reach, in convergence radii
 TAIL_REACH = 1.0 + math.sqrt(3.0) / 2.0
-TIMEOUT, INFEASIBLE, EXACT = "timeout", "infeasible", "exact"
 # back pointers: where a node's rhs comes from (a direction 0..25, or these)
 GOAL, NONE = -1, -2
 # The heuristic is the free lattice's distance between nodes times this.  On every cheapest lattice path
@@ -74,18 +74,19 @@ NEAR_MARGIN = 1e-6
 class ReferenceDStarLite:
     """One D* Lite search, kept between the robot's planning calls.
 
-    anchor : the lattice's origin (the original start); goal; step; tolerance
-    (the final goal distance); convergence_radius (the goal nodes' distance);
-    edge_costs : (26,) the cost of each lattice move, as the A* computes them.
+    anchor : the lattice's origin (the original start); goal; the A*'s lattice parameters
+    step, threshold, tolerance (the final goal distance) and accurate_convergence, from
+    which it computes, as the A*'s specification does, the convergence radius (the goal
+    nodes' distance) and the cost of each lattice move.  ``replan`` is given the checkers.
     """
 
-    def __init__(self, anchor, goal, step: float, tolerance: float, convergence_radius: float, edge_costs):
+    def __init__(self, anchor, goal, *, step: float, threshold: float, tolerance: float, accurate_convergence: bool):
         self.anchor = [float(v) for v in anchor]
         self.goal = [float(v) for v in goal]
         self.step = float(step)
         self.tolerance = float(tolerance)
-        self.convergence_radius = float(convergence_radius)
-        self.edge_costs = [float(c) for c in edge_costs]
+        self.convergence_radius = float(convergence_radius(self.step, threshold, self.tolerance, accurate_convergence))
+        self.edge_costs = lattice_edge_costs(self.step)
         # an axis move, a face diagonal, a cube diagonal: directions 12 (0, 0, -1)... see DIRECTIONS
         self.move_costs = (self.edge_costs[12], self.edge_costs[9], self.edge_costs[0])
         self.g: dict[int, float] = {}
@@ -103,7 +104,7 @@ class ReferenceDStarLite:
         self.region_h: dict[int, float] = {}
         self.region_valid: dict[int, bool] = {}
         self.tail_failed: set[int] = set()
-        self.checker: ValidityChecker | None = None
+        self.checker: Checker | None = None
         self.deadline = INF
         self.expanded = 0
         self.generated = 0
@@ -184,7 +185,7 @@ class ReferenceDStarLite:
         bits = 0
         unknown = []
         for n in range(26):
-            other = self.mask.get(s + _OFFSET_KEYS[n])
+            other = self.mask.get(s + OFFSET_KEYS[n])
             if other is None:
                 unknown.append(n)
             elif (other >> OPPOSITE[n]) & 1:
@@ -216,7 +217,7 @@ class ReferenceDStarLite:
         bits = self.edges(s)
         for n in range(26):
             if (bits >> n) & 1:
-                cost = self.edge_costs[n] + self.g.get(s + _OFFSET_KEYS[n], INF)
+                cost = self.edge_costs[n] + self.g.get(s + OFFSET_KEYS[n], INF)
                 if cost < best:
                     best, where = cost, n
         self.rhs[s] = best
@@ -262,7 +263,7 @@ class ReferenceDStarLite:
         loops = 0
         start = self.s_start
         while True:
-            if loops % _CLOCK_EVERY == 0 and time.perf_counter() > self.deadline:
+            if loops % CLOCK_EVERY == 0 and time.perf_counter() > self.deadline:
                 return False
             loops += 1
             entry = self.top()
@@ -283,7 +284,7 @@ class ReferenceDStarLite:
                 bits = self.edges(u)
                 for n in range(26):
                     if (bits >> n) & 1:
-                        s = u + _OFFSET_KEYS[n]
+                        s = u + OFFSET_KEYS[n]
                         self.touch(s)
                         cost = self.edge_costs[n] + rhs_u
                         if cost < self.rhs[s]:
@@ -295,7 +296,7 @@ class ReferenceDStarLite:
                 bits = self.edges(u)
                 for n in range(26):
                     if (bits >> n) & 1:
-                        s = u + _OFFSET_KEYS[n]
+                        s = u + OFFSET_KEYS[n]
                         self.touch(s)
                         if self.bp.get(s, NONE) == OPPOSITE[n]:  # its rhs came from u
                             before = self.rhs[s]
@@ -304,7 +305,7 @@ class ReferenceDStarLite:
                                 self.update_vertex(s)
                 self.update_vertex(u)
 
-    def obstacles_appeared(self, delta: ValidityChecker, centers, grown) -> None:
+    def obstacles_appeared(self, delta: Checker, centers, grown) -> None:
         """Edges blocked by new obstacles become infinite; the vertices at their ends are updated.
 
         ``delta`` checks against the new obstacles alone; ``centers`` (m, 3) and
@@ -333,7 +334,7 @@ class ReferenceDStarLite:
                 # Figure 4, lines 39-46: an end whose rhs the edge gave (its back pointer names the other
                 # end) has it recomputed; the edge is gone from both ends' masks
                 self.mask[s] &= ~(1 << n)
-                other = s + _OFFSET_KEYS[n]
+                other = s + OFFSET_KEYS[n]
                 if self.bp.get(s, NONE) == n:
                     changed.add(s)
                 if other in self.mask:
@@ -423,20 +424,20 @@ class ReferenceDStarLite:
             bits = self.edges(s)
             for n in range(26):
                 if (bits >> n) & 1:
-                    cost = self.edge_costs[n] + self.g.get(s + _OFFSET_KEYS[n], INF)
+                    cost = self.edge_costs[n] + self.g.get(s + OFFSET_KEYS[n], INF)
                     if cost < best_cost:
                         best_cost, best = cost, n
             if best_cost == INF or len(keys) > limit:
                 return None
             if best < 0:
                 return keys, s
-            s += _OFFSET_KEYS[best]
+            s += OFFSET_KEYS[best]
             keys.append(s)
 
     def replan(
         self,
-        checker: ValidityChecker,
-        delta: ValidityChecker | None,
+        checker: Checker,
+        delta: Checker | None,
         centers,
         grown,
         start_index: tuple[int, int, int],

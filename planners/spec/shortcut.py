@@ -4,7 +4,10 @@
 module is what that port follows, operation for operation (every distance is
 sqrt((x*x + y*y) + z*z), every sum runs left to right), so that
 ``tests/test_shortcut.py`` can demand the same path bit for bit and the same
-check counts from both.  Without the compiled core the planners run it.
+check counts from both.  Without the compiled core the planners run it.  The
+run's checker is passed in (``spherebench.planners.spec.queries.Checker``), so
+its queries are counted with the planner's; of the package this module uses
+only the world and the geometry.
 
 What it does to a valid path (the points as tuples of floats), asking the
 run's checker about every new segment:
@@ -50,7 +53,7 @@ from collections.abc import Iterable, Sequence
 import numpy as np
 
 from spherebench.geometry import segment_point_distances
-from spherebench.validity import ValidityChecker
+from spherebench.planners.spec.queries import Checker
 from spherebench.world import World
 
 MOVE_TOLERANCE = 1e-9
@@ -77,7 +80,7 @@ MIN_PASS_GAIN = 1e-4
 Point = tuple[float, float, float]
 
 
-def reference_shortcut(world: World, checker: ValidityChecker, path: Iterable[Sequence[float]]) -> list[Point]:
+def reference_shortcut(world: World, checker: Checker, path: Iterable[Sequence[float]]) -> list[Point]:
     """The shortcut of ``path`` (a valid path: points of three numbers) as a list of points."""
     points: list[Point] = [(float(p[0]), float(p[1]), float(p[2])) for p in path]
     if len(points) < 3:
@@ -112,7 +115,7 @@ def two_segments(a: Point, x: Point, b: Point) -> float:
 class Shortcut:
     """The shortcutting of paths in one world, asking one checker."""
 
-    def __init__(self, world: World, checker: ValidityChecker):
+    def __init__(self, world: World, checker: Checker):
         self.checker = checker
         self.motion = checker.motion_valid_xyz
         self.tolerance = MOVE_TOLERANCE * world.boundary.radius

@@ -4,7 +4,12 @@
 this module is the heapq loop it ports, step for step, so that
 ``tests/test_thetastar.py`` can demand identical paths, statuses, expansion and
 check counts from both on many worlds.  Without the compiled core the planner
-runs this search itself.
+runs this search itself (through ``ModifiedAStar.plan_with``, which checks the
+start and the goal first).  Like the A*'s specification it stands alone: the
+lattice, edge costs, convergence radius and goal test are the A* specification's
+(``ReferenceSearch``), computed from the raw parameters; of the package it uses
+only the lattice's layout (``spherebench.planners.lattice.constants``), the
+geometry's ``norms`` and the checker it is given.
 
 Lazy Theta* (Nash, Koenig and Tovey, AAAI 2010) on the A*'s lattice, in that
 paper's terms:
@@ -36,12 +41,15 @@ Every parent is in exact line of sight by the time its node is expanded, and a
 closed node never changes its parent, so the returned path is valid segment by
 segment.
 
+>>> import math
+>>> from spherebench.validity import ValidityChecker
 >>> from spherebench.world import world_from_dict
->>> from spherebench.planner import Problem
 >>> w = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
 ...     "obstacles": [], "start": [0, 0, 0], "goal": [3.3, 0.2, 0]})
->>> r = reference_plan(Problem(w), step=0.5)
->>> r.status.value, len(r.path)
+>>> search = ReferenceThetaSearch(w.start, w.goal, ValidityChecker(w), step=0.5, weight=1.0, threshold=1.0,
+...     tolerance=w.goal_tolerance, accurate_convergence=True, deadline=math.inf)
+>>> status, path = search.run()
+>>> status, len(path)
 ('exact', 2)
 """
 
@@ -54,28 +62,9 @@ import time
 import numpy as np
 
 from spherebench.geometry import norms
-from spherebench.planner import Budget, PlanResult, Problem, Status, invalid_endpoint
-from spherebench.planners.lattice.astar import _CLOCK_EVERY, _OFFSET_KEYS, DIRECTIONS, pack, unpack
+from spherebench.planners.lattice.constants import CLOCK_EVERY, DIRECTIONS, OFFSET_KEYS, pack, unpack
 from spherebench.planners.spec.astar import ReferenceSearch
-
-
-def reference_plan(
-    problem: Problem,
-    *,
-    step: float = 0.5,
-    weight: float = 1.0,
-    threshold: float = 1.0,
-    tolerance: float | None = None,
-    accurate_convergence: bool = True,
-    time_limit_s: float = 60.0,
-) -> PlanResult:
-    """Plan with the plain-Python Lazy Theta*; the same parameters and result fields as ``thetastar``."""
-    from spherebench.planners.lattice.thetastar import LazyThetaStar
-
-    planner = LazyThetaStar(
-        step=step, weight=weight, threshold=threshold, tolerance=tolerance, accurate_convergence=accurate_convergence
-    )
-    return planner.plan_with(ReferenceThetaSearch, problem, Budget(time_limit_s))
+from spherebench.planners.spec.queries import EXACT, INFEASIBLE, TIMEOUT
 
 
 def start_distance(start: np.ndarray, goal: np.ndarray) -> float:
@@ -86,17 +75,14 @@ def start_distance(start: np.ndarray, goal: np.ndarray) -> float:
 class ReferenceThetaSearch(ReferenceSearch):
     """One Lazy Theta* search in plain Python (the specification of the compiled core).
 
-    It shares the A*'s set-up, lattice, convergence phase and path
-    reconstruction (``ReferenceSearch``) and replaces the main loop.  ``parent``
+    It shares the A* specification's set-up (the same arguments), lattice,
+    convergence phase and path reconstruction (``ReferenceSearch``) and replaces
+    the main loop.  ``parent``
     has no entry for the start: Nash et al.'s parent(start) = start.
     """
 
-    def run(self) -> tuple[Status, np.ndarray | None, str]:
+    def run(self) -> tuple[str, np.ndarray | None]:
         checker = self.checker
-        invalid = invalid_endpoint(checker.point_valid, self.problem)
-        if invalid is not None:
-            return invalid[0], None, invalid[1]
-
         start_key = pack(0, 0, 0)
         h_start = start_distance(self.start, self.goal)
         g_cost = {start_key: 0.0}
@@ -107,8 +93,8 @@ class ReferenceThetaSearch(ReferenceSearch):
         directions = DIRECTIONS
         step = self.step
         while open_heap:
-            if self.expanded % _CLOCK_EVERY == 0 and time.perf_counter() > self.deadline:
-                return Status.TIMEOUT, None, self.timeout_message()
+            if self.expanded % CLOCK_EVERY == 0 and time.perf_counter() > self.deadline:
+                return TIMEOUT, None
             _, h, _, key = heapq.heappop(open_heap)
             if key in closed:
                 continue  # a stale entry: this node was already expanded
@@ -120,9 +106,9 @@ class ReferenceThetaSearch(ReferenceSearch):
             if h <= self.convergence_radius:
                 tail = self.converge(point, h)
                 if tail is not None:
-                    return Status.EXACT, self.attach_tail(self.reconstruct(parent, key, []), tail), ""
+                    return EXACT, self.attach_tail(self.reconstruct(parent, key, []), tail)
             self.expanded += 1
-            fresh = [n for n, off in enumerate(_OFFSET_KEYS) if key + off not in closed]
+            fresh = [n for n, off in enumerate(OFFSET_KEYS) if key + off not in closed]
             if not fresh:
                 continue
             successor_index = index + directions[fresh]
@@ -135,7 +121,7 @@ class ReferenceThetaSearch(ReferenceSearch):
             h_next = norms(successors - self.goal)
             for slot in np.flatnonzero(valid):
                 n = fresh[slot]
-                next_key = key + _OFFSET_KEYS[n]
+                next_key = key + OFFSET_KEYS[n]
                 di, dj, dk = (int(v) for v in successor_index[slot])
                 di, dj, dk = di - vi, dj - vj, dk - vk
                 g_next = g_via + step * math.sqrt(di * di + dj * dj + dk * dk)
@@ -146,7 +132,7 @@ class ReferenceThetaSearch(ReferenceSearch):
                     self.generated += 1
                     hn = float(h_next[slot])
                     heapq.heappush(open_heap, (g_next + self.weight * hn, hn, counter, next_key))
-        return Status.INFEASIBLE, None, self.infeasible_message()
+        return INFEASIBLE, None
 
     def attach_tail(self, lattice: np.ndarray, tail: list[np.ndarray]) -> np.ndarray:
         """The lattice path with the convergence tail joined by path 2, checked at once."""
@@ -174,16 +160,16 @@ class ReferenceThetaSearch(ReferenceSearch):
         if self.checker.motion_valid(self.point_of(unpack(via)), point):
             return True
         # path 1: the best closed neighbour in line of sight
-        neighbours = [n for n, off in enumerate(_OFFSET_KEYS) if key + off in closed]
+        neighbours = [n for n, off in enumerate(OFFSET_KEYS) if key + off in closed]
         visible = self.checker.motions_valid_from(
             point, self.point_of(index + DIRECTIONS[neighbours]), count_points=False
         )
         best, best_g = None, math.inf
         for slot in np.flatnonzero(visible):
             n = neighbours[slot]
-            g = g_cost[key + _OFFSET_KEYS[n]] + self.edge_costs[n]
+            g = g_cost[key + OFFSET_KEYS[n]] + self.edge_costs[n]
             if g < best_g:  # the first of equals: direction order
-                best, best_g = key + _OFFSET_KEYS[n], g
+                best, best_g = key + OFFSET_KEYS[n], g
         if best is None:
             return False
         parent[key] = best

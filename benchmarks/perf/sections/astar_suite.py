@@ -103,7 +103,7 @@ def end_to_end(settings: Settings, world_files: dict[str, Path]) -> list[dict]:
 
 
 def throughput(settings: Settings) -> list[dict]:
-    from spherebench.planners.spec.astar import reference_plan
+    from spherebench.planners.lattice.astar import reference_plan
 
     cases = [
         (paper_world("crowded"), 0.25),
