@@ -84,3 +84,21 @@ def random_world(seed: int, *, radius: float = 5.0, obstacles: int = 25):
             "obstacles": spheres,
         }
     )
+
+
+# (step, threshold, accurate_convergence, the goal distance at which the search's goal test starts):
+# max(threshold, step) with the convergence phase, from either side, and the tolerance without it
+CONVERGENCE_RADII = [(0.5, 0.3, True, 0.5), (0.7, 0.5, True, 0.7), (0.5, 1.0, True, 1.0), (0.5, 1.0, False, 0.02)]
+
+
+def convergence_edge_world(step: float, radius: float, side: int):
+    """A free world whose lattice node (2 step, 0, 0) lies 1e-9 (relative) inside (side -1) or outside
+    (side +1) ``radius`` of the goal, and every other node farther from the goal before it is expanded.
+
+    Inside, the goal test starts at that node; outside, the search must expand it and go on, so the
+    path depends on the convergence radius to within 1e-9 of it.
+    """
+    goal = 2 * step + radius * (1 + side * 1e-9)
+    return world_from_dict(
+        {"boundary": {"center": [0, 0, 0], "radius": 3}, "obstacles": [], "start": [0, 0, 0], "goal": [goal, 0, 0]}
+    )

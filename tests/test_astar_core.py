@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import random_world
+from conftest import CONVERGENCE_RADII, convergence_edge_world, random_world
 
 from spherebench.geometry import check_path
 from spherebench.planner import Budget, Problem, Status, make_planner
@@ -123,6 +123,24 @@ def test_no_convergence_phase_matches_the_reference():
     result = same_search(world, step=0.5, accurate_convergence=False)
     assert result.status is Status.EXACT
     assert np.array_equal(result.path[-1], [2.0, 1.0, -0.5])  # a lattice node lies on the goal
+
+
+@needs_core
+@pytest.mark.parametrize("step, threshold, accurate_convergence, radius", CONVERGENCE_RADII)
+@pytest.mark.parametrize("side", [-1, 1])
+def test_the_goal_test_starts_exactly_at_the_convergence_radius(step, threshold, accurate_convergence, radius, side):
+    # a node 1e-9 inside the radius is where the goal test starts; 1e-9 outside, the search goes on
+    # to the next node on the axis (or, without the convergence phase, finds no node within the tolerance)
+    world = convergence_edge_world(step, radius, side)
+    result = same_search(world, step=step, threshold=threshold, accurate_convergence=accurate_convergence)
+    if side > 0 and not accurate_convergence:
+        assert result.status is Status.INFEASIBLE
+        return
+    assert result.status is Status.EXACT
+    lattice = result.path[: len(result.path) - result.convergence_steps]
+    assert np.array_equal(lattice[-1], [(2 if side < 0 else 3) * step, 0.0, 0.0])
+    assert result.convergence_steps > 0 or not (side < 0 and accurate_convergence)  # the tail starts there
+    assert np.linalg.norm(result.path[-1] - world.goal) <= world.goal_tolerance
 
 
 @needs_core

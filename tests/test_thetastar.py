@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import random_world
+from conftest import CONVERGENCE_RADII, convergence_edge_world, random_world
 
 from spherebench.geometry import check_path
 from spherebench.planner import Budget, Problem, Status, make_planner
@@ -135,6 +135,18 @@ def test_enclosed_start_is_infeasible_with_the_same_counts():
     result = same_search(world, step=0.5)
     assert result.status is Status.INFEASIBLE
     assert result.expanded > 100
+
+
+@needs_core
+@pytest.mark.parametrize("step, threshold, accurate_convergence, radius", CONVERGENCE_RADII)
+@pytest.mark.parametrize("side", [-1, 1])
+def test_the_goal_test_starts_exactly_at_the_convergence_radius(step, threshold, accurate_convergence, radius, side):
+    # a node 1e-9 inside the radius is where the goal test starts (a tail follows); 1e-9 outside, the
+    # search goes on (without the convergence phase, to find no node within the tolerance)
+    world = convergence_edge_world(step, radius, side)
+    result = same_search(world, step=step, threshold=threshold, accurate_convergence=accurate_convergence)
+    assert result.status is (Status.INFEASIBLE if side > 0 and not accurate_convergence else Status.EXACT)
+    assert result.convergence_steps > 0 or not (side < 0 and accurate_convergence)
 
 
 def test_timeout_when_the_budget_runs_out():
