@@ -166,7 +166,8 @@ def test_timeout_when_the_budget_runs_out():
     world = world_from_dict(
         {"boundary": {"center": [0, 0, 0], "radius": 100}, "obstacles": shell, "start": [0, 0, 0], "goal": [90, 0, 0]}
     )
-    result = make_planner("astar-w1", step=0.5).plan(Problem(world), Budget(0.01))
+    # without the compiled core, building the checker over 2000 spheres takes some 10 ms before the search starts
+    result = make_planner("astar-w1", step=0.5).plan(Problem(world), Budget(0.01 if COMPILED else 0.2))
     assert result.status is Status.TIMEOUT
     assert result.path is None and result.expanded > 0
 

@@ -279,7 +279,9 @@ def test_a_search_out_of_time_is_a_timeout():
         {"boundary": {"center": [0, 0, 0], "radius": 100}, "obstacles": shell, "start": [0, 0, 0], "goal": [90, 0, 0]}
     )
     began = time.perf_counter()
-    result = make_planner("dstarlite").plan(Problem(world), Budget(0.01))
+    # without the compiled core, building the checker over 2000 spheres and the goal region takes
+    # some 10 ms before the search starts
+    result = make_planner("dstarlite").plan(Problem(world), Budget(0.01 if COMPILED else 0.2))
     assert result.status is Status.TIMEOUT and result.path is None and result.expanded > 0
     assert time.perf_counter() - began < 1.0
 

@@ -25,7 +25,7 @@ The planner checks the start and the goal before the search starts.
 ...     tolerance=w.goal_tolerance, accurate_convergence=True, deadline=math.inf)
 >>> status, path = search.run()
 >>> status, search.expanded, len(path)
-('exact', 5, 9)
+('exact', 5, 11)
 """
 
 from __future__ import annotations

@@ -4,6 +4,10 @@
 this module keeps the loop in plain Python, step for step, so that
 ``tests/test_dstarlite.py`` can demand identical paths, statuses, expansion,
 push, convergence-step and check counts from both over whole sensing runs.
+Without the compiled core the planner runs it.  It computes its convergence
+radius and edge costs from the raw parameters as the A*'s specification does
+(``convergence_radius``, ``lattice_edge_costs``), apart from what the planner
+hands the core, and is given the checkers by each ``replan`` call.
 
 The search is the optimized D* Lite of Koenig and Likhachev ("D* Lite",
 AAAI 2002, Figure 4) on the A*'s lattice, anchored at the original start
