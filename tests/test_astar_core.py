@@ -4,6 +4,10 @@
 same status, the same path bit for bit, the same expansion, generation,
 convergence-step and collision-check counts, on the paper's worlds and on
 many random ones.  Every returned path is re-proven with the closed form.
+The specification computes its own convergence radius, edge costs and goal
+test from the parameters, so these comparisons also check what the planner
+hands the core.  Without the compiled core the planner is the specification
+and the comparisons are skipped.
 """
 
 from __future__ import annotations
@@ -12,14 +16,19 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import random_world
+from conftest import CONVERGENCE_RADII, convergence_edge_world, random_world
 
 from spherebench.geometry import check_path
 from spherebench.planner import Budget, Problem, Status, make_planner
-from spherebench.planners.spec.astar import reference_plan
+from spherebench.planners.lattice.astar import reference_plan
+from spherebench.validity import COMPILED
 from spherebench.world import load_world, world_from_dict
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
+
+needs_core = pytest.mark.skipif(
+    not COMPILED, reason="needs the compiled core (spherebench._core): compares it with its specification"
+)
 
 
 def same_search(world, **params):
@@ -42,6 +51,7 @@ def same_search(world, **params):
 
 @pytest.mark.parametrize("name", ["single", "multi", "crowded"])
 @pytest.mark.parametrize("weight", [2.0, 1.0])
+@needs_core
 def test_paper_worlds_match_the_reference(name, weight):
     result = same_search(load_world(WORLDS / f"{name}.json"), weight=weight)
     assert result.status is Status.EXACT
@@ -63,6 +73,7 @@ def random_case(seed: int):
 
 
 @pytest.mark.parametrize("seed", range(RANDOM_CASES))
+@needs_core
 def test_random_worlds_match_the_reference(seed):
     world, params = random_case(seed)
     same_search(world, **params)
@@ -86,6 +97,7 @@ def sealed_shell(radius: float, count: int, sphere_radius: float) -> list[dict]:
     return [{"center": c.round(6).tolist(), "radius": sphere_radius} for c in centres]
 
 
+@needs_core
 def test_enclosed_start_is_infeasible_with_the_same_counts():
     # a shell of spheres around the start: the reachable lattice runs out
     shell = sealed_shell(3.0, 200, 0.6)
@@ -97,6 +109,7 @@ def test_enclosed_start_is_infeasible_with_the_same_counts():
     assert result.expanded > 100
 
 
+@needs_core
 def test_no_convergence_phase_matches_the_reference():
     world = world_from_dict(
         {
@@ -112,6 +125,25 @@ def test_no_convergence_phase_matches_the_reference():
     assert np.array_equal(result.path[-1], [2.0, 1.0, -0.5])  # a lattice node lies on the goal
 
 
+@needs_core
+@pytest.mark.parametrize("step, threshold, accurate_convergence, radius", CONVERGENCE_RADII)
+@pytest.mark.parametrize("side", [-1, 1])
+def test_the_goal_test_starts_exactly_at_the_convergence_radius(step, threshold, accurate_convergence, radius, side):
+    # a node 1e-9 inside the radius is where the goal test starts; 1e-9 outside, the search goes on
+    # to the next node on the axis (or, without the convergence phase, finds no node within the tolerance)
+    world = convergence_edge_world(step, radius, side)
+    result = same_search(world, step=step, threshold=threshold, accurate_convergence=accurate_convergence)
+    if side > 0 and not accurate_convergence:
+        assert result.status is Status.INFEASIBLE
+        return
+    assert result.status is Status.EXACT
+    lattice = result.path[: len(result.path) - result.convergence_steps]
+    assert np.array_equal(lattice[-1], [(2 if side < 0 else 3) * step, 0.0, 0.0])
+    assert result.convergence_steps > 0 or not (side < 0 and accurate_convergence)  # the tail starts there
+    assert np.linalg.norm(result.path[-1] - world.goal) <= world.goal_tolerance
+
+
+@needs_core
 def test_convergence_ties_go_to_the_first_direction():
     # the straight move to the goal is blocked; four diagonal moves tie exactly, and the first
     # of them in direction order, (+1, -1, 0), must win
@@ -134,7 +166,8 @@ def test_timeout_when_the_budget_runs_out():
     world = world_from_dict(
         {"boundary": {"center": [0, 0, 0], "radius": 100}, "obstacles": shell, "start": [0, 0, 0], "goal": [90, 0, 0]}
     )
-    result = make_planner("astar-w1", step=0.5).plan(Problem(world), Budget(0.01))
+    # without the compiled core, building the checker over 2000 spheres takes some 10 ms before the search starts
+    result = make_planner("astar-w1", step=0.5).plan(Problem(world), Budget(0.01 if COMPILED else 0.2))
     assert result.status is Status.TIMEOUT
     assert result.path is None and result.expanded > 0
 
@@ -158,6 +191,7 @@ def test_work_grows_with_the_search_not_the_arena():
     assert np.array_equal(small.path, huge.path)
 
 
+@needs_core
 def test_invalid_start_and_goal_are_statuses_not_errors():
     base = {"boundary": {"center": [0, 0, 0], "radius": 5}, "obstacles": [{"center": [0, 0, 0], "radius": 1}]}
     inside = world_from_dict({**base, "start": [0, 0, 0.5], "goal": [3, 0, 0]}, check_points=False)

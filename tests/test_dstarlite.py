@@ -108,7 +108,15 @@ def lattice_optimum(known: World, anchor, params: dict) -> float:
     checker = ValidityChecker(known)
     goal = np.asarray(known.goal, dtype=float)
     tails = ReferenceSearch(
-        Problem(known), checker, {**params, "weight": 1.0, "accurate_convergence": True}, tolerance, math.inf
+        known.start,
+        known.goal,
+        checker,
+        step=step,
+        weight=1.0,
+        threshold=params["threshold"],
+        tolerance=tolerance,
+        accurate_convergence=True,
+        deadline=math.inf,
     )
 
     def point(index):
@@ -226,7 +234,9 @@ def assert_same_runs(world, params, radius, *, time_limit_s=120.0):
     return first
 
 
-needs_core = pytest.mark.skipif(not COMPILED, reason="compares the compiled core with its specification")
+needs_core = pytest.mark.skipif(
+    not COMPILED, reason="needs the compiled core (spherebench._core): compares it with its specification"
+)
 
 
 @needs_core
@@ -269,7 +279,9 @@ def test_a_search_out_of_time_is_a_timeout():
         {"boundary": {"center": [0, 0, 0], "radius": 100}, "obstacles": shell, "start": [0, 0, 0], "goal": [90, 0, 0]}
     )
     began = time.perf_counter()
-    result = make_planner("dstarlite").plan(Problem(world), Budget(0.01))
+    # without the compiled core, building the checker over 2000 spheres and the goal region takes
+    # some 10 ms before the search starts
+    result = make_planner("dstarlite").plan(Problem(world), Budget(0.01 if COMPILED else 0.2))
     assert result.status is Status.TIMEOUT and result.path is None and result.expanded > 0
     assert time.perf_counter() - began < 1.0
 

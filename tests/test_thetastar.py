@@ -19,18 +19,21 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import random_world
+from conftest import CONVERGENCE_RADII, convergence_edge_world, random_world
 
 from spherebench.geometry import check_path
 from spherebench.planner import Budget, Problem, Status, make_planner
-from spherebench.planners.spec.thetastar import ReferenceThetaSearch, reference_plan
+from spherebench.planners.lattice.thetastar import reference_plan
+from spherebench.planners.spec.thetastar import ReferenceThetaSearch
 from spherebench.validity import COMPILED
 from spherebench.world import load_world, world_from_dict
 
 WORLDS = Path(__file__).resolve().parent.parent / "worlds"
 PAPER = ("single", "multi", "crowded", "cup", "wall", "pocket")
 
-needs_core = pytest.mark.skipif(not COMPILED, reason="compares the compiled core with the specification")
+needs_core = pytest.mark.skipif(
+    not COMPILED, reason="needs the compiled core (spherebench._core): compares it with its specification"
+)
 
 
 def length(path) -> float:
@@ -100,12 +103,12 @@ class CountingSearch(ReferenceThetaSearch):
 def test_the_cases_exercise_both_outcomes_and_the_lazy_repair(monkeypatch):
     # the comparisons above prove less than they claim unless the searches end both ways and
     # SetVertex's repair (a parent out of sight replaced by the best expanded neighbour) happens
-    import spherebench.planners.spec.thetastar as spec
+    import spherebench.planners.lattice.thetastar as planner
 
-    monkeypatch.setattr(spec, "ReferenceThetaSearch", CountingSearch)
+    monkeypatch.setattr(planner, "ReferenceThetaSearch", CountingSearch)
     statuses = set()
     for world, params in map(random_case, range(RANDOM_CASES)):
-        statuses.add(spec.reference_plan(Problem(world), **params).status)
+        statuses.add(planner.reference_plan(Problem(world), **params).status)
     assert Status.EXACT in statuses
     assert statuses & {Status.INFEASIBLE, Status.INVALID_START, Status.INVALID_GOAL}
     assert CountingSearch.replaced > 0
@@ -134,6 +137,18 @@ def test_enclosed_start_is_infeasible_with_the_same_counts():
     assert result.expanded > 100
 
 
+@needs_core
+@pytest.mark.parametrize("step, threshold, accurate_convergence, radius", CONVERGENCE_RADII)
+@pytest.mark.parametrize("side", [-1, 1])
+def test_the_goal_test_starts_exactly_at_the_convergence_radius(step, threshold, accurate_convergence, radius, side):
+    # a node 1e-9 inside the radius is where the goal test starts (a tail follows); 1e-9 outside, the
+    # search goes on (without the convergence phase, to find no node within the tolerance)
+    world = convergence_edge_world(step, radius, side)
+    result = same_search(world, step=step, threshold=threshold, accurate_convergence=accurate_convergence)
+    assert result.status is (Status.INFEASIBLE if side > 0 and not accurate_convergence else Status.EXACT)
+    assert result.convergence_steps > 0 or not (side < 0 and accurate_convergence)
+
+
 def test_timeout_when_the_budget_runs_out():
     world = world_from_dict(
         {
@@ -143,7 +158,8 @@ def test_timeout_when_the_budget_runs_out():
             "goal": [90, 0, 0],
         }
     )
-    result = make_planner("thetastar", step=0.5).plan(Problem(world), Budget(0.01))
+    # without the compiled core, building the checker over 2000 spheres takes some 10 ms before the search starts
+    result = make_planner("thetastar", step=0.5).plan(Problem(world), Budget(0.01 if COMPILED else 0.2))
     assert result.status is Status.TIMEOUT
     assert result.path is None and result.expanded > 0
 
