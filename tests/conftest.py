@@ -68,6 +68,18 @@ def make_world(
     return world_from_dict(data, check_points=check_points)
 
 
+def sphere_points(count: int) -> np.ndarray:
+    """``count`` nearly even directions (a Fibonacci lattice): (count, 3) unit vectors."""
+    k = np.arange(count) + 0.5
+    polar, azimuth = np.arccos(1 - 2 * k / count), np.pi * (1 + 5**0.5) * k
+    return np.stack([np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar), np.cos(polar)], axis=1)
+
+
+def sealed_shell(radius: float, count: int, sphere_radius: float) -> list[dict]:
+    """``count`` overlapping spheres on a sphere of ``radius`` round the origin (as world obstacles): no way out."""
+    return [{"center": c.round(6).tolist(), "radius": sphere_radius} for c in radius * sphere_points(count)]
+
+
 def sealed_world():
     """The goal sits inside a closed shell of overlapping spheres: no path exists."""
     goal = np.array([5.0, 0.0, 0.0])

@@ -15,7 +15,7 @@ import time
 
 import numpy as np
 import pytest
-from conftest import WORLDS, make_world, sealed_world
+from conftest import WORLDS, make_world, sealed_shell, sealed_world
 
 from spherebench.benchmarks.running.sensing.robot import run_sensing
 from spherebench.geometry import check_path
@@ -271,10 +271,7 @@ def test_the_compiled_core_is_its_specification_with_either_goal_end(accurate_co
 
 def test_a_search_out_of_time_is_a_timeout():
     # a sealed start with a large inside to search, and 10 ms to do it
-    k = np.arange(2000) + 0.5  # 2000 overlapping spheres on a sphere of radius 40 (a Fibonacci lattice)
-    polar, azimuth = np.arccos(1 - 2 * k / 2000), np.pi * (1 + 5**0.5) * k
-    unit = np.stack([np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar), np.cos(polar)], 1)
-    shell = [{"center": c.round(6).tolist(), "radius": 3.0} for c in 40.0 * unit]
+    shell = sealed_shell(40.0, 2000, 3.0)
     world = world_from_dict(
         {"boundary": {"center": [0, 0, 0], "radius": 100}, "obstacles": shell, "start": [0, 0, 0], "goal": [90, 0, 0]}
     )

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import REPO
+from conftest import REPO, sphere_points
 
 import spherebench.planners  # noqa: F401  (registers the planners)
 from spherebench.benchmarks.cli import main
@@ -114,13 +114,6 @@ def gaps(world, points) -> np.ndarray:
         squared = (chunk**2).sum(axis=1)[:, None] + (centers**2).sum(axis=1)[None] - 2 * chunk @ centers.T
         out.append(np.min(np.sqrt(np.maximum(squared, 0)) - grown, axis=1))
     return np.concatenate(out)
-
-
-def sphere_points(count: int) -> np.ndarray:
-    """``count`` nearly even directions (a Fibonacci lattice): (count, 3) unit vectors."""
-    k = np.arange(count) + 0.5
-    polar, azimuth = np.arccos(1 - 2 * k / count), np.pi * (1 + 5**0.5) * k
-    return np.stack([np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar), np.cos(polar)], axis=1)
 
 
 def proven_path(world):

@@ -19,7 +19,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import CONVERGENCE_RADII, convergence_edge_world, random_world
+from conftest import CONVERGENCE_RADII, convergence_edge_world, random_world, sealed_shell
 
 from spherebench.geometry import check_path
 from spherebench.planner import Budget, Problem, Status, make_planner
@@ -112,14 +112,6 @@ def test_the_cases_exercise_both_outcomes_and_the_lazy_repair(monkeypatch):
     assert Status.EXACT in statuses
     assert statuses & {Status.INFEASIBLE, Status.INVALID_START, Status.INVALID_GOAL}
     assert CountingSearch.replaced > 0
-
-
-def sealed_shell(radius: float, count: int, sphere_radius: float) -> list[dict]:
-    """``count`` overlapping spheres on a sphere of ``radius`` (a Fibonacci lattice): no way through."""
-    k = np.arange(count) + 0.5
-    polar, azimuth = np.arccos(1 - 2 * k / count), np.pi * (1 + 5**0.5) * k
-    centres = radius * np.stack([np.cos(azimuth) * np.sin(polar), np.sin(azimuth) * np.sin(polar), np.cos(polar)], 1)
-    return [{"center": c.round(6).tolist(), "radius": sphere_radius} for c in centres]
 
 
 @needs_core
