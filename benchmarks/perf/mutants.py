@@ -48,6 +48,10 @@ GEOMETRY_TESTS = ("tests/test_validity.py", "tests/test_properties.py", "tests/t
 CHECKER_TESTS = ("tests/test_compiled_checker.py", "tests/test_validity.py", "tests/test_properties.py")
 METRIC_TESTS = ("tests/test_metrics.py",)
 STATISTICS_TESTS = ("tests/test_aggregate.py",)
+ASTAR_TESTS = ("tests/test_astar_core.py", "tests/test_astar.py", "tests/test_properties.py")
+THETA_TESTS = ("tests/test_thetastar.py",)
+SHORTCUT_TESTS = ("tests/test_shortcut.py",)
+DSTAR_TESTS = ("tests/test_dstarlite.py",)
 
 MUTANTS: tuple[Mutant, ...] = (
     # ------------------------------------------------------------------ the closed form (Python)
@@ -92,6 +96,110 @@ MUTANTS: tuple[Mutant, ...] = (
         "return bool(np.all(distances > world.obstacle_radii + world.safety_rim))",
         "return bool(np.all(distances > world.obstacle_radii))",
         GEOMETRY_TESTS,
+    ),
+    # ------------------------------------------------------------------ the lattice (shared constants)
+    Mutant(
+        "lattice: directions in another order (the convergence phase's tie order)",
+        "planners/lattice/constants.py",
+        "for dx in (-1, 0, 1)",
+        "for dx in (1, 0, -1)",
+        ASTAR_TESTS,
+    ),
+    # ------------------------------------------------------------------ the A* adapter: what it hands the core
+    Mutant(
+        "A* adapter: convergence radius from the threshold only",
+        "planners/lattice/astar.py",
+        "self.convergence_radius = max(threshold, step) if accurate_convergence else tolerance",
+        "self.convergence_radius = threshold if accurate_convergence else tolerance",
+        ASTAR_TESTS,
+    ),
+    Mutant(
+        "A* adapter: edge costs off by one part in 10^12",
+        "planners/lattice/astar.py",
+        "self.edge_costs = step * _DIRECTION_LENGTHS",
+        "self.edge_costs = step * _DIRECTION_LENGTHS * (1 + 1e-12)",
+        ASTAR_TESTS,
+    ),
+    # ------------------------------------------------------------------ the A* specification
+    Mutant(
+        "A* spec: edge costs of the diagonals as axis moves",
+        "planners/spec/astar.py",
+        "return [step * math.sqrt(dx * dx + dy * dy + dz * dz) for dx, dy, dz in DIRECTIONS.tolist()]",
+        "return [step * math.sqrt(max(dx * dx, dy * dy, dz * dz)) for dx, dy, dz in DIRECTIONS.tolist()]",
+        ASTAR_TESTS,
+    ),
+    Mutant(
+        "A* spec: goal test strict",
+        "planners/spec/astar.py",
+        "            if h <= self.convergence_radius:",
+        "            if h < self.convergence_radius:",
+        ASTAR_TESTS,
+    ),
+    Mutant(
+        "A* spec: the heuristic unweighted",
+        "planners/spec/astar.py",
+        "heapq.heappush(open_heap, (g_next + self.weight * hn, hn, counter, next_key))",
+        "heapq.heappush(open_heap, (g_next + hn, hn, counter, next_key))",
+        ASTAR_TESTS,
+    ),
+    Mutant(
+        "A* spec: ties on f to the node farther from the goal",
+        "planners/spec/astar.py",
+        "heapq.heappush(open_heap, (g_next + self.weight * hn, hn, counter, next_key))",
+        "heapq.heappush(open_heap, (g_next + self.weight * hn, -hn, counter, next_key))",
+        ASTAR_TESTS,
+    ),
+    Mutant(
+        "A* spec: convergence moves of a third of the distance",
+        "planners/spec/astar.py",
+        "(distance / 2.0) * DIRECTIONS",
+        "(distance / 3.0) * DIRECTIONS",
+        ASTAR_TESTS,
+    ),
+    # ------------------------------------------------------------------ Lazy Theta*'s line of sight
+    Mutant(
+        "Theta* spec: the parent taken without the line-of-sight check",
+        "planners/spec/thetastar.py",
+        "        if self.checker.motion_valid(self.point_of(unpack(via)), point):\n            return True",
+        "        if True:\n            return True",
+        THETA_TESTS,
+    ),
+    Mutant(
+        "Theta* spec: path 1 takes the last of equals",
+        "planners/spec/thetastar.py",
+        "            if g < best_g:  # the first of equals: direction order",
+        "            if g <= best_g:  # the first of equals: direction order",
+        THETA_TESTS,
+    ),
+    # ------------------------------------------------------------------ the shortcut's acceptance test
+    Mutant(
+        "shortcut spec: a move kept when it is no shorter",
+        "planners/spec/shortcut.py",
+        "            if two_segments(a, there, b) < two_segments(a, points[i], b):",
+        "            if two_segments(a, there, b) <= two_segments(a, points[i], b):",
+        SHORTCUT_TESTS,
+    ),
+    Mutant(
+        "shortcut spec: a merge accepted without checking its second segment",
+        "planners/spec/shortcut.py",
+        "if two_segments(a, top, b) < before and self.clear(a, top) and self.clear(top, b):",
+        "if two_segments(a, top, b) < before and self.clear(a, top):",
+        SHORTCUT_TESTS,
+    ),
+    # ------------------------------------------------------------------ D* Lite's keys
+    Mutant(
+        "D* Lite spec: km left out of the key",
+        "planners/spec/dstarlite.py",
+        "return ((m + self.heuristic(self.s_start, s)) + self.km, m)",
+        "return ((m + self.heuristic(self.s_start, s)), m)",
+        DSTAR_TESTS,
+    ),
+    Mutant(
+        "D* Lite spec: km not grown when the robot moves",
+        "planners/spec/dstarlite.py",
+        "                self.km += self.heuristic(self.s_last, start)",
+        "                self.km += 0.0",
+        DSTAR_TESTS,
     ),
     # ------------------------------------------------------------------ the metrics of a record
     Mutant(
