@@ -152,6 +152,23 @@ def test_convergence_ties_go_to_the_first_direction():
     assert np.array_equal(result.path[1], [0.4, -0.4, 0.0])
 
 
+@needs_core
+def test_convergence_ties_across_x_go_to_the_first_direction():
+    # along y this time: the tied moves are (-1, +1, 0), (0, +1, -1), (0, +1, +1) and (+1, +1, 0), so
+    # the order of dx itself decides, and (-1, +1, 0) comes first
+    world = world_from_dict(
+        {
+            "boundary": {"center": [0, 0, 0], "radius": 5},
+            "obstacles": [{"center": [0, 0.4, 0], "radius": 0.1}],
+            "start": [0, 0, 0],
+            "goal": [0, 0.8, 0],
+        }
+    )
+    result = same_search(world, step=0.5, threshold=1.0)
+    assert result.status is Status.EXACT and result.expanded == 0
+    assert np.array_equal(result.path[1], [-0.4, 0.4, 0.0])
+
+
 def test_timeout_when_the_budget_runs_out():
     # a sealed start with over a million lattice nodes inside to exhaust, and 10 ms to do it
     shell = sealed_shell(40.0, 2000, 3.0)

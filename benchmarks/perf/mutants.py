@@ -102,7 +102,7 @@ MUTANTS: tuple[Mutant, ...] = (
         "lattice: directions in another order (the convergence phase's tie order)",
         "planners/lattice/constants.py",
         "for dx in (-1, 0, 1)",
-        "for dx in (1, 0, -1)",
+        "for dx in (1, 0, -1)",  # killed by the convergence tie across x
         ASTAR_TESTS,
     ),
     # ------------------------------------------------------------------ the A* adapter: what it hands the core
