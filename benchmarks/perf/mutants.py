@@ -286,13 +286,17 @@ def _build_core(source: Path, scratch: Path) -> Path:
 
 
 def _copy_repository(scratch: Path) -> Path:
+    """The sources a mutant changes and builds from: the package's folders, csrc/, worlds/, the build files."""
     source = scratch / "repo"
-    keep = ("toolkit", "planners", "benchmarks", "csrc", "worlds")
     source.mkdir()
-    for name in keep:
-        shutil.copytree(
-            REPO / name, source / name, symlinks=True, ignore=shutil.ignore_patterns("__pycache__", "*.so", "results")
-        )
+
+    def skip(folder: str, names: list[str]) -> set[str]:
+        # compiled files and caches, and the speed suite's own output
+        skipped = {n for n in names if n == "__pycache__" or n.endswith(".so")}
+        return skipped | ({"results"} if Path(folder).name == "perf" else set())
+
+    for name in ("toolkit", "planners", "benchmarks", "csrc", "worlds"):
+        shutil.copytree(REPO / name, source / name, symlinks=True, ignore=skip)
     for name in ("setup.py", "pyproject.toml", "README.md", "LICENSE", "MANIFEST.in"):
         shutil.copy(REPO / name, source / name)
     return source
@@ -310,6 +314,16 @@ def run_mutant(mutant: Mutant | None, core: Path) -> tuple[str, float]:
         _lay_out(source, scratch / "site", core)
         tests = mutant.tests if mutant is not None else tuple(sorted({t for m in MUTANTS for t in m.tests}))
         env = {**_environment(), "PYTHONPATH": str(scratch / "site")}
+        if mutant is None:  # the copy, not the checkout, must be what the tests import
+            where = subprocess.run(
+                [sys.executable, "-c", "import spherebench.benchmarks.results.aggregate as m; print(m.__file__)"],
+                env=env,
+                capture_output=True,
+                text=True,
+                check=True,
+            ).stdout.strip()
+            if not where.startswith(str(scratch / "site")):
+                raise RuntimeError(f"the tests would import {where}, not the mutated copy")
         started = time.monotonic()
         try:
             done = subprocess.run(
