@@ -10,19 +10,41 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import re
 import sys
 
 from spherebench.errors import SpherebenchError, WorkerStartError
+from spherebench.names import did_you_mean
 
 # subcommand modules, in the order ``bench --help`` lists them
 COMMANDS = ("run", "planners", "worlds", "generate", "reference", "paper", "report", "export", "plot", "perf")
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse, but a usage error is one line (and exit status 2), not a usage block."""
+    """argparse, but a usage error is one line (and exit status 2), not a usage block, and a mistyped
+    subcommand, choice or option gets the closest valid names."""
 
     def error(self, message: str):  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        self.exit(2, f"{self.prog}: error: {self._with_suggestions(message)} (see {self.prog} --help)\n")
+
+    def _with_suggestions(self, message: str) -> str:
+        choice = re.search(r"invalid choice: '(.*)' \(choose from (.*)\)$", message)
+        if choice:
+            found = did_you_mean(choice.group(1), re.findall(r"'([^']*)'", choice.group(2)))
+            head = message[: choice.start()]
+            return f"{head}invalid choice: {choice.group(1)!r}{found}; choose from {choice.group(2)}"
+        return message + self._option_suggestion(message)
+
+    def _option_suggestion(self, message: str) -> str:
+        if message.startswith("unrecognized arguments: "):
+            options = [o for action in self._actions for o in action.option_strings if o.startswith("--")]
+            words = message.removeprefix("unrecognized arguments: ").split()
+            for word in words:
+                if word.startswith("-"):
+                    found = did_you_mean(word.partition("=")[0], options)
+                    if found:
+                        return found
+        return ""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -34,18 +56,24 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMANDS:
         module = importlib.import_module(f"spherebench.benchmarks.commands.{name}")
         module.add_parser(subparsers)
+    parser.commands = subparsers.choices  # type: ignore[attr-defined]  # each subcommand's parser, by name
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, unknown = parser.parse_known_args(argv)
+    if unknown:
+        # refused by the subcommand's own parser, which knows the options a mistyped one may mean
+        parser.commands[args.command].error(f"unrecognized arguments: {' '.join(unknown)}")
     try:
         return int(args.handler(args) or 0)
     except SpherebenchError as error:
         # one line, whatever the message holds; bad input is 2, a benchmark that cannot run is 1
         text = str(error).replace("\r", "\\r").replace("\n", "\\n")
         sys.stderr.write(f"{type(error).__name__}: {text}\n")
+        for line in error.detail:  # what shows the mistake, e.g. a JSON file's line with a caret under it
+            sys.stderr.write(line.replace("\r", "\\r").replace("\n", "\\n") + "\n")
         return 1 if isinstance(error, WorkerStartError) else 2
     except BrokenPipeError:
         return 0  # e.g. `bench run ... | head`

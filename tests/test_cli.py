@@ -9,7 +9,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import REPO, WORLDS
+from conftest import REPO, WORLDS, refusal
 
 from spherebench.geometry import check_path
 from spherebench.metrics import mean_state_clearance, path_clearance, path_length
@@ -229,8 +229,8 @@ def test_bad_world_one_line_exit_2_nothing_written(tmp_path, name):
     results.write_text("previous results")
     done = bench("run", str(path), "--runs", "1", "--json", str(results))
     assert done.returncode == 2
-    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
-    assert str(path) in done.stderr and BAD_WORLDS[name][1] in done.stderr
+    line = refusal(done.stderr)
+    assert str(path) in line and BAD_WORLDS[name][1] in line
     assert results.read_text() == "previous results"  # untouched, not truncated
     assert done.stdout == ""
 

@@ -11,7 +11,7 @@ import time
 
 import faulty_planners
 import pytest
-from conftest import REPO, WORLDS, make_world, sealed_world
+from conftest import REPO, WORLDS, make_world, refusal, sealed_world
 
 from spherebench.benchmarks.running.journal import journal_path, read_journal
 from spherebench.benchmarks.running.runner import run_benchmark
@@ -272,8 +272,8 @@ def test_hostile_world_files(tmp_path, name):
     path = _hostile(tmp_path, name)
     done = bench("run", str(path), "--runs", "1", "--json", str(tmp_path / "out.json"))
     assert done.returncode == 2, (done.stdout, done.stderr)
-    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr
-    assert str(path) in done.stderr and HOSTILE[name] in done.stderr
+    line = refusal(done.stderr)
+    assert str(path) in line and HOSTILE[name] in line
     assert not (tmp_path / "out.json").exists()
 
 

@@ -67,7 +67,7 @@ def test_shipped_worlds_block_the_straight_line(name):
 
 
 BAD = [
-    (with_(obstacle=[]), "obstacle: unknown key; allowed keys are"),
+    (with_(obstacle=[]), "obstacle: unknown key (did you mean 'obstacles'?); allowed keys are"),
     ({k: v for k, v in BASE.items() if k != "obstacles"}, "obstacles: is required but missing"),
     (with_(boundary={"center": [0, 0, 0], "radius": -1}), "boundary.radius: must be > 0"),
     (with_(boundary={"center": [0, 0], "radius": 10}), "boundary.center: must be a list of 3 numbers"),
@@ -110,7 +110,7 @@ def test_bad_fields_name_file_and_field(tmp_path, data, expected):
     "text, expected",
     [
         ('{"boundary": ', "not valid JSON"),
-        (json.dumps(BASE).replace("10.0", "NaN"), "not valid JSON (NaN is not a number JSON allows"),
+        (json.dumps(BASE).replace("10.0", "NaN"), "not valid JSON: NaN is not a number JSON allows"),
         (json.dumps(BASE).replace("10.0", "Infinity"), "Infinity is not a number JSON allows"),
         (json.dumps(BASE).replace("10.0", "1e999"), "boundary.radius: must be a finite number"),
         ("", "not valid JSON"),

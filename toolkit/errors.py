@@ -8,7 +8,19 @@ and exit status 2.
 
 
 class SpherebenchError(Exception):
-    """Base class of every error the toolkit raises on purpose."""
+    """Base class of every error the toolkit raises on purpose.
+
+    ``str(error)`` is the one line that says what is wrong; ``detail`` holds
+    lines that show it (e.g. the source line of a JSON mistake with a caret
+    under it), which the command line prints below that line.
+    """
+
+    detail: tuple[str, ...] = ()
+
+    def with_detail(self, *lines: str):
+        """This error, with ``lines`` to print below its message."""
+        self.detail = tuple(lines)
+        return self
 
 
 class WorldError(SpherebenchError):

@@ -9,6 +9,8 @@ from pathlib import Path
 from typing import Any
 
 from spherebench.errors import SpherebenchError, UsageError
+from spherebench.json_mistakes import HINT, explain
+from spherebench.names import did_you_mean
 
 
 def check_writable(path: str | Path, what: str) -> Path:
@@ -67,6 +69,9 @@ def read_json(path: str | Path, error: type[SpherebenchError], kind: str) -> Any
     """Parse the JSON file ``path`` (a ``kind``, e.g. "world file"), or raise ``error`` in one line.
 
     Python's json accepts NaN and Infinity literals by default; the contract does not.
+    A file that is not JSON gets ``file: line L, column C: not valid JSON: cause``, the line
+    of the mistake itself (not where the parser stopped) and a caret, in ``detail``
+    (``spherebench.json_mistakes``).
     """
     path = Path(path)
     source = str(path)
@@ -81,7 +86,11 @@ def read_json(path: str | Path, error: type[SpherebenchError], kind: str) -> Any
     try:
         return json.loads(text, parse_constant=_reject_constant)
     except ValueError as exc:
-        raise error(f"{source}: not valid JSON ({exc})") from None
+        # a JSONDecodeError knows where the parser stopped; a NaN or Infinity refused by _reject_constant does not
+        mistake = explain(text, exc if isinstance(exc, json.JSONDecodeError) else None)
+        raise error(
+            f"{source}: line {mistake.line}, column {mistake.column}: not valid JSON: {mistake.cause}"
+        ).with_detail(*mistake.excerpt(), HINT) from None
     except RecursionError:
         raise error(f"{source}: not valid JSON (nested too deeply)") from None
 
@@ -94,6 +103,7 @@ def format_of(path: str | Path, formats, what: str, kind: str) -> str:
     suffix = Path(path).suffix.lower()
     if suffix not in formats:
         raise UsageError(
-            f"{what} {path}: unknown {kind} format {suffix or '(no extension)'!r}; use one of {', '.join(formats)}"
+            f"{what} {path}: unknown {kind} format {suffix or '(no extension)'!r}{did_you_mean(suffix, formats)}; "
+            f"use one of {', '.join(formats)}"
         )
     return suffix

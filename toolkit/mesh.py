@@ -49,6 +49,7 @@ import trimesh
 
 from spherebench.errors import UsageError
 from spherebench.files import format_of, write_atomic
+from spherebench.names import did_you_mean
 from spherebench.palette import (
     BOUNDARY_COLOR,
     GOAL_COLOR,
@@ -418,7 +419,8 @@ def scene_bytes(
 ) -> bytes:
     """The scene encoded in ``file_format`` (a key of ``EXPORTERS``)."""
     if file_format not in EXPORTERS:
-        raise UsageError(f"unknown mesh format {file_format!r}; use one of {', '.join(EXPORTERS)}")
+        hint = did_you_mean(file_format, EXPORTERS)
+        raise UsageError(f"unknown mesh format {file_format!r}{hint}; use one of {', '.join(EXPORTERS)}")
     parts = scene_parts(world, records, rim_shells=rim_shells, tube_radius=tube_radius)
     return EXPORTERS[file_format](parts, root_node(world.name))
 

@@ -30,6 +30,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from spherebench.errors import ParameterError
+from spherebench.names import did_you_mean
 from spherebench.world import World
 
 
@@ -262,7 +263,9 @@ class Planner:
         for key in self.params:
             if key not in known:
                 allowed = ", ".join(known) or "none"
-                raise ParameterError(f"{self.name}: unknown parameter {key!r}; its parameters are {allowed}")
+                raise ParameterError(
+                    f"{self.name}: unknown parameter {key!r}{did_you_mean(key, known)}; its parameters are {allowed}"
+                )
         return {spec.name: spec.check(self.params.get(spec.name, spec.default), self.name) for spec in self.PARAMS}
 
     def check_problem(self, problem: Problem) -> dict[str, Any]:
@@ -318,5 +321,7 @@ def make_planner(name: str, **params: Any) -> Planner:
     """Build the registered planner ``name`` with ``params``; unknown names raise ParameterError."""
     _load_entry_points()
     if name not in _REGISTRY:
-        raise ParameterError(f"unknown planner {name!r}; known planners: {', '.join(_REGISTRY)}")
+        raise ParameterError(
+            f"unknown planner {name!r}{did_you_mean(name, _REGISTRY)}; known planners: {', '.join(_REGISTRY)}"
+        )
     return _REGISTRY[name](**params)

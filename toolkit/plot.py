@@ -45,6 +45,7 @@ from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" proje
 
 from spherebench.errors import UsageError
 from spherebench.files import format_of, write_atomic
+from spherebench.names import did_you_mean
 from spherebench.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR, never_sensed, planner_colors
 from spherebench.world import World
 
@@ -76,7 +77,8 @@ def plot_format(path: str | Path, what: str = "picture") -> str:
 def figure_bytes(figure: Figure, file_format: str = ".png", *, dpi: float | None = None) -> bytes:
     """``figure`` encoded as ``file_format`` (a key of ``FORMATS``)."""
     if file_format not in FORMATS:
-        raise UsageError(f"unknown picture format {file_format!r}; use one of {', '.join(FORMATS)}")
+        hint = did_you_mean(file_format, FORMATS)
+        raise UsageError(f"unknown picture format {file_format!r}{hint}; use one of {', '.join(FORMATS)}")
     name = FORMATS[file_format]
     buffer = io.BytesIO()
     with rc_context({"svg.hashsalt": "spherebench"}):

@@ -33,6 +33,7 @@ import numpy as np
 
 from spherebench.errors import WorldError
 from spherebench.files import read_json
+from spherebench.names import did_you_mean
 
 DEFAULT_GOAL_TOLERANCE = 0.02
 DEFAULT_SAFETY_RIM = 0.0
@@ -247,10 +248,25 @@ def point_problem(world: World, point) -> str:
         if inside.size:
             k = int(inside[0])
             return (
-                f"{list(point)} is inside obstacles[{k}] grown by the safety rim "
+                f"{list(point)} is inside {obstacle_label(k, world.obstacles[k])} grown by the safety rim "
                 f"(radius {world.obstacles[k].radius:g} + rim {rim:g})"
             )
     return ""
+
+
+def obstacle_label(index: int, obstacle: Sphere | Mapping[str, Any] | None = None) -> str:
+    """How messages name an obstacle: ``obstacles[3]``, with its own name when it has one.
+
+    >>> obstacle_label(3, Sphere((0.0, 0.0, 0.0), 1.0, "pillar"))
+    'obstacles[3] ("pillar")'
+    >>> obstacle_label(3, {"center": [0, 0, 0], "radius": 1})
+    'obstacles[3]'
+    """
+    name = obstacle.get("name") if isinstance(obstacle, Mapping) else getattr(obstacle, "name", None)
+    # a name that is not plain text (refused later, or being refused) is not repeated in a message
+    if isinstance(name, str) and name.strip() and not any(unicodedata.category(c).startswith("C") for c in name):
+        return f"obstacles[{index}] ({json.dumps(name, ensure_ascii=False)})"
+    return f"obstacles[{index}]"
 
 
 # --------------------------------------------------------------------------- field helpers
@@ -259,10 +275,17 @@ def point_problem(world: World, point) -> str:
 class _Where:
     """Formats errors as ``file: field: problem``."""
 
-    def __init__(self, source: str):
+    def __init__(self, source: str, renamed: tuple[str, str] | None = None):
         self.source = source
+        self.renamed = renamed
+
+    def naming(self, prefix: str, label: str) -> _Where:
+        """The same, but fields under ``prefix`` are shown under ``label`` (``obstacles[3] ("pillar")``)."""
+        return _Where(self.source, (prefix, label))
 
     def error(self, field_name: str, problem: str) -> WorldError:
+        if self.renamed and field_name.startswith(self.renamed[0]):
+            field_name = self.renamed[1] + field_name[len(self.renamed[0]) :]
         if field_name:
             return WorldError(f"{self.source}: {field_name}: {problem}")
         return WorldError(f"{self.source}: {problem}")
@@ -287,7 +310,8 @@ def _refuse_unknown_keys(data: dict, allowed: tuple[str, ...], where: _Where, pr
         if key not in allowed:
             # an odd key (spaces, newlines, quotes) is shown quoted so the message stays one line
             shown = key if isinstance(key, str) and key.isidentifier() else json.dumps(str(key))
-            raise where.error(f"{prefix}{shown}", f"unknown key; allowed keys are {', '.join(allowed)}")
+            hint = did_you_mean(key, allowed)
+            raise where.error(f"{prefix}{shown}", f"unknown key{hint}; allowed keys are {', '.join(allowed)}")
 
 
 def _required(data: dict, key: str, where: _Where, prefix: str = "") -> Any:
@@ -377,8 +401,9 @@ def _refuse_duplicates(obstacles: tuple[Sphere, ...], where: _Where) -> None:
         key = (sphere.center, sphere.radius)
         if key in first_seen:
             raise where.error(
-                f"obstacles[{index}]",
-                f"duplicates obstacles[{first_seen[key]}] (same center and radius); remove one of them",
+                obstacle_label(index, sphere),
+                f"duplicates {obstacle_label(first_seen[key], obstacles[first_seen[key]])} (same center and radius); "
+                "remove one of them",
             )
         first_seen[key] = index
 
@@ -403,6 +428,9 @@ def _obstacle(entry: Any, index: int, where: _Where) -> Sphere:
     prefix = f"obstacles[{index}]"
     if not isinstance(entry, dict):
         raise where.error(prefix, f"must be an object with center and radius, got {_kind(entry)}")
+    label = obstacle_label(index, entry)
+    if label != prefix:  # a named obstacle: its name follows its index in every message about it
+        where = where.naming(prefix, label)
     _refuse_unknown_keys(entry, OBSTACLE_KEYS, where, f"{prefix}.")
     name = entry.get("name")
     if name is not None and not isinstance(name, str):

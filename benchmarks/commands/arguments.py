@@ -10,6 +10,7 @@ from typing import Any
 from spherebench.benchmarks.running.specs import WorldEntry
 from spherebench.benchmarks.worlds.bundled import resolve_world
 from spherebench.errors import ParameterError, UsageError, WorldError
+from spherebench.names import did_you_mean
 from spherebench.planner import Problem, make_planner, planner_names
 from spherebench.world import load_world
 
@@ -46,7 +47,10 @@ def parse_planner_list(text: str, default: tuple[str, ...]) -> list[str]:
         raise UsageError("--planners: no planner named")
     for name in names:
         if name not in known:
-            raise UsageError(f"--planners: unknown planner {name!r}; known planners: {', '.join(known)}, or all")
+            raise UsageError(
+                f"--planners: unknown planner {name!r}{did_you_mean(name, [*known, 'all'])}; "
+                f"known planners: {', '.join(known)}, or all"
+            )
     if len(set(names)) != len(names):
         raise UsageError(f"--planners: a planner is listed twice in {text!r}")
     return names
@@ -75,7 +79,10 @@ def check_planner_params(worlds: list[WorldEntry], planners: list[str], override
     """Refuse unknown planners or bad parameters (from files or options) before any run."""
     for name in overrides:
         if name not in planner_names():
-            raise UsageError(f"--param: unknown planner {name!r}; known planners: {', '.join(planner_names())}")
+            raise UsageError(
+                f"--param: unknown planner {name!r}{did_you_mean(name, planner_names())}; "
+                f"known planners: {', '.join(planner_names())}"
+            )
         try:
             make_planner(name, **overrides[name]).get_params()  # checked even for a planner not run
         except ParameterError as error:
@@ -84,7 +91,8 @@ def check_planner_params(worlds: list[WorldEntry], planners: list[str], override
         for name in entry.world.planners:
             if name not in planner_names():
                 raise UsageError(
-                    f"{entry.file}: planners: unknown planner {name!r}; known planners: {', '.join(planner_names())}"
+                    f"{entry.file}: planners: unknown planner {name!r}{did_you_mean(name, planner_names())}; "
+                    f"known planners: {', '.join(planner_names())}"
                 )
         for name in planners:
             params = dict(entry.world.planners.get(name, {}))

@@ -21,6 +21,7 @@ from spherebench.benchmarks.results.load import load_results
 from spherebench.benchmarks.worlds.bundled import resolve_world
 from spherebench.errors import UsageError
 from spherebench.files import check_writable
+from spherebench.names import did_you_mean
 from spherebench.world import load_world
 
 MESH_FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")
@@ -64,7 +65,8 @@ def main(args: argparse.Namespace) -> int:
     known = MESH_FORMATS + PICTURE_FORMATS + LOG_FORMATS
     if suffix not in known:
         raise UsageError(
-            f"--out {args.out}: unknown format {suffix or '(no extension)'!r}; use one of {', '.join(known)}"
+            f"--out {args.out}: unknown format {suffix or '(no extension)'!r}{did_you_mean(suffix, known)}; "
+            f"use one of {', '.join(known)}"
         )
     if suffix in LOG_FORMATS and not args.results:
         raise UsageError(f"--out {args.out}: an OMPL log is made of runs; give them with --results FILE")
@@ -78,7 +80,8 @@ def main(args: argparse.Namespace) -> int:
         if not records:
             names = sorted({r["world"] for r in results.runs})
             raise UsageError(
-                f"{args.results}: no runs of world {world.name!r} (it has runs of: {', '.join(names) or 'none'})"
+                f"{args.results}: no runs of world {world.name!r}{did_you_mean(world.name, names)} "
+                f"(it has runs of: {', '.join(names) or 'none'})"
             )
 
     if suffix in MESH_FORMATS:

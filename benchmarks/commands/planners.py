@@ -8,6 +8,7 @@ from typing import Any
 
 from spherebench.benchmarks.present.formats import columns, write_stdout
 from spherebench.errors import UsageError
+from spherebench.names import did_you_mean
 from spherebench.planner import make_planner, planner_names
 
 
@@ -72,7 +73,7 @@ def main(args: argparse.Namespace) -> int:
     names = args.names or known
     for name in names:
         if name not in known:
-            raise UsageError(f"unknown planner {name!r}; known planners: {', '.join(known)}")
+            raise UsageError(f"unknown planner {name!r}{did_you_mean(name, known)}; known planners: {', '.join(known)}")
     descriptions = [describe(name) for name in names]
     if args.json:
         write_stdout(json.dumps(descriptions, indent=1))

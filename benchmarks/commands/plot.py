@@ -12,6 +12,7 @@ import argparse
 from spherebench.benchmarks.results.load import load_results
 from spherebench.errors import UsageError
 from spherebench.files import check_writable
+from spherebench.names import did_you_mean
 
 
 def add_parser(subparsers) -> None:
@@ -45,7 +46,8 @@ def main(args: argparse.Namespace) -> int:
         for name in wanted:
             if name not in known:
                 raise UsageError(
-                    f"--worlds: {args.results} has no world {name!r} (it has: {', '.join(known) or 'none'})"
+                    f"--worlds: {args.results} has no world {name!r}{did_you_mean(name, known)} "
+                    f"(it has: {', '.join(known) or 'none'})"
                 )
         worlds = [known[n] for n in wanted]
     if not worlds:

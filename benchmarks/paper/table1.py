@@ -32,6 +32,7 @@ from spherebench.benchmarks.worlds import bundled
 from spherebench.errors import UsageError
 from spherebench.geometry import check_path
 from spherebench.metrics import goal_distance, path_clearance, path_length
+from spherebench.names import did_you_mean
 from spherebench.planner import Budget, Problem, Status, make_planner
 from spherebench.world import load_world
 
@@ -87,7 +88,10 @@ def select_figures(text: str | None) -> list[str]:
     chosen = [t.strip() for t in text.split(",") if t.strip()]
     for figure in chosen:
         if figure not in known:
-            raise UsageError(f"--figures: unknown figure {figure!r}; the paper's figures are {', '.join(known)}")
+            raise UsageError(
+                f"--figures: unknown figure {figure!r}{did_you_mean(figure, known)}; "
+                f"the paper's figures are {', '.join(known)}"
+            )
     if not chosen:
         raise UsageError("--figures: no figure named")
     return [f for f in known if f in chosen]

@@ -13,6 +13,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from spherebench.errors import WorldError
+from spherebench.names import did_you_mean
 
 
 def worlds_dir() -> Path:
@@ -37,6 +38,7 @@ def resolve_world(argument: str) -> Path:
     found = bundled_worlds().get(argument)
     if found is not None:
         return found
+    hint = did_you_mean(Path(argument).stem, bundled_worlds())
     raise WorldError(
-        f"{argument}: no such file, and no bundled world of that name (bundled: {', '.join(bundled_worlds())})"
+        f"{argument}: no such file, and no bundled world of that name{hint} (bundled: {', '.join(bundled_worlds())})"
     )

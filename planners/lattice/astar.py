@@ -45,6 +45,7 @@ from spherebench.errors import ParameterError
 from spherebench.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, invalid_endpoint
 from spherebench.planners.lattice.shortcut import shortcut_path
 from spherebench.validity import COMPILED, CORE, ValidityChecker
+from spherebench.world import obstacle_label
 
 # Packed lattice keys: each of i, j, k is offset by _BIAS and given _BITS bits,
 # so neighbour keys are the node key plus a constant (see _OFFSET_KEYS).
@@ -75,6 +76,10 @@ def unpack(key: int) -> tuple[int, int, int]:
     return ((key >> (2 * _BITS)) & _MASK) - _BIAS, ((key >> _BITS) & _MASK) - _BIAS, (key & _MASK) - _BIAS
 
 
+# a warning about many obstacles names this many of them, then a count of the rest
+SHOWN_OBSTACLES = 3
+
+
 def safety_condition_violations(world, step: float) -> list[str]:
     """One message per obstacle that breaks the paper's safety condition radius + rim >= step.
 
@@ -93,10 +98,36 @@ def safety_condition_violations(world, step: float) -> list[str]:
     """
     rim = world.safety_rim
     return [
-        f"obstacles[{k}]: radius {o.radius:g} + safety_rim {rim:g} = {o.radius + rim:g} < step {step:g} "
+        f"{obstacle_label(k, o)}: radius {o.radius:g} + safety_rim {rim:g} = {o.radius + rim:g} < step {step:g} "
         f"(the paper asks radius + rim >= step)"
         for k, o in enumerate(world.obstacles)
         if o.radius + rim < step
+    ]
+
+
+def safety_condition_warning(world, step: float, shown: int = SHOWN_OBSTACLES) -> list[str]:
+    """The violations of ``safety_condition_violations`` as one line (none if there are none).
+
+    One obstacle gets its own message; more get a count and the first ``shown``
+    of them, so a world of 25 small spheres gives one warning, not 25.
+
+    >>> from spherebench.world import world_from_dict
+    >>> w = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
+    ...     "obstacles": [{"center": [0, 3 * i - 6, 0], "radius": 0.2, "name": f"s{i}"} for i in range(5)],
+    ...     "start": [-5, 0, 0], "goal": [5, 0, 0]})
+    >>> print(*safety_condition_warning(w, 0.5))  # doctest: +NORMALIZE_WHITESPACE
+    5 obstacles have radius + safety_rim < step 0.5 (the paper asks radius + rim >= step):
+    obstacles[0] ("s0"), obstacles[1] ("s1"), obstacles[2] ("s2") and 2 more
+    """
+    rim = world.safety_rim
+    below = [(k, o) for k, o in enumerate(world.obstacles) if o.radius + rim < step]
+    if len(below) <= 1:
+        return safety_condition_violations(world, step)
+    names = ", ".join(obstacle_label(k, o) for k, o in below[:shown])
+    more = f" and {len(below) - shown} more" if len(below) > shown else ""
+    return [
+        f"{len(below)} obstacles have radius + safety_rim < step {step:g} (the paper asks radius + rim >= step): "
+        f"{names}{more}"
     ]
 
 
@@ -175,8 +206,8 @@ class ModifiedAStar(Planner):
         return params
 
     def warnings(self, problem: Problem) -> list[str]:
-        """The obstacles that break the paper's safety condition at this step."""
-        return safety_condition_violations(problem.world, self.get_params()["step"])
+        """The obstacles that break the paper's safety condition at this step, in one line."""
+        return safety_condition_warning(problem.world, self.get_params()["step"])
 
     def search_type(self) -> type[_Search]:
         """The search that ``plan`` runs: the compiled core's, or its plain-Python specification without it."""

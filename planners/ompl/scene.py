@@ -43,6 +43,7 @@ import numpy as np
 
 from spherebench.errors import ParameterError
 from spherebench.metrics import path_clearance
+from spherebench.names import did_you_mean
 from spherebench.planner import Problem, Status
 from spherebench.planners.ompl.table import OBJECTIVES
 from spherebench.validity import ValidityChecker
@@ -216,7 +217,8 @@ def make_objective(ob, si, world: World, name: str):
         return ob.PathLengthOptimizationObjective(si)
     if name == "clearance":
         return make_clearance_objective(ob, si, world)
-    raise ParameterError(f"unknown objective {name!r}; objectives are {', '.join(OBJECTIVES)}")
+    hint = did_you_mean(name, OBJECTIVES)
+    raise ParameterError(f"unknown objective {name!r}{hint}; objectives are {', '.join(OBJECTIVES)}")
 
 
 def make_clearance_objective(ob, si, world: World):

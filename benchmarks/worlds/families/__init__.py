@@ -21,6 +21,7 @@ from spherebench.benchmarks.worlds.families.params import resolve
 from spherebench.benchmarks.worlds.families.scatter import CLUTTER, RANDOM
 from spherebench.benchmarks.worlds.families.wall import NARROW
 from spherebench.errors import UsageError
+from spherebench.names import did_you_mean
 
 FAMILIES: dict[str, Family] = {f.name: f for f in (RANDOM, CLUTTER, NARROW, TRAP, SHELL)}
 
@@ -28,7 +29,8 @@ FAMILIES: dict[str, Family] = {f.name: f for f in (RANDOM, CLUTTER, NARROW, TRAP
 def family(name: str) -> Family:
     """The family called ``name`` (UsageError listing the families otherwise)."""
     if name not in FAMILIES:
-        raise UsageError(f"unknown family {name!r}; the families are {', '.join(FAMILIES)}")
+        hint = did_you_mean(name, FAMILIES)
+        raise UsageError(f"unknown family {name!r}{hint}; the families are {', '.join(FAMILIES)}")
     return FAMILIES[name]
 
 

@@ -19,6 +19,7 @@ from dataclasses import KW_ONLY, dataclass
 from typing import Any
 
 from spherebench.errors import UsageError
+from spherebench.names import did_you_mean
 
 DECIMALS = 3
 
@@ -96,7 +97,8 @@ def resolve(family: str, params: tuple[Param, ...], assignments: list[str] | Non
         if not sep or not name or not text.strip():
             raise UsageError(f"--param {item!r}: expected NAME=VALUE, e.g. {params[0].name}={params[0].default}")
         if name not in known:
-            raise UsageError(f"{family}: unknown parameter {name!r}; its parameters are {', '.join(known)}")
+            hint = did_you_mean(name, known)
+            raise UsageError(f"{family}: unknown parameter {name!r}{hint}; its parameters are {', '.join(known)}")
         if name in given:
             raise UsageError(f"{family}: parameter {name} is given twice")
         given[name] = known[name].parse(text, family)
