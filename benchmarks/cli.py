@@ -12,8 +12,9 @@ import argparse
 import importlib
 import re
 import sys
+import warnings
 
-from spherebench.errors import SpherebenchError, WorkerStartError
+from spherebench.errors import SpherebenchError, SpherebenchWarning, WorkerStartError
 from spherebench.names import did_you_mean
 
 # subcommand modules, in the order ``bench --help`` lists them
@@ -60,7 +61,25 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    # the toolkit's own warnings are for the user: one line, no source location
+    if issubclass(category, SpherebenchWarning):
+        text = str(message).replace("\r", "\\r").replace("\n", "\\n")
+        sys.stderr.write(f"warning: {text}\n")
+    else:
+        _python_show_warning(message, category, filename, lineno, file, line)
+
+
+_python_show_warning = warnings.showwarning
+
+
 def main(argv: list[str] | None = None) -> int:
+    with warnings.catch_warnings():
+        warnings.showwarning = _show_warning
+        return _main(argv)
+
+
+def _main(argv: list[str] | None) -> int:
     parser = build_parser()
     args, unknown = parser.parse_known_args(argv)
     if unknown:

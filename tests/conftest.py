@@ -87,14 +87,15 @@ def random_world(seed: int, *, radius: float = 5.0, obstacles: int = 25):
 
 
 def refusal(stderr: str) -> str:
-    """The one line of a refusal on stderr (``XError: ...``), checking the shape of what follows it.
+    """The one line of a refusal on stderr (``XError: ...``, or argparse's ``bench run: error: ...``),
+    checking the shape of what follows it.
 
     A file that is not valid JSON adds exactly three lines (the source line, a caret under the
     mistake, the hint); every other refusal is that one line alone.
     """
     assert "Traceback" not in stderr, stderr
     first, *rest = stderr.splitlines()
-    assert stderr.endswith("\n") and first.split(":")[0].endswith("Error"), stderr
+    assert stderr.endswith("\n") and (first.split(":")[0].endswith("Error") or ": error: " in first), stderr
     if "not valid JSON:" in first:
         assert len(rest) == 3 and rest[1].strip(" |") == "^" and rest[2].startswith("hint: "), stderr
     else:

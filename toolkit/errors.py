@@ -35,5 +35,13 @@ class UsageError(SpherebenchError):
     """A command-line option or API argument is wrong."""
 
 
+class SpherebenchWarning(UserWarning):
+    """Something the user should know that does not stop anything (``bench`` prints it as ``warning: ...``)."""
+
+
+class WorldWarning(SpherebenchWarning):
+    """A world that loads, but probably is not what its author meant (e.g. its start is at its goal)."""
+
+
 class WorkerStartError(SpherebenchError):
     """A worker process could not start or import what it needs: the benchmark cannot run (exit 1)."""

@@ -112,7 +112,9 @@ def explain(text: str, error: json.JSONDecodeError | None) -> JsonMistake:
             text, position, "text after the end of the JSON: an extra ] or }, or a second value where one belongs"
         )
     if message.startswith("Unterminated string"):
-        return JsonMistake(text, position, "a string that never ends: its closing double quote is missing")
+        return JsonMistake(
+            text, position, "a string that never ends: its closing double quote is missing (or the file is cut short)"
+        )
     if message.startswith("Invalid control character"):
         return JsonMistake(text, position, "a line break or tab inside a string: write \\n or \\t")
     if message.startswith("Invalid \\escape") or message.startswith("Invalid \\u"):

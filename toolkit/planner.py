@@ -23,6 +23,8 @@ True
 from __future__ import annotations
 
 import enum
+import functools
+import time
 from collections.abc import Callable
 from dataclasses import KW_ONLY, dataclass, field
 from typing import Any, ClassVar
@@ -31,7 +33,7 @@ import numpy as np
 
 from spherebench.errors import ParameterError
 from spherebench.names import did_you_mean
-from spherebench.world import World
+from spherebench.world import World, start_to_goal
 
 
 class Status(str, enum.Enum):
@@ -254,6 +256,11 @@ class Planner:
     # draws random numbers: a different seed gives a different path (False: deterministic, seed unused)
     uses_seed: ClassVar[bool] = True
 
+    def __init_subclass__(cls, **kwargs: Any):
+        super().__init_subclass__(**kwargs)
+        if "plan" in cls.__dict__:
+            cls.plan = _answering_trivial_problems(cls.__dict__["plan"])  # type: ignore[method-assign]
+
     def __init__(self, **params: Any):
         self.params = dict(params)
 
@@ -282,6 +289,54 @@ class Planner:
     def __repr__(self) -> str:
         args = ", ".join(f"{k}={v!r}" for k, v in self.params.items())
         return f"{type(self).__name__}({args})"
+
+
+def trivial_problem(problem: Problem) -> str:
+    """Why ``problem`` needs no planning (its start is a valid point within the goal tolerance), or "".
+
+    Such a problem is answered by the one-point path ``[start]``: it starts
+    exactly at the start and ends within the tolerance of the goal, which is all
+    the path rule asks (``spherebench.geometry.check_path``).
+    """
+    from spherebench.geometry import point_valid  # the closed form, as check_path judges the answer
+
+    world = problem.world
+    distance = start_to_goal(world)  # as check_path measures a path's miss, so that the answer is accepted
+    if not distance <= world.goal_tolerance or not point_valid(world, problem.start):
+        return ""
+    if not point_valid(world, problem.goal):
+        return ""  # the planner answers invalid_goal, as for any problem
+    return (
+        f"the start is {distance:.6g} from the goal, within goal_tolerance {world.goal_tolerance:g}: "
+        "the one-point path [start] answers it (the planner was not called)"
+    )
+
+
+def _answering_trivial_problems(plan: Callable[..., PlanResult]) -> Callable[..., PlanResult]:
+    """``plan``, but a problem whose start is already within the goal tolerance gets ``[start]`` at once.
+
+    Installed on every subclass's ``plan`` by ``Planner.__init_subclass__``, so that the A*, the OMPL
+    planners, any registered planner and every wrapper answer such a problem alike: status exact,
+    length 0, no checks, without starting the search (some would wander away and back).
+    """
+
+    @functools.wraps(plan)
+    def wrapper(self: Planner, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
+        reason = trivial_problem(problem)
+        if not reason:
+            return plan(self, problem, budget, seed=seed)
+        clock = time.perf_counter()
+        params = self.check_problem(problem)  # misuse is still refused
+        return PlanResult(
+            Status.EXACT,
+            path=problem.start.reshape(1, 3).copy(),
+            time_s=time.perf_counter() - clock,
+            first_solution_s=0.0,
+            params=params,
+            message=reason,
+        )
+
+    return wrapper
 
 
 # --------------------------------------------------------------------------- registry

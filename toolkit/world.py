@@ -23,6 +23,7 @@ from __future__ import annotations
 import json
 import math
 import unicodedata
+import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -31,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from spherebench.errors import WorldError
+from spherebench.errors import WorldError, WorldWarning
 from spherebench.files import read_json
 from spherebench.names import did_you_mean
 
@@ -147,10 +148,27 @@ def load_world(path: str | Path) -> World:
 
     Raises ``WorldError`` naming the file and the field for anything that
     breaks the contract, including a start or goal that is not a valid point.
+    A world whose start is within its goal tolerance of its goal loads with a
+    ``WorldWarning``: every planner answers it with the one-point path.
     """
     path = Path(path)
     data = read_json(path, WorldError, "world file")
-    return world_from_dict(data, source=str(path), default_name=path.stem, check_points=True)
+    world = world_from_dict(data, source=str(path), default_name=path.stem, check_points=True)
+    distance = start_to_goal(world)
+    if distance <= world.goal_tolerance:
+        warnings.warn(
+            WorldWarning(
+                f"{path}: the start is {distance:.6g} from the goal, within goal_tolerance {world.goal_tolerance:g}: "
+                "every planner answers with the one-point path [start], length 0, without planning"
+            ),
+            stacklevel=2,
+        )
+    return world
+
+
+def start_to_goal(world: World) -> float:
+    """The distance from the start to the goal (computed as ``check_path`` computes a path's miss)."""
+    return float(np.linalg.norm(np.asarray(world.start, dtype=float) - np.asarray(world.goal, dtype=float)))
 
 
 def world_from_dict(

@@ -12,7 +12,7 @@ from spherebench.benchmarks.running.specs import WorldEntry
 from spherebench.benchmarks.worlds.reference import REFERENCE_PLANNERS, find_reference, with_reference
 from spherebench.errors import UsageError
 from spherebench.files import check_writable, write_atomic
-from spherebench.world import load_world
+from spherebench.world import load_world, start_to_goal
 
 
 def add_parser(subparsers) -> None:
@@ -50,6 +50,12 @@ def main(args: argparse.Namespace) -> int:
         entries.append(WorldEntry(load_world(path), argument))
     rows = [("world", "reference length", "found by")]
     for entry in entries:
+        if start_to_goal(entry.world) <= entry.world.goal_tolerance:
+            sys.stderr.write(
+                f"note: {entry.file}: the start is at the goal, no reference is needed; the file is left as it was\n"
+            )
+            rows.append((entry.world.name, "-", "-"))
+            continue
         reference = find_reference(entry, time_limit_s=args.time_limit, seed=args.seed)
         if reference is None:
             sys.stderr.write(f"note: {entry.file}: no planner found a path; the file is left as it was\n")

@@ -47,7 +47,10 @@ def sensing_table(records: list[dict[str, Any]], references: dict[str, float] | 
             reached += " (" + ", ".join(f"{n} {k}" for k, n in sorted(unsolved.items())) + ")"
         length = median([r["path_length"] for r in solved])
         ratios = [
-            r["path_length"] / r["full_knowledge_length"] for r in solved if r.get("full_knowledge_length") is not None
+            # a world whose start is at its goal has full-knowledge length 0: no ratio
+            r["path_length"] / r["full_knowledge_length"]
+            for r in solved
+            if r.get("full_knowledge_length")
         ]
         replans = median([r.get("replans") for r in group])
         checks = median([r["collision_checks"] for r in group])

@@ -111,6 +111,8 @@ def median_block(values: Sequence[float | None], *, interval: bool = True) -> di
 def _length_ratio(record: dict[str, Any], yardstick: dict[str, float]) -> float | None:
     if not record.get("solved") or record.get("path_length") is None or record["world"] not in yardstick:
         return None
+    if yardstick[record["world"]] == 0:  # a world whose start is at its goal: every solved run has length 0
+        return 1.0 if record["path_length"] == 0 else None
     return float(record["path_length"]) / yardstick[record["world"]]
 
 
