@@ -3,12 +3,23 @@
 The C sources in csrc/ need only Python's headers and a C compiler.  No fused
 multiply-add contraction: the checker must round exactly like toolkit/geometry.py.
 The core is optional: without a working compiler the build warns and goes on,
-and Spherebench runs its pure-Python fallback (same answers, slower).
+and Spherebench runs its pure-Python fallback (docs/install.md says what is
+identical and what is not).  ``SPHEREBENCH_PURE_PYTHON=1`` at install time
+builds no core at all.
+
+Either way the build never reuses an earlier one: a core left in ``build/``
+(or beside the sources, from an in-place build) is removed first, so a
+failed or skipped compilation cannot install a stale core silently.
 """
 
+import os
 import sys
+from pathlib import Path
 
 from setuptools import Extension, find_packages, setup
+from setuptools.command.build_ext import build_ext
+
+PURE_PYTHON = os.environ.get("SPHEREBENCH_PURE_PYTHON", "") not in ("", "0")
 
 # where each part of the one import root lives (as [tool.setuptools.package-dir] in pyproject.toml)
 ROOTS = {"spherebench": "toolkit", "spherebench.planners": "planners", "spherebench.benchmarks": "benchmarks"}
@@ -41,4 +52,34 @@ core = Extension(
     optional=True,
 )
 
-setup(ext_modules=[core], packages=[p for name, folder in ROOTS.items() for p in packages_under(name, folder)])
+
+class build_core(build_ext):
+    """build_ext that removes any earlier core first, and builds none under SPHEREBENCH_PURE_PYTHON=1."""
+
+    def run(self):
+        for extension in self.extensions:
+            # an earlier build's core would otherwise count as up to date, whatever the compiler does now
+            for old in self.earlier_cores(extension):
+                print(f"removing the earlier build's {old}")
+                old.unlink()
+        if PURE_PYTHON:
+            print("SPHEREBENCH_PURE_PYTHON is set: no compiled core is built (the pure-Python fallback runs)")
+            return
+        self.force = True
+        super().run()
+
+    def earlier_cores(self, extension):
+        """Every compiled copy of ``extension`` where this build would put (or copy) it."""
+        module = extension.name.rpartition(".")[2]
+        folders = {Path(self.get_ext_fullpath(extension.name)).parent}
+        if self.inplace or getattr(self, "editable_mode", False):  # the copy beside the sources
+            package = self.get_finalized_command("build_py").get_package_dir(extension.name.rpartition(".")[0])
+            folders.add(Path(package or "."))
+        return [old for folder in folders for old in folder.glob(f"{module}.*") if old.suffix in (".so", ".pyd")]
+
+
+setup(
+    ext_modules=[core],
+    cmdclass={"build_ext": build_core},
+    packages=[p for name, folder in ROOTS.items() for p in packages_under(name, folder)],
+)

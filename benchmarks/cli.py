@@ -48,9 +48,20 @@ class _Parser(argparse.ArgumentParser):
         return ""
 
 
+def version_line() -> str:
+    """``spherebench X.Y.Z (compiled core)``, or ``(pure-Python core)`` without it."""
+    from spherebench.validity import CORE_NAME
+    from spherebench.version import __version__
+
+    return f"spherebench {__version__} ({CORE_NAME})"
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="bench", description="Spherebench: the paper's modified A* against OMPL's planners in 3D sphere worlds."
+    )
+    parser.add_argument(
+        "--version", action="version", version=version_line(), help="print the version and which core is in use"
     )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True

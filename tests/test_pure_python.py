@@ -16,6 +16,7 @@ import textwrap
 import pytest
 from conftest import WORLDS
 
+import spherebench
 from spherebench.benchmarks.running.runner import run_benchmark
 from spherebench.benchmarks.running.specs import WorldEntry
 from spherebench.validity import COMPILED
@@ -28,6 +29,9 @@ CASES = [
     ("single,multi,crowded,cup,wall,pocket", "astar", 1),
     ("single,crowded", "astar-w1", 1),
     ("crowded,cup", "rrtconnect,kpiece1", 3),
+    # every other deterministic planner: the lattice planners, and OMPL's that stop at their first solution
+    ("crowded", "astar-sc,thetastar,thetastar-sc,dstarlite", 1),
+    ("crowded", "rrt,fmt,bfmt,bkpiece1,lbkpiece1", 1),
 ]
 FIELDS = ("world", "planner", "run", "status", "path", "expanded", "graph_states", "collision_checks", "params")
 
@@ -69,7 +73,7 @@ def test_the_fallback_gives_the_same_paths_and_counts_as_the_compiled_core():
     assert done.returncode == 0, done.stderr
     fallback = json.loads(done.stdout)
     compiled = compiled_records()
-    assert len(fallback) == len(compiled) == 6 + 2 + 12
+    assert len(fallback) == len(compiled) == 6 + 2 + 12 + 4 + 5
     assert all(r["status"] == "exact" for r in compiled)
     for ours, theirs in zip(fallback, compiled):
         assert ours == theirs, (ours["world"], ours["planner"], ours["run"])  # paths bit for bit (JSON floats)
@@ -82,7 +86,7 @@ def test_bench_run_without_the_core_says_so_once_and_plans(tmp_path):
         [
             sys.executable,
             "-m",
-            "benchmarks",
+            "spherebench.benchmarks",
             "run",
             str(WORLDS / "crowded.json"),
             "--planners",
@@ -126,3 +130,23 @@ def test_the_fallback_checker_refuses_the_grid_and_reports_its_broad_phase():
         "fcl None",
         "broad_phase 'grid' needs the compiled core (spherebench._core), which is not installed",
     ], done.stderr
+
+
+def test_bench_says_which_core_is_in_use():
+    for env, core in (({}, "compiled core"), ({"SPHEREBENCH_PURE_PYTHON": "1"}, "pure-Python core")):
+        done = subprocess.run(
+            [sys.executable, "-m", "spherebench.benchmarks", "--version"],
+            env={**os.environ, "SPHEREBENCH_PURE_PYTHON": "0", **env},
+            capture_output=True,
+            text=True,
+            timeout=60,
+        )
+        assert done.returncode == 0 and done.stdout == f"spherebench {spherebench.__version__} ({core})\n"
+        run = subprocess.run(
+            [sys.executable, "-m", "spherebench.benchmarks", "run", "single", "--planners", "astar", "--runs", "1"],
+            env={**os.environ, "SPHEREBENCH_PURE_PYTHON": "0", **env},
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert run.returncode == 0 and run.stderr.splitlines()[0] == done.stdout.strip()

@@ -56,10 +56,13 @@ CORE: Any = _compiled_core()
 """The compiled core module (``spherebench._core``), or None: the checker and the A* core in C."""
 COMPILED = CORE is not None
 """Whether the compiled core is in use."""
+CORE_NAME = "compiled core" if COMPILED else "pure-Python core"
+"""Which core is in use, in the words of ``bench --version`` and ``bench run``."""
 MISSING_CORE_NOTE = (
     "note: the compiled core (spherebench._core) is not installed, so the checker runs on FCL's broad "
-    "phase with numpy and the A* in plain Python: the same answers, slower (the A* 35-95x, "
-    "OMPL's planners 4-13x); install with a C compiler to get it"
+    "phase with numpy and the lattice planners in plain Python: the same paths and counts for every "
+    "deterministic planner, slower (the A* 35-95x, OMPL's planners 4-13x), so runs stopped by the clock "
+    "differ; install with a C compiler to get it"
 )
 
 # "grid": the compiled uniform grid (the default, fast); "fcl": FCL's dynamic AABB tree (the reference)

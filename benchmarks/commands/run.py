@@ -26,7 +26,8 @@ from spherebench.benchmarks.running.specs import DEFAULT_PLANNERS, WorldEntry, o
 from spherebench.errors import UsageError
 from spherebench.files import check_writable, format_of, write_atomic
 from spherebench.planner import Problem, make_planner
-from spherebench.validity import COMPILED, MISSING_CORE_NOTE
+from spherebench.validity import COMPILED, CORE_NAME, MISSING_CORE_NOTE
+from spherebench.version import __version__
 
 
 def add_parser(subparsers) -> None:
@@ -118,7 +119,9 @@ def add_parser(subparsers) -> None:
     )
     extra_outputs.add_arguments(parser)
     parser.add_argument(
-        "--quiet", action="store_true", help="no progress bar (it is also off when stderr is not a terminal)"
+        "--quiet",
+        action="store_true",
+        help='no version line, no progress bar (it is also off when stderr is not a terminal), no "wrote" lines',
     )
     parser.set_defaults(handler=main)
 
@@ -256,6 +259,8 @@ def notices(request: RunRequest) -> list[str]:
             "using the time limit; their paths are not reproducible"
         )
     lines += safety_warnings(request.worlds, request.planners, request.overrides)
+    if not request.quiet:
+        lines.insert(0, f"spherebench {__version__} ({CORE_NAME})")
     if not COMPILED:
         lines.append(MISSING_CORE_NOTE)
     if request.cluster is not None:
