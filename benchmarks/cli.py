@@ -17,6 +17,22 @@ import warnings
 from spherebench.errors import SpherebenchError, SpherebenchWarning, WorkerStartError
 from spherebench.names import did_you_mean
 
+# What each exit status of ``bench`` means (docs/running.md shows this table, generated from it)
+EXIT_STATUSES = {
+    0: "the command did what it was asked. For `bench run`: no run ended in `error`; a planner that finds "
+    "no path (`timeout`, `infeasible`) is a result, not a failure",
+    1: "`bench run` ran but some run ended in `error`: the table and every output file are still written, "
+    "and stderr gets one line per planner with the count of errors and the first message. Also 1 when the "
+    "benchmark could not run at all (a worker process that cannot start or import what it needs): one line "
+    "naming the cause",
+    2: "bad input: an unreadable or invalid world, an unknown planner or parameter, a bad option, an output "
+    "file that cannot be written. One line naming the file and the field (for a file that is not JSON, also "
+    "its line with a caret and a hint), no traceback, before any planning, and no result file written",
+    130: "interrupted with Ctrl-C: the runs that finished are written (to `--json FILE` with "
+    '`"interrupted": {"runs_not_finished": N}`); `--resume` finishes the rest',
+}
+BAD_INPUT, CANNOT_RUN, INTERRUPTED = 2, 1, 130
+
 # subcommand modules, in the order ``bench --help`` lists them
 COMMANDS = ("run", "planners", "worlds", "generate", "reference", "paper", "report", "export", "plot", "perf")
 
@@ -26,7 +42,7 @@ class _Parser(argparse.ArgumentParser):
     subcommand, choice or option gets the closest valid names."""
 
     def error(self, message: str):  # type: ignore[override]
-        self.exit(2, f"{self.prog}: error: {self._with_suggestions(message)} (see {self.prog} --help)\n")
+        self.exit(BAD_INPUT, f"{self.prog}: error: {self._with_suggestions(message)} (see {self.prog} --help)\n")
 
     def _with_suggestions(self, message: str) -> str:
         choice = re.search(r"invalid choice: '(.*)' \(choose from (.*)\)$", message)
@@ -104,12 +120,12 @@ def _main(argv: list[str] | None) -> int:
         sys.stderr.write(f"{type(error).__name__}: {text}\n")
         for line in error.detail:  # what shows the mistake, e.g. a JSON file's line with a caret under it
             sys.stderr.write(line.replace("\r", "\\r").replace("\n", "\\n") + "\n")
-        return 1 if isinstance(error, WorkerStartError) else 2
+        return CANNOT_RUN if isinstance(error, WorkerStartError) else BAD_INPUT
     except BrokenPipeError:
         return 0  # e.g. `bench run ... | head`
     except KeyboardInterrupt:
         sys.stderr.write("interrupted\n")
-        return 130
+        return INTERRUPTED
 
 
 if __name__ == "__main__":

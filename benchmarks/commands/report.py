@@ -15,7 +15,7 @@ def add_parser(subparsers) -> None:
         "report",
         help="aggregate results files: success, times and lengths with intervals, paired tests",
         description="Group the runs of one or more results files (bench run --json) by family and planner: "
-        "success rate with its 95%% Wilson interval, median times and length ratio with 95%% bootstrap "
+        "success rate with its 95% Wilson interval, median times and length ratio with 95% bootstrap "
         "intervals, median clearance, and a paired Wilcoxon test of every planner against --against.",
     )
     parser.add_argument("results", nargs="+", metavar="RESULTS", help="results files (spherebench-results/1)")
