@@ -159,16 +159,16 @@ def test_without_anytime_runs_there_is_no_cost_panel_and_rows_follow_worlds(worl
 @pytest.mark.parametrize("suffix, magic", [(".png", b"\x89PNG"), (".svg", b"<?xml"), (".pdf", b"%PDF")])
 def test_formats_by_extension_and_the_same_input_gives_the_same_file(tmp_path, world, records, suffix, magic):
     first, second = tmp_path / f"a{suffix}", tmp_path / f"b{suffix}"
-    plot.write_world_picture(first, world, records, size_in=2, **SMALL)
-    plot.write_world_picture(second, world, records, size_in=2, **SMALL)
+    plot.write_world_picture(first, world, records, size=(200, 200), **SMALL)
+    plot.write_world_picture(second, world, records, size=(200, 200), **SMALL)
     assert first.read_bytes().startswith(magic)
     assert first.read_bytes() == second.read_bytes()  # no dates, fixed SVG ids
 
 
 def test_png_has_the_requested_size(world):
-    data = plot.figure_bytes(plot.world_figure(world, size_in=2, dpi=40), ".png")
+    data = plot.figure_bytes(plot.world_figure(world, size_in=5, dpi=40), ".png")
     width, height = int.from_bytes(data[16:20], "big"), int.from_bytes(data[20:24], "big")
-    assert (width, height) == (80, 80)
+    assert (width, height) == (200, 200)
 
 
 def test_unknown_format_is_refused(tmp_path, world):
@@ -354,12 +354,13 @@ LONG_NAMES = ["informedrrtstar", "sorrtstar", "lbkpiece1", "bkpiece1", "rrtconne
 
 @pytest.mark.parametrize(
     "planners, upright",
-    [(["astar", "astar-w1", "rrt"], False), (DEFAULT_PLANNERS, False), (LONG_NAMES, True), (None, True)],
+    # orientation None: whichever the layout picks, the same for every label
+    [(["astar", "astar-w1", "rrt"], False), (DEFAULT_PLANNERS, None), (LONG_NAMES, True), (None, True)],
 )
 def test_planner_names_under_the_charts_never_overlap(world, planners, upright):
     planners = planners or planner_names()  # None: every registered planner
     records = [r for r in _every_planner(world) if r["planner"] in planners]
-    figure = plot.benchmark_figure([world], records, dpi=100)
+    figure = plot.benchmark_figure([world], records)
     renderer = _drawn(figure)
     charts = [a for a in figure.axes if a.name != "3d" and a.get_title() != "best cost over time"]
     assert len(charts) == 3
@@ -370,8 +371,10 @@ def test_planner_names_under_the_charts_never_overlap(world, planners, upright):
         assert _overlapping(boxes) == [], (axes.get_title(), [labels[i].get_text() for i, _ in _overlapping(boxes)])
         assert all(figure.bbox.containsx(b.x0) and figure.bbox.containsx(b.x1) for b in boxes)
         # side by side while they fit (two lines: name above count), else upright on one line
-        assert {label.get_rotation() for label in labels} == {90.0 if upright else 0.0}
-        assert all(("\n" in label.get_text()) != upright for label in labels)
+        rotations = {label.get_rotation() for label in labels}
+        assert len(rotations) == 1 and (upright is None or rotations == {90.0 if upright else 0.0})
+        standing = rotations == {90.0}
+        assert all(("\n" in label.get_text()) != standing for label in labels)
 
 
 def _legend_clear_of_every_axes(figure) -> list[str]:
@@ -394,8 +397,8 @@ def _legend_clear_of_every_axes(figure) -> list[str]:
 def test_the_legend_covers_no_data_with_every_planner(world):
     records = _every_planner(world)
     names = planner_names()
-    figure = plot.benchmark_figure([world], records, dpi=100)
-    assert _legend_clear_of_every_axes(figure) == names + ["start", "goal"]
+    figure = plot.benchmark_figure([world], records)
+    assert _legend_clear_of_every_axes(figure) == names + ["start", "goal", "safety rim"]
     colors = planner_colors(names)
     for handle, name in zip(figure.legends[0].legend_handles, names):
         assert np.allclose(handle.get_color(), colors[name])
@@ -409,6 +412,7 @@ def test_a_few_planners_keep_their_legend_outside_too(world, records):
         "prm",
         "start",
         "goal",
+        "safety rim",  # the dashed line of the clearance chart: named here, where it covers nothing
     ]
     assert _legend_clear_of_every_axes(plot.world_figure(world, records, size_in=3)) == [
         "astar",
@@ -416,3 +420,85 @@ def test_a_few_planners_keep_their_legend_outside_too(world, records):
         "start",
         "goal",
     ]
+
+
+def _drawn_texts(figure):
+    """Every piece of text drawn, with its extent on the canvas (ticks outside the view are not drawn)."""
+    from matplotlib.text import Text
+
+    renderer = _drawn(figure)
+    hidden = set()
+    for axes in figure.axes:
+        axises = [axes.xaxis, axes.yaxis] + ([axes.zaxis] if axes.name == "3d" else [])
+        for axis in axises:
+            low, high = sorted(axis.get_view_interval())
+            span = high - low
+            for tick in axis.get_major_ticks() + axis.get_minor_ticks():
+                if not low - 1e-9 * span <= tick.get_loc() <= high + 1e-9 * span:
+                    hidden |= {id(tick.label1), id(tick.label2)}
+    texts = [
+        t
+        for t in figure.findobj(Text)
+        if t.get_visible() and t.get_text().strip() and id(t) not in hidden and t.get_alpha() != 0
+    ]
+    return renderer, [(t.get_text(), t.get_window_extent(renderer)) for t in texts]
+
+
+def _no_text_meets_text_or_boxes(figure):
+    from matplotlib.patches import PathPatch
+    from matplotlib.transforms import Bbox
+
+    renderer, texts = _drawn_texts(figure)
+    assert texts
+    inside = figure.bbox
+    for text, box in texts:  # every label on the canvas, whole
+        assert inside.x0 - 1 <= box.x0 and box.x1 <= inside.x1 + 1 and inside.y0 - 1 <= box.y0, text
+        assert box.y1 <= inside.y1 + 1, text
+    shrunk = [(text, box.padded(-0.5)) for text, box in texts]
+    meeting = [(a, b) for i, (a, p) in enumerate(shrunk) for b, q in shrunk[i + 1 :] if p.overlaps(q)]
+    assert meeting == []
+    # what the charts draw: the boxes, their whiskers, medians and caps, the dots of the runs, the rim's line
+    boxes = [p.get_window_extent(renderer) for p in figure.findobj(PathPatch) if p.get_visible()]
+    assert boxes or not any(a.name != "3d" for a in figure.axes)
+    for axes in figure.axes:
+        if axes.name != "3d":
+            boxes += [line.get_window_extent(renderer) for line in axes.lines]  # whiskers have no width
+            for dots in axes.collections:  # each run's dot, as the small square it covers
+                for x, y in axes.transData.transform(dots.get_offsets()):
+                    boxes.append(Bbox.from_extents(x - 3, y - 3, x + 3, y + 3))
+    covering = [(text, b) for text, box in shrunk for b in boxes if np.all(np.isfinite(b)) and box.overlaps(b)]
+    assert covering == []
+
+
+@pytest.mark.parametrize("planners", [DEFAULT_PLANNERS, LONG_NAMES, None])
+def test_by_default_no_label_meets_another_or_a_box(world, planners):
+    planners = planners or planner_names()
+    records = [r for r in _every_planner(world) if r["planner"] in planners]
+    for r in records:  # boxes reach down to the safety rim's line, where its label used to be
+        r["min_clearance"] = world.safety_rim + 0.001 * r["run"]
+    figure = plot.benchmark_figure([world], records)
+    assert figure.dpi == 150 and tuple(figure.bbox.size) >= (1800, 1000)
+    _no_text_meets_text_or_boxes(figure)
+    assert "safety rim" in [t.get_text() for t in figure.legends[0].get_texts()]
+
+
+def test_two_worlds_and_a_world_alone_have_no_label_meeting_another(world, records):
+    import json
+
+    from spherebench.world import load_world
+
+    crowded = load_world(REPO / "worlds" / "crowded.json")
+    figure = plot.benchmark_figure([world, crowded], records)
+    assert tuple(figure.bbox.size) == (1800, 2000)
+    _no_text_meets_text_or_boxes(figure)
+    _no_text_meets_text_or_boxes(plot.world_figure(crowded, json.loads(json.dumps(records))))
+    assert tuple(plot.world_figure(crowded).bbox.size) == plot.WORLD_SIZE
+
+
+def test_size_sets_the_pixels(tmp_path, world, records):
+    data = plot.figure_bytes(plot.benchmark_figure([world], records, size=(1000, 700)), ".png")
+    assert int.from_bytes(data[16:20], "big") == 1000 and int.from_bytes(data[20:24], "big") == 700
+    assert plot.parse_size("1800x1000") == (1800, 1000)
+    for bad in ("1800", "0x100", "axb", "1800x100000"):
+        with pytest.raises(UsageError, match="WIDTHxHEIGHT"):
+            plot.parse_size(bad)

@@ -23,7 +23,7 @@ uses pyplot itself.
 >>> from spherebench.world import world_from_dict
 >>> world = world_from_dict({"boundary": {"center": [0, 0, 0], "radius": 10},
 ...     "obstacles": [{"center": [0, 0, 0], "radius": 2}], "start": [-5, 0, 0], "goal": [5, 0, 0]})
->>> figure_bytes(world_figure(world, size_in=2, dpi=30), ".png")[:8]
+>>> figure_bytes(world_figure(world, size=(200, 200), dpi=30), ".png")[:8]
 b'\\x89PNG\\r\\n\\x1a\\n'
 """
 
@@ -36,7 +36,7 @@ from typing import Any, Literal
 
 import numpy as np
 from matplotlib import rc_context
-from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg
 from matplotlib.figure import Figure
 from matplotlib.font_manager import FontProperties
 from matplotlib.layout_engine import ConstrainedLayoutEngine
@@ -57,11 +57,17 @@ _METADATA = {"png": {"Software": None}, "svg": {"Date": None}, "pdf": {"Creation
 # milliseconds next to anytime planners using their whole second).
 LOG_TIME_RATIO = 50.0
 SPHERE_GRID = (18, 10)  # longitude x latitude lines of each drawn sphere
-VIEW_WIDTH = 2.0  # the benchmark figure's 3D view, in panel widths
+VIEW_WIDTH = 1.5  # the benchmark figure's 3D view, in panel widths
 CHART_IN_PER_PLANNER = 0.3  # a chart is at least this wide per planner (inches)
-CHART_MARGIN_IN = 0.5  # of a chart's width, what its y axis takes
-TICK_FONT = 7
-LEGEND_FONT = 7
+CHART_MARGIN_IN = 0.6  # of a chart's width, what its y axis takes
+# Sizes in pixels at DPI: read at 100% zoom, the smallest text (TICK_FONT points) is 19 px tall.
+DPI = 150
+BENCHMARK_SIZE = (1800, 1000)  # the benchmark figure, per world (row); wider when many planners need it
+WORLD_SIZE = (1200, 1000)  # one world alone (bench export, worlds/*.png)
+TICK_FONT = 9
+LEGEND_FONT = 10
+LABEL_FONT = 10
+TITLE_FONT = 11
 # Constrained layout leaves a 3D axes' x/y/z labels out: this much room (inches) around it keeps them clear.
 AXIS_LABEL_ROOM_IN = 0.15
 
@@ -175,15 +181,20 @@ def draw_world(
     axes.set_ylim(centre[1] - radius, centre[1] + radius)
     axes.set_zlim(centre[2] - radius, centre[2] + radius)
     axes.set_box_aspect((1, 1, 1))  # equal scaling: a sphere looks like a sphere
-    axes.set_xlabel("x")
-    axes.set_ylabel("y")
-    axes.set_zlabel("z")
-    axes.tick_params(labelsize=7)
+    # three ticks per axis (the ends and the centre): with more, the labels of two axes meet at a corner
+    for setter, c in zip((axes.set_xticks, axes.set_yticks, axes.set_zticks), centre):
+        setter([c - radius, c, c + radius])
+    axes.set_xlabel("x", fontsize=LABEL_FONT)
+    axes.set_ylabel("y", fontsize=LABEL_FONT)
+    axes.set_zlabel("z", fontsize=LABEL_FONT)
+    axes.tick_params(labelsize=TICK_FONT - 1)
     return list(dict.fromkeys(r["planner"] for r in solved))
 
 
-def _legend_entries(planners: Iterable[str], colors: dict[str, tuple]) -> tuple[list, list[str]]:
-    """Handles and labels: a line per planner in its colour, then the start and goal markers."""
+def _legend_entries(planners: Iterable[str], colors: dict[str, tuple], *, rim: bool = False) -> tuple[list, list[str]]:
+    """Handles and labels: a line per planner in its colour, the start and goal markers, and the
+    dashed safety-rim line of the clearance charts when ``rim`` (named here, not beside the line,
+    where a label would cover the boxes)."""
     planners = list(planners)
     handles = [Line2D([], [], color=colors[p], linewidth=2.5) for p in planners]
     for color, marker in ((START_COLOR, "o"), (GOAL_COLOR, "*")):
@@ -199,45 +210,88 @@ def _legend_entries(planners: Iterable[str], colors: dict[str, tuple]) -> tuple[
                 markeredgewidth=0.5,
             )
         )
-    return handles, planners + ["start", "goal"]
+    labels = planners + ["start", "goal"]
+    if rim:
+        handles.append(Line2D([], [], color="black", linestyle="--", linewidth=0.8))
+        labels.append("safety rim")
+    return handles, labels
 
 
-def _outside_legend(figure: Figure, planners: Iterable[str], colors: dict[str, tuple], loc: str, ncols: int = 1):
+def _outside_legend(
+    figure: Figure, planners: Iterable[str], colors: dict[str, tuple], loc: str, ncols: int = 1, *, rim: bool = False
+):
     """A figure legend outside all axes (``loc`` is one of constrained layout's "outside ..." places)."""
-    handles, labels = _legend_entries(planners, colors)
+    handles, labels = _legend_entries(planners, colors, rim=rim)
     # loc: one of constrained layout's "outside ..." words, which the stubs list as literals
     options: dict[str, Any] = {"loc": loc, "ncols": ncols, "fontsize": LEGEND_FONT, "frameon": False}
     return figure.legend(handles, labels, **options)
+
+
+def parse_size(text: str, what: str = "--size") -> tuple[int, int]:
+    """``WIDTHxHEIGHT`` in pixels, e.g. ``1800x1000`` (UsageError otherwise).
+
+    >>> parse_size("1800x1000")
+    (1800, 1000)
+    """
+    width, sep, height = text.lower().partition("x")
+    try:
+        size = (int(width), int(height))
+    except ValueError:
+        size = (0, 0)
+    if not sep or not all(MIN_PIXELS <= s <= MAX_PIXELS for s in size):
+        raise UsageError(
+            f"{what} {text!r}: expected WIDTHxHEIGHT in pixels, each {MIN_PIXELS} to {MAX_PIXELS}, e.g. 1800x1000"
+        )
+    return size
+
+
+MIN_PIXELS, MAX_PIXELS = 200, 20000
 
 
 def world_figure(
     world: World,
     records: Iterable[dict[str, Any]] = (),
     *,
-    size_in: float = 6.0,
-    dpi: float = 100,
+    size: tuple[int, int] | None = None,
+    size_in: float | None = None,
+    dpi: float = DPI,
     title: str | None = None,
 ) -> Figure:
-    """One world in 3D with the paths of its solved ``records`` (if any)."""
+    """One world in 3D with the paths of its solved ``records`` (if any).
+
+    size : (width, height) in pixels at ``dpi`` (default ``WORLD_SIZE``); ``size_in``: a square of
+    that many inches instead.
+    """
     records = list(records)
-    figure = _new_figure(size_in, size_in, dpi, layout="constrained")
+    width_in, height_in = (size_in, size_in) if size_in is not None else _inches(size or WORLD_SIZE, dpi)
+    figure = _new_figure(width_in, height_in, dpi, layout="constrained")
     engine = figure.get_layout_engine()
     assert isinstance(engine, ConstrainedLayoutEngine)
     engine.set(w_pad=AXIS_LABEL_ROOM_IN, h_pad=AXIS_LABEL_ROOM_IN)
     axes = figure.add_subplot(projection="3d")
     colors = planner_colors(r["planner"] for r in records if r.get("world", world.name) == world.name)
     drawn = draw_world(axes, world, records, colors=colors)
-    axes.set_title(world.name if title is None else title, fontsize=10)
+    axes.set_title(world.name if title is None else title, fontsize=TITLE_FONT)
     _outside_legend(figure, drawn, colors, "outside right upper")
     return figure
 
 
+def _inches(size: tuple[int, int], dpi: float) -> tuple[float, float]:
+    return size[0] / dpi, size[1] / dpi
+
+
 def write_world_picture(
-    path: str | Path, world: World, records: Iterable[dict[str, Any]] = (), *, size_in: float = 5.0, dpi: float = 100
+    path: str | Path,
+    world: World,
+    records: Iterable[dict[str, Any]] = (),
+    *,
+    size: tuple[int, int] | None = None,
+    size_in: float | None = None,
+    dpi: float = DPI,
 ) -> None:
     """The picture of one world (e.g. for worlds/README.md), format from the extension."""
     plot_format(path)
-    write_figure(path, world_figure(world, records, size_in=size_in, dpi=dpi))
+    write_figure(path, world_figure(world, records, size=size, size_in=size_in, dpi=dpi))
 
 
 # --------------------------------------------------------------------------- benchmark panels
@@ -286,26 +340,33 @@ def _box_panel(
     axes.set_xticks(positions)
     axes.set_xticklabels(tick_labels, fontsize=TICK_FONT, rotation=90 if upright else 0)
     axes.set_xlim(0.4, len(planners) + 0.6)
-    axes.set_ylabel(ylabel, fontsize=8)
-    axes.tick_params(axis="y", labelsize=7)
+    axes.set_ylabel(ylabel, fontsize=LABEL_FONT)
+    axes.tick_params(axis="y", labelsize=TICK_FONT)
     axes.grid(axis="y", alpha=0.3)
 
 
-def _upright(figure: Figure, planners: list[str], notes: list[str], chart_in: float) -> bool:
+def _text_widths_in(texts: Iterable[str], size: float, dpi: float) -> list[float]:
+    """How wide each of ``texts`` is drawn at ``size`` points, in inches (measured by Agg, as it will be drawn)."""
+    renderer, font = RendererAgg(1, 1, dpi), FontProperties(size=size)
+    return [renderer.get_text_width_height_descent(text, font, ismath=False)[0] / dpi for text in texts]
+
+
+def _upright(dpi: float, planners: list[str], notes: list[str], chart_in: float) -> bool:
     """Whether the tick labels must stand: side by side, two neighbours would meet.
 
     Upright, a one-line label is one line wide, and each planner has at least
     ``CHART_IN_PER_PLANNER``, so upright labels never meet.
     """
-    canvas = figure.canvas
-    assert isinstance(canvas, FigureCanvasAgg)
-    renderer, font = canvas.get_renderer(), FontProperties(size=TICK_FONT)
     widths = [
-        max(renderer.get_text_width_height_descent(text, font, ismath=False)[0] for text in (p, n)) / figure.dpi
-        for p, n in zip(planners, notes)
+        max(pair) for pair in zip(_text_widths_in(planners, TICK_FONT, dpi), _text_widths_in(notes, TICK_FONT, dpi))
     ]
     slot = (chart_in - CHART_MARGIN_IN) / max(len(planners), 1)
     return any((a + b) / 2 > slot for a, b in zip(widths, widths[1:]))
+
+
+def _notes(planners: list[str], runs: list[dict[str, Any]]) -> list[str]:
+    """The wider of each planner's two notes (run count, solved count): one orientation serves a row's charts."""
+    return [max(pair, key=len) for pair in zip(_run_counts(planners, runs), _solved_counts(planners, runs))]
 
 
 def _tick_labels(planners: list[str], notes: list[str], upright: bool) -> list[str]:
@@ -339,7 +400,7 @@ def _time_panel(axes, planners, runs, colors, upright: bool) -> None:
     every = [v for vs in values.values() for v in vs if v > 0]
     if every and max(every) / min(every) > LOG_TIME_RATIO:
         axes.set_yscale("log")
-    axes.set_title("time", fontsize=9)
+    axes.set_title("time", fontsize=TITLE_FONT)
 
 
 def _solved_panel(axes, planners, runs, colors, field: str, ylabel: str, title: str, upright: bool) -> None:
@@ -356,8 +417,8 @@ def _solved_panel(axes, planners, runs, colors, field: str, ylabel: str, title: 
         tick_labels=_tick_labels(planners, _solved_counts(planners, runs), upright),
         upright=upright,
     )
-    axes.set_xlabel("planner, solved/runs", fontsize=7)
-    axes.set_title(title, fontsize=9)
+    axes.set_xlabel("planner, solved/runs", fontsize=LABEL_FONT)
+    axes.set_title(title, fontsize=TITLE_FONT)
 
 
 def _cost_panel(axes, planners, runs, colors) -> None:
@@ -390,15 +451,40 @@ def _cost_panel(axes, planners, runs, colors) -> None:
                 every.append(float(when))
     if every and min(every) > 0 and max(every) / min(every) > LOG_TIME_RATIO:
         axes.set_xscale("log")
-    axes.set_xlabel("time (s)", fontsize=8)
-    axes.set_ylabel("best path length", fontsize=8)
-    axes.tick_params(labelsize=7)
+    axes.set_xlabel("time (s)", fontsize=LABEL_FONT)
+    axes.set_ylabel("best path length", fontsize=LABEL_FONT)
+    axes.tick_params(labelsize=TICK_FONT)
     axes.grid(alpha=0.3)
-    axes.set_title("best cost over time", fontsize=9)
+    axes.set_title("best cost over time", fontsize=TITLE_FONT)
+
+
+def benchmark_size(worlds: list[World], records: list[dict[str, Any]], dpi: float = DPI) -> tuple[int, int]:
+    """The default size in pixels: ``BENCHMARK_SIZE`` per world, wider when the charts need room for many
+    planners, taller by what upright planner names under the charts and a legend of several lines take."""
+    most = max((len(_planner_order([r for r in records if r.get("world") == w.name])) for w in worlds), default=0)
+    width, height = BENCHMARK_SIZE
+    panel_in = width / dpi / (VIEW_WIDTH + 2)
+    chart_in = max(panel_in, CHART_IN_PER_PLANNER * most)
+    total = 0.0
+    for world in worlds:
+        runs = [r for r in records if r.get("world") == world.name]
+        planners = _planner_order(runs)
+        total += height
+        if planners and _upright(dpi, planners, _notes(planners, runs), chart_in):
+            labels = [f"{p}  {n}" for p, n in zip(planners, _notes(planners, runs))]
+            total += 2 * max(_text_widths_in(labels, TICK_FONT, dpi)) * dpi  # one column of names per chart row
+    entries = len(planner_colors(r["planner"] for r in records)) + 3
+    legend_lines = -(-entries // 9)
+    total += (legend_lines - 1) * 2 * LEGEND_FONT * dpi / 72
+    return max(width, round((panel_in * VIEW_WIDTH + 2 * chart_in) * dpi)), round(total)
 
 
 def benchmark_figure(
-    worlds: list[World], records: list[dict[str, Any]], *, dpi: float = 100, panel_in: float = 3.2
+    worlds: list[World],
+    records: list[dict[str, Any]],
+    *,
+    size: tuple[int, int] | None = None,
+    dpi: float = DPI,
 ) -> Figure:
     """Per world: the 3D view (left, two panels tall), then time and path length above,
     clearance and the best cost over time (when runs carry ``cost_history``) below;
@@ -406,31 +492,37 @@ def benchmark_figure(
 
     records : contract run records; colours follow the planners' first-seen
     order over all records, so a planner has one colour in every row.
-    panel_in : the 3D view is ``VIEW_WIDTH`` x 2 panels; each chart is a panel
-    wide, or ``CHART_IN_PER_PLANNER`` per planner if that is wider.
+    size : (width, height) of the whole figure in pixels at ``dpi``; default
+    ``benchmark_size``. The 3D view is ``VIEW_WIDTH`` panels wide, each chart a
+    panel, or ``CHART_IN_PER_PLANNER`` per planner if that is wider.
     """
     if not worlds:
         raise UsageError("nothing to plot: no worlds")
     colors = planner_colors(r["planner"] for r in records)
     with_costs = any(r.get("cost_history") for r in records)
     most = max((len(_planner_order([r for r in records if r.get("world") == w.name])) for w in worlds), default=0)
-    chart_in = max(panel_in, CHART_IN_PER_PLANNER * most)
+    width_in, height_in = _inches(size or benchmark_size(worlds, records, dpi), dpi)
+    panel_in = width_in / (VIEW_WIDTH + 2)
+    chart_in = min(max(panel_in, CHART_IN_PER_PLANNER * most), width_in / (VIEW_WIDTH / 2 + 2))
+    view_in = width_in - 2 * chart_in
     # constrained layout: keeps tick labels of the upper charts off the titles of the lower ones,
     # and makes room for the legend outside the axes
-    figure = _new_figure(panel_in * VIEW_WIDTH + 2 * chart_in, panel_in * 2 * len(worlds), dpi, layout="constrained")
+    figure = _new_figure(width_in, height_in, dpi, layout="constrained")
     rows = figure.add_gridspec(len(worlds), 1)
+    rim_drawn = False
     for row, world in enumerate(worlds):
-        grid = rows[row].subgridspec(2, 3, width_ratios=[panel_in * VIEW_WIDTH, chart_in, chart_in])
+        grid = rows[row].subgridspec(2, 3, width_ratios=[view_in, chart_in, chart_in])
         runs = [r for r in records if r.get("world") == world.name]
         planners = _planner_order(runs)
         view = figure.add_subplot(grid[:, 0], projection="3d")
         draw_world(view, world, runs, colors=colors)
-        view.set_title(world.name + (f": {world.description}" if world.description else ""), fontsize=9, wrap=True)
+        view.set_title(
+            world.name + (f": {world.description}" if world.description else ""), fontsize=TITLE_FONT, wrap=True
+        )
         if not runs:
             continue
         # one orientation for the row's three charts: the widest notes decide
-        notes = [max(pair, key=len) for pair in zip(_run_counts(planners, runs), _solved_counts(planners, runs))]
-        upright = _upright(figure, planners, notes, chart_in)
+        upright = _upright(dpi, planners, _notes(planners, runs), chart_in)
         _time_panel(figure.add_subplot(grid[0, 1]), planners, runs, colors, upright)
         _solved_panel(
             figure.add_subplot(grid[0, 2]),
@@ -448,19 +540,23 @@ def benchmark_figure(
         )
         if world.safety_rim > 0:
             clearance.axhline(world.safety_rim, color="black", linestyle="--", linewidth=0.8)
-            clearance.annotate(
-                "safety rim", (0.02, world.safety_rim), xycoords=("axes fraction", "data"), fontsize=6, va="bottom"
-            )
+            rim_drawn = True
         if with_costs:
             _cost_panel(figure.add_subplot(grid[1, 2]), planners, runs, colors)
     if colors:
-        _outside_legend(figure, colors, colors, "outside lower center", ncols=min(len(colors) + 2, 9))
+        entries = len(colors) + 2 + rim_drawn
+        _outside_legend(figure, colors, colors, "outside lower center", ncols=min(entries, 9), rim=rim_drawn)
     return figure
 
 
 def write_benchmark_plot(
-    path: str | Path, worlds: list[World], records: list[dict[str, Any]], *, dpi: float = 100
+    path: str | Path,
+    worlds: list[World],
+    records: list[dict[str, Any]],
+    *,
+    size: tuple[int, int] | None = None,
+    dpi: float = DPI,
 ) -> None:
     """``benchmark_figure`` written to ``path`` (format from the extension), atomically."""
     plot_format(path)
-    write_figure(path, benchmark_figure(worlds, records, dpi=dpi))
+    write_figure(path, benchmark_figure(worlds, records, size=size, dpi=dpi))

@@ -46,6 +46,12 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--results", metavar="FILE", help="results file from bench run --json: draw its paths")
     parser.add_argument("--out", metavar="FILE", required=True, help="file to write; its extension picks the format")
     parser.add_argument(
+        "--size",
+        metavar="WxH",
+        default=None,
+        help="pictures: size in pixels, e.g. 1200x1000 (the default, at 150 dpi)",
+    )
+    parser.add_argument(
         "--rim-shells",
         action="store_true",
         help="meshes: also show each obstacle grown by the safety rim (translucent)",
@@ -70,6 +76,13 @@ def main(args: argparse.Namespace) -> int:
         )
     if suffix in LOG_FORMATS and not args.results:
         raise UsageError(f"--out {args.out}: an OMPL log is made of runs; give them with --results FILE")
+    size = None
+    if args.size is not None:
+        if suffix not in PICTURE_FORMATS:
+            raise UsageError(f"--size: only for a picture ({', '.join(PICTURE_FORMATS)}), not {suffix}")
+        from spherebench.plot import parse_size
+
+        size = parse_size(args.size)
     world = load_world(resolve_world(args.world))
     check_writable(args.out, "--out")
     records: list[dict] = []
@@ -91,7 +104,7 @@ def main(args: argparse.Namespace) -> int:
     elif suffix in PICTURE_FORMATS:
         from spherebench.plot import write_world_picture
 
-        write_world_picture(args.out, world, records)
+        write_world_picture(args.out, world, records, size=size)
     else:
         ompl_log.write_benchmark_log(args.out, results.document, world.name)
     return 0

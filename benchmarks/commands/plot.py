@@ -25,6 +25,12 @@ def add_parser(subparsers) -> None:
     parser.add_argument("results", metavar="RESULTS", help="results file from bench run --json")
     parser.add_argument("--out", metavar="FILE", required=True, help="picture to write: .png, .svg or .pdf")
     parser.add_argument(
+        "--size",
+        metavar="WxH",
+        default=None,
+        help="size in pixels, e.g. 1800x1000 (default: 1800x1000 per world at 150 dpi, wider for many planners)",
+    )
+    parser.add_argument(
         "--worlds",
         metavar="NAMES",
         default=None,
@@ -34,9 +40,10 @@ def add_parser(subparsers) -> None:
 
 
 def main(args: argparse.Namespace) -> int:
-    from spherebench.plot import plot_format, write_benchmark_plot
+    from spherebench.plot import parse_size, plot_format, write_benchmark_plot
 
     plot_format(args.out, "--out")
+    size = parse_size(args.size) if args.size is not None else None
     check_writable(args.out, "--out")
     results = load_results(args.results)
     worlds = results.worlds
@@ -52,5 +59,5 @@ def main(args: argparse.Namespace) -> int:
         worlds = [known[n] for n in wanted]
     if not worlds:
         raise UsageError(f"{args.results}: holds no worlds to draw")
-    write_benchmark_plot(args.out, worlds, results.runs)
+    write_benchmark_plot(args.out, worlds, results.runs, size=size)
     return 0

@@ -201,7 +201,11 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         if path:
             check_writable(path, flag)
     extra = extra_outputs.plan_outputs(
-        mesh=args.mesh, picture=args.plot, log=args.ompl_log, world_names=[e.world.name for e in worlds]
+        mesh=args.mesh,
+        picture=args.plot,
+        log=args.ompl_log,
+        world_names=[e.world.name for e in worlds],
+        picture_size=getattr(args, "plot_size", None),
     )
     if args.report:
         format_of(args.report, (".html", ".htm"), "--report", "report")

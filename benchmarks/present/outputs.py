@@ -30,6 +30,7 @@ class OutputPlan:
     meshes: dict[str, Path] = field(default_factory=dict)
     picture: Path | None = None
     ompl_logs: dict[str, Path] = field(default_factory=dict)
+    picture_size: tuple[int, int] | None = None  # --plot-size, in pixels (None: the default)
 
     def derived(self) -> list[Path]:
         """Files whose names were made from a world's name (worth telling the user)."""
@@ -49,6 +50,13 @@ def add_arguments(parser) -> None:
     )
     parser.add_argument(
         "--plot", metavar="FILE", help="draw the worlds, paths and per-planner box plots: .png, .svg or .pdf"
+    )
+    parser.add_argument(
+        "--plot-size",
+        metavar="WxH",
+        default=None,
+        help="with --plot: its size in pixels, e.g. 1800x1000 (default: 1800x1000 per world at 150 dpi, "
+        "wider for many planners)",
     )
     parser.add_argument(
         "--ompl-log",
@@ -75,7 +83,14 @@ def per_world_paths(path: str | Path, world_names: list[str]) -> dict[str, Path]
     return {name: path.with_name(f"{path.stem}-{file_safe(name)}{path.suffix}") for name in world_names}
 
 
-def plan_outputs(*, mesh: str | None, picture: str | None, log: str | None, world_names: list[str]) -> OutputPlan:
+def plan_outputs(
+    *,
+    mesh: str | None,
+    picture: str | None,
+    log: str | None,
+    world_names: list[str],
+    picture_size: str | None = None,
+) -> OutputPlan:
     """Check every requested output now (UsageError) and say where each goes."""
     # imported here: trimesh and matplotlib cost a second to import, and most runs ask for neither
     meshes: dict[str, Path] = {}
@@ -84,10 +99,14 @@ def plan_outputs(*, mesh: str | None, picture: str | None, log: str | None, worl
 
         mesh_format(mesh, "--mesh")
         meshes = per_world_paths(mesh, world_names)
+    size = None
+    if picture_size is not None and not picture:
+        raise UsageError("--plot-size: only with --plot FILE")
     if picture:
-        from spherebench.plot import plot_format
+        from spherebench.plot import parse_size, plot_format
 
         plot_format(picture, "--plot")
+        size = parse_size(picture_size, "--plot-size") if picture_size is not None else None
         check_writable(picture, "--plot")
     logs = per_world_paths(log, world_names) if log else {}
     for flag, paths in (("--mesh", meshes), ("--ompl-log", logs)):
@@ -96,7 +115,7 @@ def plan_outputs(*, mesh: str | None, picture: str | None, log: str | None, worl
     targets = list(meshes.values()) + ([Path(picture)] if picture else []) + list(logs.values())
     if len(set(map(str, targets))) != len(targets):
         raise UsageError("--mesh, --plot and --ompl-log must name different files")
-    return OutputPlan(meshes=meshes, picture=Path(picture) if picture else None, ompl_logs=logs)
+    return OutputPlan(meshes=meshes, picture=Path(picture) if picture else None, ompl_logs=logs, picture_size=size)
 
 
 def write_outputs(
@@ -118,6 +137,6 @@ def write_outputs(
     if plan.picture is not None:
         from spherebench.plot import write_benchmark_plot
 
-        write_benchmark_plot(plan.picture, worlds, records)
+        write_benchmark_plot(plan.picture, worlds, records, size=plan.picture_size)
     for name, target in plan.ompl_logs.items():
         ompl_log.write_benchmark_log(target, document, name, started=started, total_time_s=total_time_s)
