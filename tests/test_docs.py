@@ -206,3 +206,14 @@ def test_no_help_text_holds_a_literal_percent_escape():
     for name, text in helps.items():
         assert "%%" not in text, name
         assert "%(" not in text, name  # an argparse placeholder left unexpanded
+
+
+def test_every_picture_in_docs_and_worlds_is_made_by_the_pictures_script():
+    from spherebench.benchmarks.perf import pictures
+
+    made = sorted(path for paths in pictures.targets().values() for path in paths)
+    there = sorted([*DOCS.rglob("*.png"), *(REPO / "worlds").glob("*.png")])
+    assert made == there
+    assert set(pictures.targets()) == set(pictures.MAKERS)
+    # and CONTRIBUTING says how to run it
+    assert "python -m spherebench.benchmarks.perf.pictures" in (REPO / "CONTRIBUTING.md").read_text()
