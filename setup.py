@@ -71,10 +71,10 @@ class build_core(build_ext):
     def earlier_cores(self, extension):
         """Every compiled copy of ``extension`` where this build would put (or copy) it."""
         module = extension.name.rpartition(".")[2]
-        folders = {Path(self.get_ext_fullpath(extension.name)).parent}
+        folders = {Path(self.get_ext_fullpath(extension.name)).parent.resolve()}
         if self.inplace or getattr(self, "editable_mode", False):  # the copy beside the sources
             package = self.get_finalized_command("build_py").get_package_dir(extension.name.rpartition(".")[0])
-            folders.add(Path(package or "."))
+            folders.add(Path(package or ".").resolve())  # resolved: the same folder may be named two ways
         return [old for folder in folders for old in folder.glob(f"{module}.*") if old.suffix in (".so", ".pyd")]
 
 

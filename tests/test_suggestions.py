@@ -111,3 +111,14 @@ def test_a_world_files_planner_names_are_checked_with_suggestions(tmp_path):
     done = bench("run", str(path), "--planners", "astar", "--runs", "1")
     assert done.returncode == 2
     assert "planners: unknown planner 'RRTStar' (did you mean 'rrtstar'" in refusal(done.stderr)
+
+
+def test_bench_report_suggests_a_reference_planner_it_has(tmp_path):
+    out = tmp_path / "r.json"
+    done = bench("run", "single", "--planners", "astar,rrtconnect", "--runs", "1", "--json", str(out), "--quiet")
+    assert done.returncode == 0, done.stderr
+    report = bench("report", str(out), "--against", "ASTAR")
+    assert report.returncode == 0
+    assert "no paired comparisons: no family has runs of the reference planner 'ASTAR' (did you mean 'astar'?)" in (
+        report.stdout
+    )

@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from spherebench.benchmarks.present.formats import columns
+from spherebench.names import did_you_mean
 
 GROUP_HEADER = (
     "family",
@@ -76,7 +77,9 @@ def terminal_tables(document: dict[str, Any]) -> str:
     if document["comparisons"]:
         text += "\n\n" + columns([COMPARISON_HEADER] + [comparison_cells(r) for r in document["comparisons"]], left=4)
     else:
-        text += f"\n\nno paired comparisons: no family has runs of the reference planner {document['against']!r}"
+        against = document["against"]
+        hint = did_you_mean(against, dict.fromkeys(r["planner"] for r in document["groups"]))
+        text += f"\n\nno paired comparisons: no family has runs of the reference planner {against!r}{hint}"
     return text
 
 
