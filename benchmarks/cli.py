@@ -14,8 +14,7 @@ import re
 import sys
 import warnings
 
-from spherebench.errors import SpherebenchError, SpherebenchWarning, WorkerStartError
-from spherebench.names import did_you_mean
+from spherebench.errors import SpherebenchError, SpherebenchWarning, WorkerStartError, did_you_mean
 
 # What each exit status of ``bench`` means (docs/running.md shows this table, generated from it)
 EXIT_STATUSES = {

@@ -186,7 +186,8 @@ def test_original_astar_lattice_prefix_is_optimal_up_to_the_convergence_tail(obs
     result = ModifiedAStar(weight=1.0, step=step).plan(Problem(world), Budget(30))
     assume(result.status is Status.EXACT)
     assert geometry.check_path(world, result.path).valid
-    lattice_part = result.path[: len(result.path) - result.convergence_steps]
+    # a goal within the tolerance of the start is answered by [start] without searching (no convergence steps)
+    lattice_part = result.path[: len(result.path) - (result.convergence_steps or 0)]
     last_index = tuple(int(round(v)) for v in (lattice_part[-1] - np.asarray(world.start)) / step)
     costs = dijkstra_lattice(world, step, last_index)
     assert math.isclose(path_length(lattice_part), costs[last_index], abs_tol=1e-9)

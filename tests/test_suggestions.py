@@ -6,8 +6,7 @@ import pytest
 from conftest import WORLDS, refusal
 from test_cli import bench
 
-from spherebench.errors import ParameterError, UsageError, WorldError
-from spherebench.names import closest, did_you_mean
+from spherebench.errors import ParameterError, UsageError, WorldError, closest, did_you_mean
 from spherebench.planner import make_planner
 from spherebench.world import world_from_dict
 

@@ -47,9 +47,8 @@ from typing import Any, cast
 import numpy as np
 import trimesh
 
-from spherebench.errors import UsageError
+from spherebench.errors import UsageError, did_you_mean
 from spherebench.files import format_of, write_atomic
-from spherebench.names import did_you_mean
 from spherebench.palette import (
     BOUNDARY_COLOR,
     GOAL_COLOR,

@@ -31,8 +31,7 @@ from typing import Any, ClassVar
 
 import numpy as np
 
-from spherebench.errors import ParameterError
-from spherebench.names import did_you_mean
+from spherebench.errors import ParameterError, did_you_mean
 from spherebench.world import World, start_to_goal
 
 

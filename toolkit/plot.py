@@ -43,9 +43,8 @@ from matplotlib.layout_engine import ConstrainedLayoutEngine
 from matplotlib.lines import Line2D
 from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" projection)
 
-from spherebench.errors import UsageError
+from spherebench.errors import UsageError, did_you_mean
 from spherebench.files import format_of, write_atomic
-from spherebench.names import did_you_mean
 from spherebench.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR, never_sensed, planner_colors
 from spherebench.world import World
 

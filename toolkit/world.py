@@ -32,9 +32,8 @@ from typing import Any
 
 import numpy as np
 
-from spherebench.errors import WorldError, WorldWarning
+from spherebench.errors import WorldError, WorldWarning, did_you_mean
 from spherebench.files import read_json
-from spherebench.names import did_you_mean
 
 DEFAULT_GOAL_TOLERANCE = 0.02
 DEFAULT_SAFETY_RIM = 0.0

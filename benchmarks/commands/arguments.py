@@ -9,8 +9,7 @@ from typing import Any
 
 from spherebench.benchmarks.running.specs import WorldEntry
 from spherebench.benchmarks.worlds.bundled import resolve_world
-from spherebench.errors import ParameterError, UsageError, WorldError
-from spherebench.names import did_you_mean
+from spherebench.errors import ParameterError, UsageError, WorldError, did_you_mean
 from spherebench.planner import Problem, make_planner, planner_names
 from spherebench.world import load_world
 

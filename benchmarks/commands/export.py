@@ -19,9 +19,8 @@ from spherebench.benchmarks.commands import arguments as options
 from spherebench.benchmarks.results import ompl_log
 from spherebench.benchmarks.results.load import load_results
 from spherebench.benchmarks.worlds.bundled import resolve_world
-from spherebench.errors import UsageError
+from spherebench.errors import UsageError, did_you_mean
 from spherebench.files import check_writable
-from spherebench.names import did_you_mean
 from spherebench.world import load_world
 
 MESH_FORMATS = (".glb", ".gltf", ".obj", ".stl", ".ply")

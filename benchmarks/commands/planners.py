@@ -7,8 +7,7 @@ import json
 from typing import Any
 
 from spherebench.benchmarks.present.formats import columns, write_stdout
-from spherebench.errors import UsageError
-from spherebench.names import did_you_mean
+from spherebench.errors import UsageError, did_you_mean
 from spherebench.planner import make_planner, planner_names
 
 

@@ -10,9 +10,8 @@ from __future__ import annotations
 import argparse
 
 from spherebench.benchmarks.results.load import load_results
-from spherebench.errors import UsageError
+from spherebench.errors import UsageError, did_you_mean
 from spherebench.files import check_writable
-from spherebench.names import did_you_mean
 
 
 def add_parser(subparsers) -> None:

@@ -29,10 +29,9 @@ import numpy as np
 
 from spherebench.benchmarks.running.specs import WorldEntry, planner_params
 from spherebench.benchmarks.worlds import bundled
-from spherebench.errors import UsageError
+from spherebench.errors import UsageError, did_you_mean
 from spherebench.geometry import check_path
 from spherebench.metrics import goal_distance, path_clearance, path_length
-from spherebench.names import did_you_mean
 from spherebench.planner import Budget, Problem, Status, make_planner
 from spherebench.world import load_world
 

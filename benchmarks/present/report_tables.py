@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from spherebench.benchmarks.present.formats import columns
-from spherebench.names import did_you_mean
+from spherebench.errors import did_you_mean
 
 GROUP_HEADER = (
     "family",

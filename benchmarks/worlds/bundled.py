@@ -12,8 +12,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from spherebench.errors import WorldError
-from spherebench.names import did_you_mean
+from spherebench.errors import WorldError, did_you_mean
 
 
 def worlds_dir() -> Path:

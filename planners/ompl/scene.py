@@ -41,9 +41,8 @@ from typing import Any
 
 import numpy as np
 
-from spherebench.errors import ParameterError
+from spherebench.errors import ParameterError, did_you_mean
 from spherebench.metrics import path_clearance
-from spherebench.names import did_you_mean
 from spherebench.planner import Problem, Status
 from spherebench.planners.ompl.table import OBJECTIVES
 from spherebench.validity import ValidityChecker

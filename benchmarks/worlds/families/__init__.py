@@ -20,8 +20,7 @@ from spherebench.benchmarks.worlds.families.cups import SHELL, TRAP
 from spherebench.benchmarks.worlds.families.params import resolve
 from spherebench.benchmarks.worlds.families.scatter import CLUTTER, RANDOM
 from spherebench.benchmarks.worlds.families.wall import NARROW
-from spherebench.errors import UsageError
-from spherebench.names import did_you_mean
+from spherebench.errors import UsageError, did_you_mean
 
 FAMILIES: dict[str, Family] = {f.name: f for f in (RANDOM, CLUTTER, NARROW, TRAP, SHELL)}
 

@@ -18,8 +18,7 @@ import math
 from dataclasses import KW_ONLY, dataclass
 from typing import Any
 
-from spherebench.errors import UsageError
-from spherebench.names import did_you_mean
+from spherebench.errors import UsageError, did_you_mean
 
 DECIMALS = 3
 
