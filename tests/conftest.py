@@ -144,3 +144,20 @@ def convergence_edge_world(step: float, radius: float, side: int):
     return world_from_dict(
         {"boundary": {"center": [0, 0, 0], "radius": 3}, "obstacles": [], "start": [0, 0, 0], "goal": [goal, 0, 0]}
     )
+
+
+def refusal(stderr: str) -> str:
+    """The one line of a refusal on stderr (``XError: ...``, or argparse's ``bench run: error: ...``),
+    checking the shape of what follows it.
+
+    A file that is not valid JSON adds exactly three lines (the source line, a caret under the
+    mistake, the hint); every other refusal is that one line alone.
+    """
+    assert "Traceback" not in stderr, stderr
+    first, *rest = stderr.splitlines()
+    assert stderr.endswith("\n") and (first.split(":")[0].endswith("Error") or ": error: " in first), stderr
+    if "not valid JSON:" in first:
+        assert len(rest) == 3 and rest[1].strip(" |") == "^" and rest[2].startswith("hint: "), stderr
+    else:
+        assert rest == [], stderr
+    return first

@@ -18,7 +18,7 @@ from pathlib import Path
 from spherebench.benchmarks.commands import arguments as options
 from spherebench.benchmarks.results import ompl_log
 from spherebench.benchmarks.results.load import load_results
-from spherebench.errors import UsageError
+from spherebench.errors import UsageError, did_you_mean
 from spherebench.files import check_writable
 from spherebench.world import load_world, resolve_world
 
@@ -44,6 +44,12 @@ def add_parser(subparsers) -> None:
     parser.add_argument("--results", metavar="FILE", help="results file from bench run --json: draw its paths")
     parser.add_argument("--out", metavar="FILE", required=True, help="file to write; its extension picks the format")
     parser.add_argument(
+        "--size",
+        metavar="WxH",
+        default=None,
+        help="pictures: size in pixels, e.g. 1200x1000 (the default, at 150 dpi)",
+    )
+    parser.add_argument(
         "--rim-shells",
         action="store_true",
         help="meshes: also show each obstacle grown by the safety rim (translucent)",
@@ -63,10 +69,18 @@ def main(args: argparse.Namespace) -> int:
     known = MESH_FORMATS + PICTURE_FORMATS + LOG_FORMATS
     if suffix not in known:
         raise UsageError(
-            f"--out {args.out}: unknown format {suffix or '(no extension)'!r}; use one of {', '.join(known)}"
+            f"--out {args.out}: unknown format {suffix or '(no extension)'!r}{did_you_mean(suffix, known)}; "
+            f"use one of {', '.join(known)}"
         )
     if suffix in LOG_FORMATS and not args.results:
         raise UsageError(f"--out {args.out}: an OMPL log is made of runs; give them with --results FILE")
+    size = None
+    if args.size is not None:
+        if suffix not in PICTURE_FORMATS:
+            raise UsageError(f"--size: only for a picture ({', '.join(PICTURE_FORMATS)}), not {suffix}")
+        from spherebench.plot import parse_size
+
+        size = parse_size(args.size)
     world = load_world(resolve_world(args.world))
     check_writable(args.out, "--out")
     records: list[dict] = []
@@ -77,7 +91,8 @@ def main(args: argparse.Namespace) -> int:
         if not records:
             names = sorted({r["world"] for r in results.runs})
             raise UsageError(
-                f"{args.results}: no runs of world {world.name!r} (it has runs of: {', '.join(names) or 'none'})"
+                f"{args.results}: no runs of world {world.name!r}{did_you_mean(world.name, names)} "
+                f"(it has runs of: {', '.join(names) or 'none'})"
             )
 
     if suffix in MESH_FORMATS:
@@ -87,7 +102,7 @@ def main(args: argparse.Namespace) -> int:
     elif suffix in PICTURE_FORMATS:
         from spherebench.plot import write_world_picture
 
-        write_world_picture(args.out, world, records)
+        write_world_picture(args.out, world, records, size=size)
     else:
         assert results is not None  # refused above: an OMPL log needs --results
         ompl_log.write_benchmark_log(args.out, results.document, world.name)

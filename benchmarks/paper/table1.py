@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 
 from spherebench.benchmarks.running.specs import WorldEntry, planner_params
-from spherebench.errors import UsageError
+from spherebench.errors import UsageError, did_you_mean
 from spherebench.geometry import check_path
 from spherebench.metrics import goal_distance, path_clearance, path_length
 from spherebench.planner import Budget, Problem, Status, make_planner
@@ -86,7 +86,10 @@ def select_figures(text: str | None) -> list[str]:
     chosen = [t.strip() for t in text.split(",") if t.strip()]
     for figure in chosen:
         if figure not in known:
-            raise UsageError(f"--figures: unknown figure {figure!r}; the paper's figures are {', '.join(known)}")
+            raise UsageError(
+                f"--figures: unknown figure {figure!r}{did_you_mean(figure, known)}; "
+                f"the paper's figures are {', '.join(known)}"
+            )
     if not chosen:
         raise UsageError("--figures: no figure named")
     return [f for f in known if f in chosen]

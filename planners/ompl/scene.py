@@ -41,7 +41,7 @@ from typing import Any
 
 import numpy as np
 
-from spherebench.errors import ParameterError
+from spherebench.errors import ParameterError, did_you_mean
 from spherebench.metrics import path_clearance
 from spherebench.planner import Problem, Status
 from spherebench.planners.ompl.table import OBJECTIVES
@@ -216,7 +216,8 @@ def make_objective(ob, si, world: World, name: str):
         return ob.PathLengthOptimizationObjective(si)
     if name == "clearance":
         return make_clearance_objective(ob, si, world)
-    raise ParameterError(f"unknown objective {name!r}; objectives are {', '.join(OBJECTIVES)}")
+    hint = did_you_mean(name, OBJECTIVES)
+    raise ParameterError(f"unknown objective {name!r}{hint}; objectives are {', '.join(OBJECTIVES)}")
 
 
 def make_clearance_objective(ob, si, world: World):
