@@ -108,7 +108,7 @@ def test_parameter_lists_in_messages_are_the_codes():
 
 
 def test_bundled_and_family_lists_in_messages_are_the_codes():
-    from spherebench.benchmarks.worlds.bundled import bundled_worlds
+    from spherebench.world import bundled_worlds
 
     found = list(quoted_lists(r"\(bundled: ([\w, ]+)\)"))
     assert found

@@ -71,7 +71,7 @@ def test_families_and_their_parameters():
 
 
 def test_bundled_worlds_and_file_formats():
-    from spherebench.benchmarks.worlds.bundled import resolve_world
+    from spherebench.world import resolve_world
     from spherebench.files import format_of
 
     with pytest.raises(WorldError, match=r"did you mean 'crowded'\?"):
