@@ -402,6 +402,38 @@ static int read_vector(PyObject *obj, double *out, Py_ssize_t n, const char *wha
     return 0;
 }
 
+/* A search's status as the Python side names it, or NULL with the exception set (the path freed then) */
+static const char *status_name(int status, double *path)
+{
+    switch (status) {
+    case LA_EXACT:
+        return "exact";
+    case LA_TIMEOUT:
+        return "timeout";
+    case LA_INFEASIBLE:
+        return "infeasible";
+    case DL_BROKEN:
+        return "broken";
+    case LA_INTERRUPTED:
+        free(path);
+        return NULL;  /* the signal handler's exception (KeyboardInterrupt) is set */
+    default:
+        free(path);
+        PyErr_NoMemory();
+        return NULL;
+    }
+}
+
+/* A search's malloc'd path (rows of 3 doubles) as a bytearray, or None for NULL; the path is freed either way */
+static PyObject *path_bytes(double *points, long long rows)
+{
+    if (!points)
+        return Py_NewRef(Py_None);
+    PyObject *bytes = PyByteArray_FromStringAndSize((const char *)points, (Py_ssize_t)(rows * 3 * sizeof(double)));
+    free(points);
+    return bytes;
+}
+
 typedef void (*lattice_search)(sc_world *, const la_params *, la_result *, int (*)(void *), void *);
 
 /* lattice_astar and lattice_thetastar: the same arguments, the same answer */
@@ -425,25 +457,12 @@ static PyObject *run_lattice_search(lattice_search searcher, PyObject *args, PyO
     searcher(&checker->world, &params, &result, check_signals, NULL);
     checker->points += result.point_checks;
     checker->motions += result.motion_checks;
-    if (result.status == LA_INTERRUPTED) {
-        free(result.path);
-        return NULL;  /* the signal handler's exception (KeyboardInterrupt) is set */
-    }
-    if (result.status == LA_NO_MEMORY) {
-        free(result.path);
-        return PyErr_NoMemory();
-    }
-    const char *status = result.status == LA_EXACT ? "exact" : result.status == LA_TIMEOUT ? "timeout" : "infeasible";
-    PyObject *path;
-    if (result.path) {
-        path = PyByteArray_FromStringAndSize((const char *)result.path,
-                                             (Py_ssize_t)(result.path_len * 3 * sizeof(double)));
-        free(result.path);
-        if (!path)
-            return NULL;
-    } else {
-        path = Py_NewRef(Py_None);
-    }
+    const char *status = status_name(result.status, result.path);
+    if (!status)
+        return NULL;
+    PyObject *path = path_bytes(result.path, result.path_len);
+    if (!path)
+        return NULL;
     return Py_BuildValue("sNLLL", status, path, result.expanded, result.generated, result.convergence_steps);
 }
 
@@ -550,28 +569,12 @@ static PyObject *DStarLite_replan(DStarLiteObject *self, PyObject *args)
         delta->points += result.delta_point_checks;
         delta->motions += result.delta_motion_checks;
     }
-    if (result.status == LA_INTERRUPTED) {
-        free(result.path);
-        return NULL;  /* the signal handler's exception (KeyboardInterrupt) is set */
-    }
-    if (result.status == LA_NO_MEMORY) {
-        free(result.path);
-        return PyErr_NoMemory();
-    }
-    const char *status = result.status == LA_EXACT       ? "exact"
-                         : result.status == LA_TIMEOUT   ? "timeout"
-                         : result.status == LA_INFEASIBLE ? "infeasible"
-                                                          : "broken";
-    PyObject *path;
-    if (result.path) {
-        path = PyByteArray_FromStringAndSize((const char *)result.path,
-                                             (Py_ssize_t)(result.path_len * 3 * sizeof(double)));
-        free(result.path);
-        if (!path)
-            return NULL;
-    } else {
-        path = Py_NewRef(Py_None);
-    }
+    const char *status = status_name(result.status, result.path);
+    if (!status)
+        return NULL;
+    PyObject *path = path_bytes(result.path, result.path_len);
+    if (!path)
+        return NULL;
     long long expanded, generated, convergence_steps;
     dl_counts(self->search, &expanded, &generated, &convergence_steps);
     return Py_BuildValue("sNLLLL", status, path, result.lattice_count, expanded, generated, convergence_steps);

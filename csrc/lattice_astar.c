@@ -264,26 +264,31 @@ static int heap_push(heap *q, entry e)
     return 0;
 }
 
-static entry heap_pop(heap *q)
+/* put e at position i of the first n items, moving it down past every child that comes before it */
+static void sift_down(entry *items, size_t n, size_t i, entry e)
 {
-    entry top = q->items[0];
-    entry last = q->items[--q->size];
-    size_t i = 0, n = q->size;
     for (;;) {
         size_t first = 4 * i + 1;
         if (first >= n)
             break;
         size_t best = first, end = first + 4 < n ? first + 4 : n;
         for (size_t child = first + 1; child < end; child++)
-            if (before(&q->items[child], &q->items[best]))
+            if (before(&items[child], &items[best]))
                 best = child;
-        if (!before(&q->items[best], &last))
+        if (!before(&items[best], &e))
             break;
-        q->items[i] = q->items[best];
+        items[i] = items[best];
         i = best;
     }
-    if (n)
-        q->items[i] = last;
+    items[i] = e;
+}
+
+static entry heap_pop(heap *q)
+{
+    entry top = q->items[0];
+    entry last = q->items[--q->size];
+    if (q->size)
+        sift_down(q->items, q->size, 0, last);
     return top;
 }
 
@@ -396,7 +401,26 @@ static int reconstruct(search *s, node_table *t, int id)
     return 0;
 }
 
-void la_search(sc_world *w, const la_params *params, la_result *result, int (*poll)(void *), void *poll_arg)
+/* Lazy Theta*'s own steps (lattice_thetastar.c, which includes this file: one translation unit) */
+static int set_vertex(sc_world *w, const la_params *params, la_result *result, node_table *t, int id,
+                      long long i, long long j, long long k, const double point[3]);
+static void attach_tail(sc_world *w, la_result *result, long long lattice);
+static double lattice_distance(const la_params *p, long long di, long long dj, long long dk);
+
+#if defined(__GNUC__) || defined(__clang__)
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define ALWAYS_INLINE inline
+#endif
+
+/* The lattice search of both planners: the A* (any_angle 0) and Lazy Theta* (1) share the set-up, the
+ * clock, the close list, the convergence phase and the successor scan; they differ in how a node gets
+ * its parent.  The A*'s parent of a successor is the node expanded, at g + the lattice edge; Lazy
+ * Theta*'s is the expanded node's own parent (path 2, at g + the straight distance), checked when the
+ * successor is expanded (set_vertex), and its convergence tail joins by line of sight (attach_tail).
+ * Inlined into each caller with a constant any_angle, so neither hot loop carries the other's branches. */
+static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, la_result *result, int (*poll)(void *),
+                                         void *poll_arg, const int any_angle)
 {
     make_tables();
     memset(result, 0, sizeof(*result));
@@ -443,21 +467,35 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
         if (home->closed & bit)
             continue;  /* a stale entry: this node was already expanded with a better g */
         home->closed |= bit;
-        double g_here = home->g[NODE_SLOT(top_id)];
         long long key = key_of(&t, top_id), i, j, k;
         index_of(key, &i, &j, &k);
         double point[3];
         point_of(params, i, j, k, point);
+        if (any_angle && !set_vertex(w, params, result, &t, top_id, i, j, k, point))
+            continue;
         if (top.h <= params->convergence_radius) {
             int outcome = converge(&s, point, top.h);
             if (outcome < 0)
                 break;
             if (outcome > 0) {
-                result->status = reconstruct(&s, &t, top_id) < 0 ? LA_NO_MEMORY : LA_EXACT;
+                if (reconstruct(&s, &t, top_id) < 0)
+                    break;
+                if (any_angle)
+                    attach_tail(w, result, result->path_len - s.tail_len);
+                result->status = LA_EXACT;
                 break;
             }
         }
         result->expanded++;
+        /* the successors' parent and the g and lattice index their cost starts from: the A*'s is this
+         * node; Lazy Theta*'s (ComputeCost, path 2) this node's parent, the start being its own */
+        int via = top_id;
+        if (any_angle && home->parent[NODE_SLOT(top_id)] >= 0)
+            via = home->parent[NODE_SLOT(top_id)];
+        double g_via = t.blocks[NODE_BLOCK(via)].g[NODE_SLOT(via)];
+        long long vi = i, vj = j, vk = k;
+        if (any_angle)
+            index_of(key_of(&t, via), &vi, &vj, &vk);
         /* close-list check first: it is free, the geometric checks are not */
         int n_fresh = 0;
         for (int n = 0; n < 26; n++) {
@@ -482,7 +520,9 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
             if (!valid[f])
                 continue;
             int n = fresh[f];
-            double g_next = g_here + params->edge_cost[n];
+            double g_next = any_angle ? g_via + lattice_distance(params, i + DIR[n][0] - vi, j + DIR[n][1] - vj,
+                                                                 k + DIR[n][2] - vk)
+                                      : g_via + params->edge_cost[n];
             int index = fresh_block[f], slot = fresh_slot[f];
             if (index < 0) {
                 long long block_key;
@@ -496,7 +536,7 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
             if (!(g_next < b->g[slot]))
                 continue;
             b->g[slot] = g_next;
-            b->parent[slot] = top_id;
+            b->parent[slot] = via;
             if (++counter > (long long)MAX_COUNTER)
                 goto done;  /* 8.6e9 pushes: far beyond any search that fits in memory */
             result->generated++;
@@ -509,4 +549,9 @@ done:
     table_free(&t);
     free(open.items);
     free(s.tail);
+}
+
+void la_search(sc_world *w, const la_params *params, la_result *result, int (*poll)(void *), void *poll_arg)
+{
+    lattice_search(w, params, result, poll, poll_arg, 0);
 }

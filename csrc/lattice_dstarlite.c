@@ -272,24 +272,8 @@ static void compact(dl_search *s)
             q->items[kept++] = e;
     }
     q->size = kept;
-    for (size_t start = kept; start-- > 0;) {  /* heapify: sift every entry down, the last first */
-        entry e = q->items[start];
-        size_t i = start;
-        for (;;) {
-            size_t first = 4 * i + 1;
-            if (first >= kept)
-                break;
-            size_t best = first, end = first + 4 < kept ? first + 4 : kept;
-            for (size_t child = first + 1; child < end; child++)
-                if (before(&q->items[child], &q->items[best]))
-                    best = child;
-            if (!before(&q->items[best], &e))
-                break;
-            q->items[i] = q->items[best];
-            i = best;
-        }
-        q->items[i] = e;
-    }
+    for (size_t start = kept; start-- > 0;)  /* heapify: sift every entry down, the last first */
+        sift_down(q->items, kept, start, q->items[start]);
 }
 
 /* ------------------------------------------------------------------ edges and rhs */
@@ -403,25 +387,38 @@ static double goal_cost(dl_search *s, long long key)
 
 /* the specification's recompute(): rhs = min(goal cost, min over valid edges of cost + g(neighbour)) and
  * the back pointer to where it came from; 0, or -1 when out of memory */
-static int recompute(dl_search *s, long long key)
+/* min(goal cost, min over valid edges of cost + g(neighbour)) at `key` in *cost, and where it comes from
+ * in *direction (-1: the goal, else the first direction of equals); 0, or -1 when out of memory */
+static int best_successor(dl_search *s, long long key, double *cost, int *direction)
 {
     double best = goal_cost(s, key);
-    int where = BP_GOAL;
+    int where = -1;
     unsigned int bits;
     int ids[26];
     if (edges(s, key, &bits, ids) < 0)
         return -1;
     for (int n = 0; n < 26; n++)
         if ((bits >> n) & 1u) {
-            double cost = s->p.edge_cost[n] + g_at(s, ids[n]);
-            if (cost < best) {
-                best = cost;
+            double through = s->p.edge_cost[n] + g_at(s, ids[n]);
+            if (through < best) {
+                best = through;
                 where = n;
             }
         }
+    *cost = best;
+    *direction = where;
+    return 0;
+}
+
+static int recompute(dl_search *s, long long key)
+{
+    double best;
+    int where;
+    if (best_successor(s, key, &best, &where) < 0)
+        return -1;
     dl_node *d = NODE(s, find_node(s, key));
     d->rhs = best;
-    d->bp = (signed char)(best < INF_ ? where : BP_NONE);
+    d->bp = (signed char)(best < INF_ ? (where < 0 ? BP_GOAL : where) : BP_NONE);
     return 0;
 }
 
@@ -501,21 +498,28 @@ static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_a
         }
         double g_u = NODE(s, u)->g, rhs_u = NODE(s, u)->rhs;
         s->expanded++;
-        unsigned int bits;
-        int ids[26];
-        if (g_u > rhs_u) {
+        /* lowered (g > rhs): u takes its rhs, and each neighbour may take a path through it; else u's
+         * g becomes +inf, and each neighbour whose rhs came from u recomputes it, then u itself */
+        int lowered = g_u > rhs_u;
+        if (lowered) {
             NODE(s, u)->g = rhs_u;
             NODE(s, u)->open = -1;
             s->live--;
-            if (edges(s, key, &bits, ids) < 0)
+        } else {
+            NODE(s, u)->g = INF_;
+        }
+        unsigned int bits;
+        int ids[26];
+        if (edges(s, key, &bits, ids) < 0)
+            return -1;
+        for (int n = 0; n < 26; n++) {
+            if (!((bits >> n) & 1u))
+                continue;
+            long long other = key + OFFSET[n];
+            int id = touch_at(s, ids[n], other);
+            if (id < 0)
                 return -1;
-            for (int n = 0; n < 26; n++) {
-                if (!((bits >> n) & 1u))
-                    continue;
-                long long other = key + OFFSET[n];
-                int id = touch_at(s, ids[n], other);
-                if (id < 0)
-                    return -1;
+            if (lowered) {
                 double cost = s->p.edge_cost[n] + rhs_u;
                 if (cost < NODE(s, id)->rhs) {
                     NODE(s, id)->rhs = cost;
@@ -523,30 +527,16 @@ static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_a
                     if (update_vertex(s, id, other) < 0)
                         return -1;
                 }
-            }
-        } else {
-            NODE(s, u)->g = INF_;
-            if (edges(s, key, &bits, ids) < 0)
-                return -1;
-            for (int n = 0; n < 26; n++) {
-                if (!((bits >> n) & 1u))
-                    continue;
-                long long other = key + OFFSET[n];
-                int id = touch_at(s, ids[n], other);
-                if (id < 0)
+            } else if (NODE(s, id)->bp == 25 - n) {  /* its rhs came from u */
+                double before = NODE(s, id)->rhs;
+                if (recompute(s, other) < 0)
                     return -1;
-                if (NODE(s, id)->bp == 25 - n) {  /* its rhs came from u */
-                    double before = NODE(s, id)->rhs;
-                    if (recompute(s, other) < 0)
-                        return -1;
-                    if (NODE(s, id)->rhs != before && update_vertex(s, id, other) < 0)
-                        return -1;
-                }
+                if (NODE(s, id)->rhs != before && update_vertex(s, id, other) < 0)
+                    return -1;
             }
-            u = find_node(s, key);
-            if (update_vertex(s, u, key) < 0)
-                return -1;
         }
+        if (!lowered && update_vertex(s, find_node(s, key), key) < 0)
+            return -1;
     }
 }
 
@@ -564,20 +554,10 @@ static int extract(dl_search *s, key_list *path)
     if (keys_push(path, key) < 0)
         return -1;
     for (;;) {
-        double best_cost = goal_cost(s, key);
-        int best = -1;
-        unsigned int bits;
-        int ids[26];
-        if (edges(s, key, &bits, ids) < 0)
+        double best_cost;
+        int best;
+        if (best_successor(s, key, &best_cost, &best) < 0)
             return -1;
-        for (int n = 0; n < 26; n++)
-            if ((bits >> n) & 1u) {
-                double cost = s->p.edge_cost[n] + g_at(s, ids[n]);
-                if (cost < best_cost) {
-                    best_cost = cost;
-                    best = n;
-                }
-            }
         if (best_cost == INF_ || path->len > limit)
             return 0;
         if (best < 0)

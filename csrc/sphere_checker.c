@@ -51,6 +51,35 @@ static int obstacle_reachable(const sc_world *w, int k)
     return (dx * dx + dy * dy) + dz * dz <= reach * reach * (1.0 + 1e-9);
 }
 
+/* Every reachable obstacle in every cell its grown box touches: fill NULL counts them into
+ * cell_start[cell + 1] (and *total), stopping with 1 once more than `most` listings are counted;
+ * else each is written to items[fill[cell]++] (ascending obstacle index within a cell).  0 when done. */
+static int list_obstacles(sc_world *w, int32_t *fill, size_t most, size_t *total)
+{
+    int dims = w->dims;
+    size_t listed = 0;
+    for (int k = 0; k < w->n; k++) {
+        if (!obstacle_reachable(w, k))
+            continue;
+        int a[3], b[3];
+        obstacle_cells(w, k, a, b);
+        for (int i = a[0]; i <= b[0]; i++)
+            for (int j = a[1]; j <= b[1]; j++)
+                for (int l = a[2]; l <= b[2]; l++) {
+                    size_t cell = ((size_t)i * dims + j) * dims + l;
+                    if (fill)
+                        w->items[fill[cell]++] = k;
+                    else
+                        w->cell_start[cell + 1]++;
+                }
+        listed += (size_t)(b[0] - a[0] + 1) * (b[1] - a[1] + 1) * (b[2] - a[2] + 1);
+        if (listed > most)
+            return 1;
+    }
+    *total = listed;
+    return 0;
+}
+
 static int build_grid(sc_world *w, double radius, int dims)
 {
     size_t cells = (size_t)dims * dims * dims;
@@ -64,23 +93,11 @@ static int build_grid(sc_world *w, double radius, int dims)
     w->cell_start = (int32_t *)calloc(cells + 1, sizeof(int32_t));
     if (!w->cell_start)
         return -1;
-    /* Two passes over the same cells, kept apart on purpose: the compressed-row layout needs
-     * every cell's count (pass 1) before any listing can be placed (pass 2). */
-    /* pass 1: count listings per cell */
-    size_t total = 0;
-    for (int k = 0; k < w->n; k++) {
-        if (!obstacle_reachable(w, k))
-            continue;
-        int a[3], b[3];
-        obstacle_cells(w, k, a, b);
-        for (int i = a[0]; i <= b[0]; i++)
-            for (int j = a[1]; j <= b[1]; j++)
-                for (int l = a[2]; l <= b[2]; l++)
-                    w->cell_start[((size_t)i * dims + j) * dims + l + 1]++;
-        total += (size_t)(b[0] - a[0] + 1) * (b[1] - a[1] + 1) * (b[2] - a[2] + 1);
-        if (total > (size_t)LISTINGS_PER_OBSTACLE * w->n + (1u << 20) && dims > 1)
-            return 1;  /* too fine for these obstacles: the caller coarsens */
-    }
+    /* pass 1 counts the listings per cell (the compressed-row layout needs every count before any
+     * listing can be placed), pass 2 places them */
+    size_t total = 0, most = dims > 1 ? (size_t)LISTINGS_PER_OBSTACLE * w->n + (1u << 20) : (size_t)-1;
+    if (list_obstacles(w, NULL, most, &total) > 0)
+        return 1;  /* too fine for these obstacles: the caller coarsens */
     for (size_t cell = 0; cell < cells; cell++)
         w->cell_start[cell + 1] += w->cell_start[cell];
     w->items = (int32_t *)malloc((total ? total : 1) * sizeof(int32_t));
@@ -90,17 +107,7 @@ static int build_grid(sc_world *w, double radius, int dims)
         return -1;
     }
     memcpy(fill, w->cell_start, (cells + 1) * sizeof(int32_t));
-    /* pass 2: list each obstacle in its cells (ascending index within a cell) */
-    for (int k = 0; k < w->n; k++) {
-        if (!obstacle_reachable(w, k))
-            continue;
-        int a[3], b[3];
-        obstacle_cells(w, k, a, b);
-        for (int i = a[0]; i <= b[0]; i++)
-            for (int j = a[1]; j <= b[1]; j++)
-                for (int l = a[2]; l <= b[2]; l++)
-                    w->items[fill[((size_t)i * dims + j) * dims + l]++] = k;
-    }
+    list_obstacles(w, fill, (size_t)-1, &total);
     free(fill);
     return 0;
 }
