@@ -29,6 +29,7 @@ core = Extension(
     sources=["csrc/coremodule.c", "csrc/sphere_checker.c", "csrc/lattice_dstarlite.c", "csrc/shortcut.c"],
     depends=[
         "csrc/sphere_checker.h",
+        "csrc/core_clock.h",
         "csrc/lattice_astar.h",
         "csrc/lattice_astar.c",
         "csrc/lattice_thetastar.h",

@@ -17,12 +17,36 @@
 #include "shortcut.h"
 #include "sphere_checker.h"
 
+/* Use after free: a search runs with the GIL held, but its Ctrl-C check (PyErr_CheckSignals) runs
+ * Python signal handlers, which may call anything.  So an object a running search uses counts it in
+ * `busy`, and every call that would free or replace what the search reads refuses while busy > 0. */
 typedef struct {
     PyObject_HEAD
     sc_world world;
     int ready;
+    int busy;                /* searches running on this checker's world */
+    double radius;           /* the boundary's radius: the lattice searches' ranges depend on it */
     long long points, motions, clearances;  /* the shared check counters */
 } CheckerObject;
+
+static int refuse_if_busy(int busy, const char *what)
+{
+    if (busy) {
+        PyErr_Format(PyExc_RuntimeError, "%s is in use by a running search; it cannot be re-initialised or "
+                                         "used by another search until that search returns", what);
+        return -1;
+    }
+    return 0;
+}
+
+/* a ValueError naming the entry point, when `error` (a range check's answer) is not NULL */
+static int refuse_if(const char *error, const char *entry)
+{
+    if (!error)
+        return 0;
+    PyErr_Format(PyExc_ValueError, "%s: %s", entry, error);
+    return -1;
+}
 
 static PyObject *INDEX[3];  /* 0, 1, 2 as Python ints: state[i] without building them per call */
 static PyObject *CENTER, *RADIUS;  /* interned attribute names */
@@ -129,6 +153,12 @@ static int read_obstacles(PyObject *obstacles, double rim, double **xyz_out, dou
             double r = PyFloat_AsDouble(radius);
             bad = r == -1.0 && PyErr_Occurred();
             grown[k] = r + rim;  /* the same single rounding as numpy's radii + rim */
+            if (!bad && !(isfinite(xyz[3 * k]) && isfinite(xyz[3 * k + 1]) && isfinite(xyz[3 * k + 2])
+                          && isfinite(r) && r > 0 && isfinite(grown[k]))) {
+                PyErr_Format(PyExc_ValueError, "Checker: obstacles[%zd]: centre and radius must be finite and "
+                             "the radius > 0", k);
+                bad = 1;
+            }
         }
         Py_XDECREF(center);
         Py_XDECREF(radius);
@@ -154,8 +184,12 @@ static int Checker_init(CheckerObject *self, PyObject *args, PyObject *kwargs)
     if (!PyArg_ParseTupleAndKeywords(args, kwargs, "Od(ddd)ddd", keywords, &obstacles, &rim,
                                      &center[0], &center[1], &center[2], &radius, &wall, &margin))
         return -1;
-    if (!(radius > 0) || !(margin >= 0)) {
-        PyErr_SetString(PyExc_ValueError, "radius must be > 0 and margin >= 0");
+    if (refuse_if_busy(self->busy, "Checker") < 0)
+        return -1;
+    if (!(isfinite(radius) && radius > 0) || !(isfinite(margin) && margin >= 0) || !(isfinite(rim) && rim >= 0)
+        || !(isfinite(wall) && wall <= radius) || !(isfinite(center[0]) && isfinite(center[1]) && isfinite(center[2]))) {
+        PyErr_SetString(PyExc_ValueError, "Checker: centre, radius, rim, wall and margin must be finite, radius > 0, "
+                                          "rim >= 0, margin >= 0 and wall <= radius");
         return -1;
     }
     double *xyz, *grown;
@@ -179,6 +213,7 @@ static int Checker_init(CheckerObject *self, PyObject *args, PyObject *kwargs)
         return -1;
     }
     self->ready = 1;
+    self->radius = radius;
     self->points = self->motions = self->clearances = 0;
     return 0;
 }
@@ -330,6 +365,27 @@ static PyObject *Checker_get_cells_per_axis(CheckerObject *self, void *closure)
     return PyLong_FromLong(self->ready ? self->world.dims : 0);
 }
 
+/* A checker a search is about to use: held (a reference and `busy`) until release_checker.  NULL for
+ * None.  Refused (-1, exception set) if not initialised. */
+static int hold_checker(CheckerObject *checker)
+{
+    if (!checker)
+        return 0;
+    if (!ready(checker))
+        return -1;
+    Py_INCREF(checker);
+    checker->busy++;
+    return 0;
+}
+
+static void release_checker(CheckerObject *checker)
+{
+    if (!checker)
+        return;
+    checker->busy--;
+    Py_DECREF(checker);
+}
+
 static PyMethodDef Checker_methods[] = {
     {"point_valid_xyz", (PyCFunction)(void (*)(void))Checker_point_valid_xyz, METH_FASTCALL,
      "point_valid_xyz(x, y, z) -> bool: the point rule; counts one point check."},
@@ -414,6 +470,8 @@ static const char *status_name(int status, double *path)
         return "infeasible";
     case DL_BROKEN:
         return "broken";
+    case LA_MEMORY_LIMIT:
+        return "memory";
     case LA_INTERRUPTED:
         free(path);
         return NULL;  /* the signal handler's exception (KeyboardInterrupt) is set */
@@ -434,27 +492,36 @@ static PyObject *path_bytes(double *points, long long rows)
     return bytes;
 }
 
+/* the memory cap of a lattice search when the caller gives none, in MiB (the planners' default) */
+#define DEFAULT_MEMORY_MB 2048.0
+
 typedef void (*lattice_search)(sc_world *, const la_params *, la_result *, int (*)(void *), void *);
 
 /* lattice_astar and lattice_thetastar: the same arguments, the same answer */
-static PyObject *run_lattice_search(lattice_search searcher, PyObject *args, PyObject *kwargs)
+static PyObject *run_lattice_search(lattice_search searcher, const char *name, PyObject *args, PyObject *kwargs)
 {
     static char *keywords[] = {"checker", "start", "goal", "step", "weight", "convergence_radius", "tolerance",
-                               "convergence", "h_start", "edge_costs", "time_left_s", NULL};
+                               "convergence", "h_start", "edge_costs", "time_left_s", "memory_limit_mb", NULL};
     CheckerObject *checker;
     PyObject *start, *goal, *edge_costs;
     la_params params;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "O!OOddddpdOd", keywords, &CheckerType, &checker,
+    double memory_limit_mb = DEFAULT_MEMORY_MB;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "O!OOddddpdOd|d", keywords, &CheckerType, &checker,
                                      &start, &goal, &params.step, &params.weight, &params.convergence_radius,
                                      &params.tolerance, &params.convergence, &params.h_start, &edge_costs,
-                                     &params.time_left_s))
+                                     &params.time_left_s, &memory_limit_mb))
         return NULL;
+    params.memory_limit_bytes = memory_limit_mb * 1048576.0;
     if (!ready(checker) || read_vector(start, params.start, 3, "start") < 0
         || read_vector(goal, params.goal, 3, "goal") < 0
         || read_vector(edge_costs, params.edge_cost, 26, "edge_costs") < 0)
         return NULL;
+    if (refuse_if(la_params_error(&params, checker->world.center, checker->radius), name) < 0
+        || hold_checker(checker) < 0)
+        return NULL;
     la_result result;
     searcher(&checker->world, &params, &result, check_signals, NULL);
+    release_checker(checker);
     checker->points += result.point_checks;
     checker->motions += result.motion_checks;
     const char *status = status_name(result.status, result.path);
@@ -463,17 +530,18 @@ static PyObject *run_lattice_search(lattice_search searcher, PyObject *args, PyO
     PyObject *path = path_bytes(result.path, result.path_len);
     if (!path)
         return NULL;
-    return Py_BuildValue("sNLLL", status, path, result.expanded, result.generated, result.convergence_steps);
+    return Py_BuildValue("sNLLLL", status, path, result.expanded, result.generated, result.convergence_steps,
+                         result.peak_bytes);
 }
 
 static PyObject *lattice_astar(PyObject *module, PyObject *args, PyObject *kwargs)
 {
-    return run_lattice_search(la_search, args, kwargs);
+    return run_lattice_search(la_search, "lattice_astar", args, kwargs);
 }
 
 static PyObject *lattice_thetastar(PyObject *module, PyObject *args, PyObject *kwargs)
 {
-    return run_lattice_search(lt_search, args, kwargs);
+    return run_lattice_search(lt_search, "lattice_thetastar", args, kwargs);
 }
 
 /* ------------------------------------------------------------------ DStarLite */
@@ -482,23 +550,27 @@ static PyObject *lattice_thetastar(PyObject *module, PyObject *args, PyObject *k
 typedef struct {
     PyObject_HEAD
     dl_search *search;
+    int busy;                /* replan is running */
 } DStarLiteObject;
 
 static int DStarLite_init(DStarLiteObject *self, PyObject *args, PyObject *kwargs)
 {
-    static char *keywords[] = {"anchor", "goal", "step", "tolerance", "convergence_radius", "edge_costs", NULL};
+    static char *keywords[] = {"anchor", "goal", "step", "tolerance", "convergence_radius", "edge_costs",
+                               "memory_limit_mb", NULL};
     PyObject *anchor, *goal, *edge_costs;
     dl_params params;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOdddO", keywords, &anchor, &goal, &params.step,
-                                     &params.tolerance, &params.convergence_radius, &edge_costs))
+    double memory_limit_mb = DEFAULT_MEMORY_MB;
+    if (refuse_if_busy(self->busy, "DStarLite") < 0)
         return -1;
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "OOdddO|d", keywords, &anchor, &goal, &params.step,
+                                     &params.tolerance, &params.convergence_radius, &edge_costs, &memory_limit_mb))
+        return -1;
+    params.memory_limit_bytes = memory_limit_mb * 1048576.0;
     if (read_vector(anchor, params.anchor, 3, "anchor") < 0 || read_vector(goal, params.goal, 3, "goal") < 0
         || read_vector(edge_costs, params.edge_cost, 26, "edge_costs") < 0)
         return -1;
-    if (!(params.step > 0) || !(params.tolerance > 0) || !(params.convergence_radius > 0)) {
-        PyErr_SetString(PyExc_ValueError, "step, tolerance and convergence_radius must be > 0");
+    if (refuse_if(dl_params_error(&params), "DStarLite") < 0)
         return -1;
-    }
     dl_free(self->search);
     self->search = dl_new(&params);
     if (!self->search) {
@@ -527,6 +599,12 @@ static PyObject *DStarLite_replan(DStarLiteObject *self, PyObject *args)
         PyErr_SetString(PyExc_RuntimeError, "DStarLite was not initialised");
         return NULL;
     }
+    if (refuse_if_busy(self->busy, "DStarLite") < 0)
+        return NULL;
+    if (isnan(time_left_s)) {
+        PyErr_SetString(PyExc_ValueError, "replan: time_left_s must be a number");
+        return NULL;
+    }
     CheckerObject *delta = NULL;
     if (delta_obj != Py_None) {
         if (!PyObject_TypeCheck(delta_obj, &CheckerType)) {
@@ -537,7 +615,7 @@ static PyObject *DStarLite_replan(DStarLiteObject *self, PyObject *args)
         if (!ready(delta))
             return NULL;
     }
-    if (!ready(checker))
+    if (!ready(checker) || refuse_if(dl_arena_error(self->search, checker->world.center, checker->radius), "replan") < 0)
         return NULL;
     for (int axis = 0; axis < 3; axis++)
         if (start[axis] <= -(1LL << 20) + 1 || start[axis] >= (1LL << 20) - 1) {
@@ -552,15 +630,28 @@ static PyObject *DStarLite_replan(DStarLiteObject *self, PyObject *args)
         return NULL;
     }
     Py_ssize_t n_new = grown.len / 8;
-    if (centers.len != 24 * n_new || n_new > INT32_MAX) {
+    const char *error = centers.len != 24 * n_new || n_new > INT32_MAX ? "centers must hold 3 numbers per grown radius"
+                                                                       : NULL;
+    for (Py_ssize_t o = 0; !error && o < n_new; o++) {
+        const double *c = (const double *)centers.buf + 3 * o, g = ((const double *)grown.buf)[o];
+        if (!(isfinite(c[0]) && isfinite(c[1]) && isfinite(c[2]) && isfinite(g) && g > 0))
+            error = "centers and grown radii must be finite, the radii > 0";
+    }
+    if (refuse_if(error, "replan") < 0 || hold_checker(checker) < 0) {
         PyBuffer_Release(&centers);
         PyBuffer_Release(&grown);
-        PyErr_SetString(PyExc_ValueError, "centers must hold 3 numbers per grown radius");
         return NULL;
     }
+    hold_checker(delta);  /* ready: checked above */
+    Py_INCREF(self);
+    self->busy = 1;
     dl_result result;
     dl_replan(self->search, &checker->world, delta ? &delta->world : NULL, (const double *)centers.buf,
               (const double *)grown.buf, (int)n_new, start, time_left_s, &result, check_signals, NULL);
+    self->busy = 0;
+    Py_DECREF(self);
+    release_checker(checker);
+    release_checker(delta);
     PyBuffer_Release(&centers);
     PyBuffer_Release(&grown);
     checker->points += result.point_checks;
@@ -579,6 +670,21 @@ static PyObject *DStarLite_replan(DStarLiteObject *self, PyObject *args)
     dl_counts(self->search, &expanded, &generated, &convergence_steps);
     return Py_BuildValue("sNLLLL", status, path, result.lattice_count, expanded, generated, convergence_steps);
 }
+
+static PyObject *DStarLite_get_memory(DStarLiteObject *self, void *which)
+{
+    long long held = 0, peak = 0;
+    if (self->search)
+        dl_memory(self->search, &held, &peak);
+    return PyLong_FromLongLong(which ? peak : held);
+}
+
+static PyGetSetDef DStarLite_getset[] = {
+    {"held_bytes", (getter)DStarLite_get_memory, NULL, "bytes the kept search holds now (within its memory cap)",
+     NULL},
+    {"peak_bytes", (getter)DStarLite_get_memory, NULL, "the most bytes the search has held at once", (void *)1},
+    {NULL}
+};
 
 static PyMethodDef DStarLite_methods[] = {
     {"replan", (PyCFunction)DStarLite_replan, METH_VARARGS,
@@ -599,6 +705,7 @@ static PyTypeObject DStarLiteType = {
     .tp_init = (initproc)DStarLite_init,
     .tp_dealloc = (destructor)DStarLite_dealloc,
     .tp_methods = DStarLite_methods,
+    .tp_getset = DStarLite_getset,
 };
 
 /* ------------------------------------------------------------------ shortcut */
@@ -608,22 +715,38 @@ static PyObject *shortcut(PyObject *module, PyObject *args)
     CheckerObject *checker;
     PyObject *path_obj;
     sp_params params;
-    if (!PyArg_ParseTuple(args, "O!Oddiididiid", &CheckerType, &checker, &path_obj, &params.tolerance,
+    double time_left_s = INFINITY;
+    if (!PyArg_ParseTuple(args, "O!Oddiididiid|d", &CheckerType, &checker, &path_obj, &params.tolerance,
                           &params.relax_resolution, &params.max_sweeps, &params.pass_sweeps, &params.min_sweep_gain,
                           &params.cut_halvings, &params.corner_excess, &params.pull_window, &params.max_passes,
-                          &params.min_pass_gain))
+                          &params.min_pass_gain, &time_left_s))
         return NULL;
-    if (!ready(checker))
+    if (!ready(checker) || refuse_if(sp_params_error(&params), "shortcut") < 0
+        || refuse_if(isnan(time_left_s) ? "time_left_s must be a number" : NULL, "shortcut") < 0)
         return NULL;
     Py_buffer path;
     if (read_doubles(path_obj, &path, 3, "path") < 0)
         return NULL;
+    const double *rows = (const double *)path.buf;
+    for (Py_ssize_t v = 0; v < path.len / 8; v++)
+        if (!isfinite(rows[v])) {
+            PyBuffer_Release(&path);
+            PyErr_SetString(PyExc_ValueError, "shortcut: the path's points must be finite");
+            return NULL;
+        }
+    hold_checker(checker);
     double *out;
     long long out_n, motions;
-    int status = sp_shortcut(&checker->world, &params, (const double *)path.buf, (long long)(path.len / 24), &out,
-                             &out_n, &motions);
+    core_clock clock = clock_for(time_left_s, check_signals, NULL);
+    int status = sp_shortcut(&checker->world, &params, rows, (long long)(path.len / 24), &clock, &out, &out_n,
+                             &motions);
+    release_checker(checker);
     PyBuffer_Release(&path);
     checker->motions += motions;
+    if (status == CLOCK_INTERRUPTED)
+        return NULL;  /* the signal handler's exception is set */
+    if (status == CLOCK_TIMEOUT)
+        Py_RETURN_NONE;
     if (status < 0)
         return PyErr_NoMemory();
     PyObject *result = PyByteArray_FromStringAndSize((const char *)out, (Py_ssize_t)(out_n * 3 * sizeof(double)));
@@ -634,12 +757,14 @@ static PyObject *shortcut(PyObject *module, PyObject *args)
 static PyMethodDef module_methods[] = {
     {"lattice_astar", (PyCFunction)(void (*)(void))lattice_astar, METH_VARARGS | METH_KEYWORDS,
      "lattice_astar(checker, start, goal, step, weight, convergence_radius, tolerance, convergence, h_start, edge_costs, "
-     "time_left_s) -> (status, path bytes or None, expanded, generated, convergence_steps)."},
+     "time_left_s[, memory_limit_mb]) -> (status, path bytes or None, expanded, generated, convergence_steps, "
+     "peak_bytes); status 'memory' when the search reached memory_limit_mb (default 2048)."},
     {"lattice_thetastar", (PyCFunction)(void (*)(void))lattice_thetastar, METH_VARARGS | METH_KEYWORDS,
      "lattice_thetastar(...) -> the same as lattice_astar, for Lazy Theta* on the same lattice."},
     {"shortcut", (PyCFunction)shortcut, METH_VARARGS,
      "shortcut(checker, path, tolerance, relax_resolution, max_sweeps, pass_sweeps, min_sweep_gain, cut_halvings, "
-     "corner_excess, pull_window, max_passes, min_pass_gain) -> path bytes: planners/spec/shortcut.py in C."},
+     "corner_excess, pull_window, max_passes, min_pass_gain[, time_left_s]) -> path bytes, or None when the time "
+     "ran out: planners/spec/shortcut.py in C."},
     {NULL}
 };
 

@@ -1,30 +1,11 @@
 /* The modified A* in C; see lattice_astar.h and planners/spec/astar.py. */
-#define _POSIX_C_SOURCE 199309L  /* clock_gettime under -std=c99 */
+#include "core_clock.h"  /* first: it sets _POSIX_C_SOURCE for clock_gettime */
 #include "lattice_astar.h"
 
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-#ifdef _WIN32
-#include <windows.h>
-static double now_s(void)
-{
-    LARGE_INTEGER count, frequency;
-    QueryPerformanceCounter(&count);
-    QueryPerformanceFrequency(&frequency);
-    return (double)count.QuadPart / (double)frequency.QuadPart;
-}
-#else
-#include <time.h>
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-#endif
 
 /* Packed keys exactly as planners/lattice/astar.py packs them: 21 bits per axis, biased. */
 #define BITS 21
@@ -59,6 +40,48 @@ static long long pack(long long i, long long j, long long k)
     return ((i + BIAS) << (2 * BITS)) | ((j + BIAS) << BITS) | (k + BIAS);
 }
 
+/* ------------------------------------------------------------------ the memory cap
+ *
+ * Every table, heap and list a search grows is allocated through mem_grow, which refuses (and sets
+ * `reached`) a growth that would take what the search holds past its cap.  realloc may hold the old
+ * and the new block at once while it copies, so a growth counts both: the cap bounds the peak.
+ */
+
+typedef struct {
+    size_t used, peak, limit;
+    int reached;
+} la_memory;
+
+static la_memory memory_cap(double limit_bytes)
+{
+    la_memory m = {0, 0, (size_t)limit_bytes, 0};
+    return m;
+}
+
+/* realloc(p, new_bytes) for a block of old_bytes (0 for a new one), within the cap; NULL when refused */
+static void *mem_grow(la_memory *m, void *p, size_t old_bytes, size_t new_bytes)
+{
+    if (new_bytes > m->limit || m->used > m->limit - new_bytes) {
+        m->reached = 1;
+        return NULL;
+    }
+    void *q = realloc(p, new_bytes ? new_bytes : 1);
+    if (!q)
+        return NULL;
+    if (m->used + new_bytes > m->peak)
+        m->peak = m->used + new_bytes;
+    m->used = m->used - old_bytes + new_bytes;
+    return q;
+}
+
+static void mem_free(la_memory *m, void *p, size_t bytes)
+{
+    if (!p)
+        return;
+    free(p);
+    m->used -= bytes;
+}
+
 /* ------------------------------------------------------------------ nodes, in blocks
  *
  * Nodes live in 4x4x4 blocks of the lattice, created when a search first
@@ -90,6 +113,7 @@ typedef struct {
     int slot_bits;
     long long last_key;            /* one-entry memo of the last block looked up */
     int last_index;
+    la_memory *mem;
 } node_table;
 
 /* node id = block index * BLOCK_NODES + slot */
@@ -118,16 +142,19 @@ static unsigned long long slot_of(const node_table *t, long long block_key)
     return ((unsigned long long)block_key * 0x9E3779B97F4A7C15ULL) >> (64 - t->slot_bits);
 }
 
-static int table_init(node_table *t)
+static int table_init(node_table *t, la_memory *mem)
 {
+    t->mem = mem;
     t->count = 0;
     t->capacity = 64;
     t->slot_bits = 8;
     t->slot_mask = (1ULL << t->slot_bits) - 1;
     t->last_key = -1;
     t->last_index = -1;
-    t->blocks = (block *)malloc((size_t)t->capacity * sizeof(block));
-    t->slots = (int *)malloc(((size_t)t->slot_mask + 1) * sizeof(int));
+    t->slots = NULL;
+    t->blocks = (block *)mem_grow(mem, NULL, 0, (size_t)t->capacity * sizeof(block));
+    if (t->blocks)
+        t->slots = (int *)mem_grow(mem, NULL, 0, ((size_t)t->slot_mask + 1) * sizeof(int));
     if (!t->blocks || !t->slots)
         return -1;
     memset(t->slots, 0xff, ((size_t)t->slot_mask + 1) * sizeof(int));
@@ -136,8 +163,10 @@ static int table_init(node_table *t)
 
 static void table_free(node_table *t)
 {
-    free(t->blocks);
-    free(t->slots);
+    mem_free(t->mem, t->blocks, (size_t)t->capacity * sizeof(block));
+    mem_free(t->mem, t->slots, ((size_t)t->slot_mask + 1) * sizeof(int));
+    t->blocks = NULL;
+    t->slots = NULL;
 }
 
 static int block_find(node_table *t, long long block_key)
@@ -162,11 +191,11 @@ static int grow_slots(node_table *t)
 {
     int bits = t->slot_bits + 1;
     unsigned long long size = 1ULL << bits;
-    int *slots = (int *)malloc((size_t)size * sizeof(int));
+    int *slots = (int *)mem_grow(t->mem, NULL, 0, (size_t)size * sizeof(int));
     if (!slots)
         return -1;
     memset(slots, 0xff, (size_t)size * sizeof(int));
-    free(t->slots);
+    mem_free(t->mem, t->slots, ((size_t)t->slot_mask + 1) * sizeof(int));
     t->slots = slots;
     t->slot_bits = bits;
     t->slot_mask = size - 1;
@@ -185,7 +214,8 @@ static int block_add(node_table *t, long long block_key)
     if (t->count == t->capacity) {
         if (t->capacity >= (int)((1LL << ID_BITS) >> (3 * BLOCK_BITS)) / 2)
             return -1;
-        block *grown = (block *)realloc(t->blocks, (size_t)t->capacity * 2 * sizeof(block));
+        block *grown = (block *)mem_grow(t->mem, t->blocks, (size_t)t->capacity * sizeof(block),
+                                         (size_t)t->capacity * 2 * sizeof(block));
         if (!grown)
             return -1;
         t->blocks = grown;
@@ -230,7 +260,15 @@ typedef struct {
 typedef struct {
     entry *items;
     size_t size, capacity;
+    la_memory *mem;
 } heap;
+
+static void heap_free(heap *q)
+{
+    mem_free(q->mem, q->items, q->capacity * sizeof(entry));
+    q->items = NULL;
+    q->size = q->capacity = 0;
+}
 
 /* Python's tuple order on (f, h, counter, key) */
 static int before(const entry *a, const entry *b)
@@ -246,7 +284,7 @@ static int heap_push(heap *q, entry e)
 {
     if (q->size == q->capacity) {
         size_t capacity = q->capacity ? 2 * q->capacity : 1024;
-        entry *items = (entry *)realloc(q->items, capacity * sizeof(entry));
+        entry *items = (entry *)mem_grow(q->mem, q->items, q->capacity * sizeof(entry), capacity * sizeof(entry));
         if (!items)
             return -1;
         q->items = items;
@@ -298,7 +336,8 @@ typedef struct {
     sc_world *world;
     const la_params *params;
     la_result *result;
-    double deadline;
+    core_clock *clock;
+    la_memory *mem;
     double *tail;          /* convergence points, (tail_len, 3) */
     long long tail_len, tail_capacity;
 } search;
@@ -329,7 +368,8 @@ static int tail_append(search *s, const double q[3])
 {
     if (s->tail_len == s->tail_capacity) {
         long long capacity = s->tail_capacity ? 2 * s->tail_capacity : 64;
-        double *tail = (double *)realloc(s->tail, (size_t)capacity * 3 * sizeof(double));
+        double *tail = (double *)mem_grow(s->mem, s->tail, (size_t)s->tail_capacity * 3 * sizeof(double),
+                                          (size_t)capacity * 3 * sizeof(double));
         if (!tail)
             return -1;
         s->tail = tail;
@@ -340,8 +380,7 @@ static int tail_append(search *s, const double q[3])
 }
 
 /* Accurate convergence from `point` at goal distance `distance`: 1 done (tail
- * filled), 0 blocked (or out of time: the main loop then reports the timeout),
- * -1 no memory. */
+ * filled), 0 blocked (or stopped by the clock: s->clock says so), -1 no memory. */
 static int converge(search *s, const double point[3], double distance)
 {
     const la_params *p = s->params;
@@ -350,7 +389,7 @@ static int converge(search *s, const double point[3], double distance)
     unsigned char valid[26];
     s->tail_len = 0;
     while (distance > p->tolerance) {
-        if (now_s() > s->deadline)
+        if (clock_stop(s->clock))
             return 0;
         double half = distance / 2.0;
         for (int n = 0; n < 26; n++)
@@ -379,26 +418,115 @@ static int converge(search *s, const double point[3], double distance)
     return 1;
 }
 
+static void tail_free(search *s)
+{
+    mem_free(s->mem, s->tail, (size_t)s->tail_capacity * 3 * sizeof(double));
+    s->tail = NULL;
+    s->tail_len = s->tail_capacity = 0;
+}
+
+/* The path from the start to node `id`, then the tail, into result->path: 0, -1 no memory, or 1
+ * stopped by the clock (a path can be as long as the table is large: its walk looks at the clock) */
 static int reconstruct(search *s, node_table *t, int id)
 {
+    unsigned long long ticks = 0;
     long long lattice = 0;
     for (int at = id; at >= 0; at = t->blocks[NODE_BLOCK(at)].parent[NODE_SLOT(at)])
-        lattice++;
+        if (lattice++, clock_every(s->clock, &ticks, 4096))
+            return 1;
     long long total = lattice + s->tail_len;
-    double *path = (double *)malloc((size_t)total * 3 * sizeof(double));
+    size_t bytes = (size_t)total * 3 * sizeof(double);
+    double *path = (double *)mem_grow(s->mem, NULL, 0, bytes);
     if (!path)
         return -1;
     long long row = lattice - 1;
     for (int at = id; at >= 0; at = t->blocks[NODE_BLOCK(at)].parent[NODE_SLOT(at)], row--) {
+        if (clock_every(s->clock, &ticks, 4096)) {
+            mem_free(s->mem, path, bytes);
+            return 1;
+        }
         long long i, j, k;
         index_of(key_of(t, at), &i, &j, &k);
         point_of(s->params, i, j, k, path + 3 * row);
     }
     if (s->tail_len)
         memcpy(path + 3 * lattice, s->tail, (size_t)s->tail_len * 3 * sizeof(double));
+    s->mem->used -= bytes;  /* the caller owns and frees the path from here on */
     s->result->path = path;
     s->result->path_len = total;
     return 0;
+}
+
+/* ------------------------------------------------------------------ the ranges */
+
+static int finite3(const double v[3])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
+static double distance3(const double a[3], const double b[3])
+{
+    double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+    return sqrt((dx * dx + dy * dy) + dz * dz);
+}
+
+/* NULL when a lattice anchored at `anchor` with this step keeps every index it can touch within
+ * LA_INDEX_SPAN: the nodes inside the boundary (centre, radius) and the box round the goal's
+ * convergence ball; else what is wrong */
+static const char *span_error(const double anchor[3], const double goal[3], double step, double convergence_radius,
+                              const double center[3], double radius)
+{
+    double inside = distance3(anchor, center) + radius, near_goal = distance3(goal, anchor) + convergence_radius;
+    double extent = inside > near_goal ? inside : near_goal;
+    if (!(extent / step <= (double)LA_INDEX_SPAN))
+        return "step is too small for this arena: the lattice would leave the 21-bit key range";
+    return NULL;
+}
+
+/* the checks every lattice search shares: step, tolerance, convergence radius, edge costs, memory cap */
+static const char *lattice_error(double step, double tolerance, double convergence_radius, const double edge_cost[26],
+                                 double memory_limit_bytes)
+{
+    if (!(isfinite(step) && step > 0))
+        return "step must be finite and > 0";
+    if (!(isfinite(tolerance) && tolerance > 0))
+        return "tolerance must be finite and > 0";
+    if (!(isfinite(convergence_radius) && convergence_radius > 0))
+        return "convergence_radius must be finite and > 0";
+    for (int n = 0; n < 26; n++)
+        if (!(isfinite(edge_cost[n]) && edge_cost[n] > 0))
+            return "edge_costs must be finite and > 0";
+    if (!(memory_limit_bytes >= LA_MEMORY_MIN_MB * 1048576.0 && memory_limit_bytes <= LA_MEMORY_MAX_MB * 1048576.0))
+        return "memory_limit_mb must be between 1 and 1048576";
+    return NULL;
+}
+
+/* the ranges that depend on the arena: step, tolerance and convergence radius at most its diameter */
+static const char *arena_error(double step, double tolerance, double convergence_radius, double radius)
+{
+    if (!(step <= 2 * radius))
+        return "step must be at most the arena's diameter";
+    if (!(tolerance <= 2 * radius) || !(convergence_radius <= 2 * radius))
+        return "tolerance and convergence_radius must be at most the arena's diameter";
+    return NULL;
+}
+
+const char *la_params_error(const la_params *p, const double center[3], double radius)
+{
+    const char *error;
+    if (!finite3(p->start) || !finite3(p->goal))
+        return "start and goal must be finite";
+    if ((error = lattice_error(p->step, p->tolerance, p->convergence_radius, p->edge_cost, p->memory_limit_bytes)))
+        return error;
+    if ((error = arena_error(p->step, p->tolerance, p->convergence_radius, radius)))
+        return error;
+    if (!(isfinite(p->weight) && p->weight >= 1 && p->weight <= LA_WEIGHT_MAX))
+        return "weight must be between 1 and 100";
+    if (!(isfinite(p->h_start) && p->h_start >= 0))
+        return "h_start must be finite and >= 0";
+    if (isnan(p->time_left_s))
+        return "time_left_s must be a number";
+    return span_error(p->start, p->goal, p->step, p->convergence_radius, center, radius);
 }
 
 /* Lazy Theta*'s own steps (lattice_thetastar.c, which includes this file: one translation unit) */
@@ -424,11 +552,13 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
 {
     make_tables();
     memset(result, 0, sizeof(*result));
-    search s = {w, params, result, now_s() + params->time_left_s, NULL, 0, 0};
+    core_clock clock = clock_for(params->time_left_s, poll, poll_arg);
+    la_memory mem = memory_cap(params->memory_limit_bytes);
+    search s = {w, params, result, &clock, &mem, NULL, 0, 0};
     node_table t;
-    heap open = {NULL, 0, 0};
+    heap open = {NULL, 0, 0, &mem};
     result->status = LA_NO_MEMORY;
-    if (table_init(&t) < 0)
+    if (table_init(&t, &mem) < 0)
         goto done;
     long long start_block;
     int start_slot;
@@ -450,16 +580,8 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
             result->status = LA_INFEASIBLE;
             break;
         }
-        if (result->expanded % CLOCK_EVERY == 0) {
-            if (poll && poll(poll_arg)) {
-                result->status = LA_INTERRUPTED;
-                break;
-            }
-            if (now_s() > s.deadline) {
-                result->status = LA_TIMEOUT;
-                break;
-            }
-        }
+        if ((clock.stopped || result->expanded % CLOCK_EVERY == 0) && clock_stop(&clock))
+            break;
         entry top = heap_pop(&open);
         int top_id = ENTRY_ID(top);
         block *home = &t.blocks[NODE_BLOCK(top_id)];
@@ -478,7 +600,7 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
             if (outcome < 0)
                 break;
             if (outcome > 0) {
-                if (reconstruct(&s, &t, top_id) < 0)
+                if (reconstruct(&s, &t, top_id) != 0)
                     break;
                 if (any_angle)
                     attach_tail(w, result, result->path_len - s.tail_len);
@@ -546,9 +668,14 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
         }
     }
 done:
+    if (clock.stopped && result->status != LA_EXACT)
+        result->status = clock.stopped;  /* LA_TIMEOUT or LA_INTERRUPTED */
+    else if (result->status == LA_NO_MEMORY && mem.reached)
+        result->status = LA_MEMORY_LIMIT;
     table_free(&t);
-    free(open.items);
-    free(s.tail);
+    heap_free(&open);
+    tail_free(&s);
+    result->peak_bytes = (long long)mem.peak;
 }
 
 void la_search(sc_world *w, const la_params *params, la_result *result, int (*poll)(void *), void *poll_arg)

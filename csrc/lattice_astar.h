@@ -18,7 +18,16 @@
 extern "C" {
 #endif
 
-enum { LA_EXACT = 0, LA_TIMEOUT = 1, LA_INFEASIBLE = 2, LA_NO_MEMORY = -1, LA_INTERRUPTED = -2 };
+/* LA_NO_MEMORY: malloc failed; LA_MEMORY_LIMIT: the search reached its memory cap (memory_limit_bytes) */
+enum { LA_EXACT = 0, LA_TIMEOUT = 1, LA_INFEASIBLE = 2, LA_NO_MEMORY = -1, LA_INTERRUPTED = -2, LA_MEMORY_LIMIT = -4 };
+
+/* Lattice indices stay within +-LA_INDEX_SPAN so that every packed key and every neighbour's key is
+ * representable (21 bits per axis, biased by 2^20); la_params_error and dl_params_error enforce it. */
+#define LA_INDEX_SPAN ((1LL << 20) - 3)
+/* the memory cap's range, in MiB (and its default on the Python side: 2048) */
+#define LA_MEMORY_MIN_MB 1.0
+#define LA_MEMORY_MAX_MB 1048576.0
+#define LA_WEIGHT_MAX 100.0
 
 typedef struct {
     double start[3], goal[3];
@@ -29,6 +38,7 @@ typedef struct {
     double h_start;          /* |goal - start| as the caller computed it */
     double edge_cost[26];    /* step * |direction n|, as the caller computed them */
     double time_left_s;      /* budget left when the search starts */
+    double memory_limit_bytes;  /* cap on what the search allocates (tables, heap, tail, path) */
 } la_params;
 
 typedef struct {
@@ -37,7 +47,15 @@ typedef struct {
     long long point_checks, motion_checks;   /* checks this search asked for */
     double *path;            /* (path_len, 3), malloc'd; NULL unless LA_EXACT */
     long long path_len;
+    long long peak_bytes;    /* the most the search held at once (growths counted old + new) */
 } la_result;
+
+/* NULL when params are in range for a world whose boundary has this centre and radius, else what is
+ * wrong (a static string).  The ranges: start, goal finite; 0 < step <= 2 radius; 1 <= weight <= 100;
+ * 0 < tolerance, convergence_radius <= 2 radius; h_start finite >= 0; edge costs finite > 0;
+ * time_left_s not NaN; memory cap 1 MiB to 1 TiB; every lattice index the search can touch,
+ * max(|start - centre| + radius, |goal - start| + convergence_radius) / step, within LA_INDEX_SPAN. */
+const char *la_params_error(const la_params *params, const double center[3], double radius);
 
 /* Run one search.  poll(poll_arg) is called whenever the clock is read; a
  * nonzero answer stops the search with LA_INTERRUPTED (for Ctrl-C). */

@@ -66,46 +66,45 @@ struct dl_search {
     key_list region;     /* lattice nodes within the convergence radius, in key order */
     long long touched;
     long long expanded, generated, convergence_steps;
+    la_memory mem;       /* everything above is allocated within this cap */
     /* the call in progress */
     sc_world *world;
     la_result scratch;   /* checks asked of `world` (converge adds to it too) */
-    search conv;         /* converge()'s view: world, lp, scratch, deadline, tail buffer */
-    double deadline;
+    search conv;         /* converge()'s view: world, lp, scratch, clock, memory, tail buffer */
+    core_clock *clock;
+    unsigned long long ticks;  /* for clock_every */
     long long delta_points, delta_motions;
 };
 
 static double INF_ = INFINITY;
 
-static int keys_push(key_list *list, long long key)
+/* a full list of `size`-byte items grown (doubled, within the cap): the items, or NULL (*capacity unchanged) */
+static void *list_grow(la_memory *m, void *items, long long *capacity, size_t size)
+{
+    long long grown = *capacity ? 2 * *capacity : 256;
+    void *more = mem_grow(m, items, (size_t)*capacity * size, (size_t)grown * size);
+    if (more)
+        *capacity = grown;
+    return more;
+}
+
+static int keys_push(dl_search *s, key_list *list, long long key)
 {
     if (list->len == list->capacity) {
-        long long capacity = list->capacity ? 2 * list->capacity : 256;
-        long long *items = (long long *)realloc(list->items, (size_t)capacity * sizeof(long long));
+        long long *items = (long long *)list_grow(&s->mem, list->items, &list->capacity, sizeof(long long));
         if (!items)
             return -1;
         list->items = items;
-        list->capacity = capacity;
     }
     list->items[list->len++] = key;
     return 0;
 }
 
-static int compare_keys(const void *a, const void *b)
+static void keys_free(dl_search *s, key_list *list)
 {
-    long long x = *(const long long *)a, y = *(const long long *)b;
-    return (x > y) - (x < y);
-}
-
-static void sort_unique(key_list *list)
-{
-    if (!list->len)
-        return;
-    qsort(list->items, (size_t)list->len, sizeof(long long), compare_keys);
-    long long kept = 1;
-    for (long long i = 1; i < list->len; i++)
-        if (list->items[i] != list->items[kept - 1])
-            list->items[kept++] = list->items[i];
-    list->len = kept;
+    mem_free(&s->mem, list->items, (size_t)list->capacity * sizeof(long long));
+    list->items = NULL;
+    list->len = list->capacity = 0;
 }
 
 /* ------------------------------------------------------------------ nodes */
@@ -133,7 +132,8 @@ static int make_node(dl_search *s, long long key)
             return -1;
         if (index >= s->data_capacity) {
             int capacity = s->table.capacity;
-            dl_block *data = (dl_block *)realloc(s->data, (size_t)capacity * sizeof(dl_block));
+            dl_block *data = (dl_block *)mem_grow(&s->mem, s->data, (size_t)s->data_capacity * sizeof(dl_block),
+                                                  (size_t)capacity * sizeof(dl_block));
             if (!data)
                 return -1;
             s->data = data;
@@ -259,21 +259,28 @@ static int update_vertex(dl_search *s, int id, long long key)
 }
 
 /* Drop the stale entries once they outnumber the live ones: the live entries' keys are all different
- * (the push counter decides every tie), so the order they come out in is the same. */
-static void compact(dl_search *s)
+ * (the push counter decides every tie), so the order they come out in is the same.  0, or 1 when the
+ * clock stopped it half way (the heap is then out of order: the caller starts the search over). */
+static int compact(dl_search *s)
 {
     heap *q = &s->open;
     if (q->size <= 2 * (size_t)s->live + 1024)
-        return;
+        return 0;
     size_t kept = 0;
     for (size_t i = 0; i < q->size; i++) {
+        if (clock_every(s->clock, &s->ticks, 65536))
+            return 1;
         entry e = q->items[i];
         if (NODE(s, ENTRY_ID(e))->open == (long long)(e.order >> ID_BITS))
             q->items[kept++] = e;
     }
     q->size = kept;
-    for (size_t start = kept; start-- > 0;)  /* heapify: sift every entry down, the last first */
+    for (size_t start = kept; start-- > 0;) {  /* heapify: sift every entry down, the last first */
+        if (clock_every(s->clock, &s->ticks, 65536))
+            return 1;
         sift_down(q->items, kept, start, q->items[start]);
+    }
+    return 0;
 }
 
 /* ------------------------------------------------------------------ edges and rhs */
@@ -424,6 +431,7 @@ static int recompute(dl_search *s, long long key)
 
 /* ------------------------------------------------------------------ the search */
 
+/* the goal region and its sources: 0, -1 no memory, or 1 stopped by the clock (the caller then starts over) */
 static int initialize(dl_search *s, long long start)
 {
     set_start(s, start);
@@ -437,13 +445,15 @@ static int initialize(dl_search *s, long long start)
     for (long long i = lo[0]; i <= hi[0]; i++)
         for (long long j = lo[1]; j <= hi[1]; j++)
             for (long long k = lo[2]; k <= hi[2]; k++) {
+                if (clock_every(s->clock, &s->ticks, 4096))
+                    return 1;
                 long long key = pack(i, j, k);
                 double point[3];
                 point_of(&s->lp, i, j, k, point);
                 double h = goal_distance(&s->lp, point);
                 if (!(h <= s->p.convergence_radius))
                     continue;
-                if (keys_push(&s->region, key) < 0)
+                if (keys_push(s, &s->region, key) < 0)
                     return -1;
                 int valid = sc_point_valid(s->world, point);
                 s->scratch.point_checks++;
@@ -463,19 +473,15 @@ static int initialize(dl_search *s, long long start)
     return 0;
 }
 
-/* Figure 4's ComputeShortestPath: 1 done, 0 out of time, -1 no memory, -2 interrupted, DL_BROKEN */
-static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_arg)
+/* Figure 4's ComputeShortestPath: 1 done, 0 stopped by the clock, -1 no memory, DL_BROKEN */
+static int compute_shortest_path(dl_search *s)
 {
     long long loops = 0;
     long long start = s->s_start;
     int start_id = find_node(s, start);  /* touched before the search: ids never move */
     for (;;) {
-        if (loops % CLOCK_EVERY == 0) {
-            if (poll && poll(poll_arg))
-                return -2;
-            if (now_s() > s->deadline)
-                return 0;
-        }
+        if (loops % CLOCK_EVERY == 0 && clock_stop(s->clock))
+            return 0;
         loops++;
         entry e;
         int have = top(s, &e);
@@ -545,15 +551,17 @@ static int compute_shortest_path(dl_search *s, int (*poll)(void *), void *poll_a
 #include "lattice_dstarlite_update.c"
 
 /* follow the least c + g from the robot's node to a goal node: 1 (keys in *path, its last the goal
- * node), 0 when no path can be followed, -1 no memory */
+ * node), 0 when no path can be followed, -1 no memory, 2 stopped by the clock */
 static int extract(dl_search *s, key_list *path)
 {
     long long key = s->s_start;
     long long limit = s->touched + 1;
     path->len = 0;
-    if (keys_push(path, key) < 0)
+    if (keys_push(s, path, key) < 0)
         return -1;
     for (;;) {
+        if (clock_every(s->clock, &s->ticks, 64))
+            return 2;
         double best_cost;
         int best;
         if (best_successor(s, key, &best_cost, &best) < 0)
@@ -563,9 +571,23 @@ static int extract(dl_search *s, key_list *path)
         if (best < 0)
             return 1;
         key += OFFSET[best];
-        if (keys_push(path, key) < 0)
+        if (keys_push(s, path, key) < 0)
             return -1;
     }
+}
+
+const char *dl_params_error(const dl_params *p)
+{
+    if (!finite3(p->anchor) || !finite3(p->goal))
+        return "anchor and goal must be finite";
+    return lattice_error(p->step, p->tolerance, p->convergence_radius, p->edge_cost, p->memory_limit_bytes);
+}
+
+const char *dl_arena_error(const dl_search *s, const double center[3], double radius)
+{
+    const char *error = arena_error(s->p.step, s->p.tolerance, s->p.convergence_radius, radius);
+    return error ? error
+                 : span_error(s->p.anchor, s->p.goal, s->p.step, s->p.convergence_radius, center, radius);
 }
 
 dl_search *dl_new(const dl_params *params)
@@ -583,7 +605,10 @@ dl_search *dl_new(const dl_params *params)
     s->lp.step = params->step;
     s->lp.tolerance = params->tolerance;
     s->s_start = s->s_last = -1;
-    if (table_init(&s->table) < 0) {
+    s->mem = memory_cap(params->memory_limit_bytes);
+    s->open.mem = &s->mem;
+    s->conv.mem = &s->mem;
+    if (table_init(&s->table, &s->mem) < 0) {
         table_free(&s->table);
         free(s);
         return NULL;
@@ -591,15 +616,36 @@ dl_search *dl_new(const dl_params *params)
     return s;
 }
 
+/* everything the search holds, released (the counters since dl_new stay) */
+static void release(dl_search *s)
+{
+    table_free(&s->table);
+    mem_free(&s->mem, s->data, (size_t)s->data_capacity * sizeof(dl_block));
+    s->data = NULL;
+    s->data_capacity = 0;
+    heap_free(&s->open);
+    keys_free(s, &s->region);
+    tail_free(&s->conv);
+}
+
+/* Back to the state of dl_new: the next call initialises again, on the world it is given.  Used
+ * when a call stops where the kept search would not be consistent (initialisation, the new
+ * obstacles' update or the queue's compaction cut short, or the memory cap reached). */
+static int start_over(dl_search *s)
+{
+    release(s);
+    s->s_start = s->s_last = -1;
+    s->km = 0.0;
+    s->live = s->counter = s->touched = 0;
+    s->mem.reached = 0;
+    return table_init(&s->table, &s->mem);
+}
+
 void dl_free(dl_search *s)
 {
     if (!s)
         return;
-    table_free(&s->table);
-    free(s->data);
-    free(s->open.items);
-    free(s->region.items);
-    free(s->conv.tail);
+    release(s);
     free(s);
 }
 
@@ -608,6 +654,12 @@ void dl_counts(const dl_search *s, long long *expanded, long long *generated, lo
     *expanded = s->expanded;
     *generated = s->generated;
     *convergence_steps = s->convergence_steps;
+}
+
+void dl_memory(const dl_search *s, long long *held, long long *peak)
+{
+    *held = (long long)s->mem.used;
+    *peak = (long long)s->mem.peak;
 }
 
 void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *centers, const double *grown, int n_new,
@@ -620,15 +672,18 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
     memset(&s->scratch, 0, sizeof(s->scratch));
     s->delta_points = s->delta_motions = 0;
     s->world = world;
-    s->deadline = now_s() + time_left_s;
+    core_clock clock = clock_for(time_left_s, poll, poll_arg);
+    s->clock = &clock;
+    s->ticks = 0;
     s->conv.world = world;
     s->conv.params = &s->lp;
     s->conv.result = &s->scratch;
-    s->conv.deadline = s->deadline;
+    s->conv.clock = &clock;
+    int kept = 0;  /* 1 once the search is consistent again, whatever stops the call */
     key_list path = {NULL, 0, 0};
     long long start = pack(start_index[0], start_index[1], start_index[2]);
     if (s->s_start < 0) {
-        if (initialize(s, start) < 0)
+        if (initialize(s, start) != 0)
             goto done;
     } else {
         if (start != s->s_last) {
@@ -636,24 +691,16 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
             s->s_last = start;
         }
         set_start(s, start);
-        if (delta && obstacles_appeared(s, delta, centers, grown, n_new) < 0)
+        if (delta && obstacles_appeared(s, delta, centers, grown, n_new) != 0)
             goto done;
     }
-    if (touch(s, start) < 0)
+    if (touch(s, start) < 0 || compact(s) != 0)
         goto done;
-    compact(s);
+    kept = 1;
     for (;;) {
-        int outcome = compute_shortest_path(s, poll, poll_arg);
-        if (outcome == 0) {
-            result->status = LA_TIMEOUT;
-            break;
-        }
-        if (outcome == -2) {
-            result->status = LA_INTERRUPTED;
-            break;
-        }
-        if (outcome == DL_BROKEN) {
-            result->status = DL_BROKEN;
+        int outcome = compute_shortest_path(s);
+        if (outcome == 0 || outcome == DL_BROKEN) {
+            result->status = outcome == 0 ? LA_TIMEOUT : DL_BROKEN;  /* the clock's reason overrides LA_TIMEOUT */
             break;
         }
         if (outcome < 0)
@@ -664,7 +711,7 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
             break;
         }
         int found = extract(s, &path);
-        if (found < 0)
+        if (found < 0 || found == 2)
             break;
         if (found == 0) {
             result->status = DL_BROKEN;
@@ -678,30 +725,42 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
             break;
         if (tail > 0) {
             long long total = path.len + s->conv.tail_len;
-            double *points = (double *)malloc((size_t)total * 3 * sizeof(double));
+            size_t bytes = (size_t)total * 3 * sizeof(double);
+            double *points = (double *)mem_grow(&s->mem, NULL, 0, bytes);
             if (!points)
                 break;
             for (long long row = 0; row < path.len; row++)
                 point_of_key(s, path.items[row], points + 3 * row);
             if (s->conv.tail_len)
                 memcpy(points + 3 * path.len, s->conv.tail, (size_t)s->conv.tail_len * 3 * sizeof(double));
+            s->mem.used -= bytes;  /* the caller owns and frees the path from here on */
             result->path = points;
             result->path_len = total;
             result->lattice_count = path.len;
             result->status = LA_EXACT;
             break;
         }
-        if (now_s() > s->deadline) {
-            result->status = LA_TIMEOUT;
+        if (clock_stop(&clock))
             break;
-        }
         int id = find_node(s, end);
         NODE(s, id)->flags |= F_TAIL_FAILED;
         if (recompute(s, end) < 0 || update_vertex(s, find_node(s, end), end) < 0)
             break;
     }
 done:
-    free(path.items);
+    keys_free(s, &path);
+    if (clock.stopped && result->status != LA_EXACT)
+        result->status = clock.stopped;  /* LA_TIMEOUT or LA_INTERRUPTED */
+    else if (result->status == LA_NO_MEMORY && s->mem.reached)
+        result->status = LA_MEMORY_LIMIT;
+    result->peak_bytes = (long long)s->mem.peak;
+    /* a search cut short by the cap, a failed malloc or a stop in a phase that cannot stop half way is
+     * started over by the next call; a repaired one (a timeout in its main loop) is kept */
+    if (!kept || result->status == LA_MEMORY_LIMIT || result->status == LA_NO_MEMORY)
+        if (start_over(s) < 0 && result->status != LA_MEMORY_LIMIT)
+            result->status = LA_NO_MEMORY;
+    s->clock = NULL;
+    s->conv.clock = NULL;
     s->convergence_steps += s->scratch.convergence_steps;
     result->point_checks = s->scratch.point_checks;
     result->motion_checks = s->scratch.motion_checks;

@@ -15,18 +15,23 @@ typedef struct {
     long long len, capacity;
 } candidate_list;
 
-static int candidates_push(candidate_list *list, long long key, unsigned int near)
+static int candidates_push(dl_search *s, candidate_list *list, long long key, unsigned int near)
 {
     if (list->len == list->capacity) {
-        long long capacity = list->capacity ? 2 * list->capacity : 256;
-        candidate *items = (candidate *)realloc(list->items, (size_t)capacity * sizeof(candidate));
+        candidate *items = (candidate *)list_grow(&s->mem, list->items, &list->capacity, sizeof(candidate));
         if (!items)
             return -1;
         list->items = items;
-        list->capacity = capacity;
     }
     list->items[list->len++] = (candidate){key, near};
     return 0;
+}
+
+static void candidates_free(dl_search *s, candidate_list *list)
+{
+    mem_free(&s->mem, list->items, (size_t)list->capacity * sizeof(candidate));
+    list->items = NULL;
+    list->len = list->capacity = 0;
 }
 
 static int compare_candidates(const void *a, const void *b)
@@ -35,12 +40,51 @@ static int compare_candidates(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-/* sorted by key, one entry per node, its near edges the union of its entries' */
-static void sort_candidates(candidate_list *list)
+/* Sorted by key, one entry per node, its near edges the union of its entries': 0, -1 no memory, or 1
+ * stopped by the clock.  A list can be as long as the node table: runs of SORT_RUN are sorted by qsort,
+ * then merged pass by pass, the clock looked at between runs and every 65536 merged entries. */
+#define SORT_RUN 2048
+static int sort_candidates(dl_search *s, candidate_list *list)
 {
-    if (!list->len)
-        return;
-    qsort(list->items, (size_t)list->len, sizeof(candidate), compare_candidates);
+    long long n = list->len;
+    if (!n)
+        return 0;
+    for (long long at = 0; at < n; at += SORT_RUN) {
+        if (clock_stop(s->clock))
+            return 1;
+        qsort(list->items + at, (size_t)(n - at < SORT_RUN ? n - at : SORT_RUN), sizeof(candidate),
+              compare_candidates);
+    }
+    if (n > SORT_RUN) {
+        size_t bytes = (size_t)n * sizeof(candidate);
+        candidate *other = (candidate *)mem_grow(&s->mem, NULL, 0, bytes);
+        if (!other)
+            return -1;
+        candidate *from = list->items, *to = other;
+        for (long long width = SORT_RUN; width < n; width *= 2) {
+            for (long long lo = 0; lo < n; lo += 2 * width) {
+                long long mid = lo + width < n ? lo + width : n, hi = lo + 2 * width < n ? lo + 2 * width : n;
+                long long a = lo, b = mid, out = lo;
+                while (a < mid || b < hi) {
+                    if (clock_every(s->clock, &s->ticks, 65536)) {
+                        mem_free(&s->mem, other, bytes);  /* list->items holds every entry still */
+                        return 1;
+                    }
+                    to[out++] = (b >= hi || (a < mid && from[a].key <= from[b].key)) ? from[a++] : from[b++];
+                }
+            }
+            candidate *swap = from;
+            from = to;
+            to = swap;
+        }
+        if (from == other) {  /* the sorted entries are in the new block: it becomes the list */
+            mem_free(&s->mem, list->items, (size_t)list->capacity * sizeof(candidate));
+            list->items = other;
+            list->capacity = n;
+        } else {
+            mem_free(&s->mem, other, bytes);
+        }
+    }
     long long kept = 1;
     for (long long i = 1; i < list->len; i++) {
         if (list->items[i].key == list->items[kept - 1].key)
@@ -49,6 +93,7 @@ static void sort_candidates(candidate_list *list)
             list->items[kept++] = list->items[i];
     }
     list->len = kept;
+    return 0;
 }
 
 /* The new obstacles as obstacles_appeared tests them: centre, reach (r + margin) and the node
@@ -119,14 +164,17 @@ static unsigned int near_edges(const dl_search *s, long long key, unsigned int b
     return near;
 }
 
-/* edges blocked by the new obstacles cleared at both ends, the ends' rhs recomputed; 0, or -1 (no memory) */
+/* Edges blocked by the new obstacles cleared at both ends, the ends' rhs recomputed: 0, -1 no memory, or 1
+ * stopped by the clock (half done: the caller starts the search over).  Every loop here is as long as
+ * the node table or the goal region at most, and looks at the clock. */
 static int obstacles_appeared(dl_search *s, sc_world *delta, const double *centers, const double *grown, int n_new)
 {
-    int status = -1;
+    int status = -1, sorted;
     near_test *tests = NULL;
+    size_t tests_bytes = (size_t)(n_new > 0 ? n_new : 1) * sizeof(near_test);
     double margin = NEAR_MARGIN * s->p.step;
     candidate_list checked = {NULL, 0, 0};
-    key_list changed = {NULL, 0, 0};
+    candidate_list changed = {NULL, 0, 0};  /* keys only (near unused): the ends whose rhs must be recomputed */
     /* The checked nodes with an edge that can reach a new obstacle, in key order: the specification
      * looks at every checked node in key order, and those without such an edge do nothing.  They are
      * found by scanning the index box round each obstacle (each block it overlaps looked up once) or,
@@ -136,7 +184,7 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
     for (int n = 0; n < 26; n++)
         if (s->p.edge_cost[n] > longest)
             longest = s->p.edge_cost[n];
-    tests = (near_test *)malloc((size_t)(n_new > 0 ? n_new : 1) * sizeof(near_test));
+    tests = (near_test *)mem_grow(&s->mem, NULL, 0, tests_bytes);
     if (!tests)
         goto done;
     make_near_tests(s, centers, grown, n_new, margin, tests);
@@ -150,9 +198,11 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
             double reach = (grown[o] + longest) + margin;
             long long lo[3], hi[3];
             for (int axis = 0; axis < 3; axis++) {
-                double offset = centers[3 * o + axis] - s->p.anchor[axis];
-                lo[axis] = (long long)floor((offset - reach) / s->p.step) - 1;
-                hi[axis] = (long long)ceil((offset + reach) / s->p.step) + 1;
+                /* clamped (in floating point, before the conversion) to the indices a node can have */
+                double offset = centers[3 * o + axis] - s->p.anchor[axis], edge = (double)(LA_INDEX_SPAN + 2);
+                double low = floor((offset - reach) / s->p.step) - 1, high = ceil((offset + reach) / s->p.step) + 1;
+                lo[axis] = (long long)(low < -edge ? -edge : low > edge ? edge : low);
+                hi[axis] = (long long)(high < -edge ? -edge : high > edge ? edge : high);
             }
             /* the blocks the box overlaps, each looked up once, and their checked nodes inside it */
             long long blo[3], bhi[3];
@@ -163,6 +213,10 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
             for (long long bx = blo[0]; bx <= bhi[0]; bx++)
                 for (long long by = blo[1]; by <= bhi[1]; by++)
                     for (long long bz = blo[2]; bz <= bhi[2]; bz++) {
+                        if (clock_every(s->clock, &s->ticks, 256)) {
+                            status = 1;
+                            goto done;
+                        }
                         int b = block_find(&s->table, (bx << (2 * BITS)) | (by << BITS) | bz);
                         if (b < 0)
                             continue;
@@ -183,24 +237,36 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
                                         continue;
                                     long long key = (fi << (2 * BITS)) | (fj << BITS) | fk;
                                     unsigned int near = near_edges(s, key, d->mask, tests + o, 1);
-                                    if (near && candidates_push(&checked, key, near) < 0)
+                                    if (near && candidates_push(s, &checked, key, near) < 0)
                                         goto done;
                                 }
                     }
         }
     } else {
-        for (int b = 0; b < s->table.count; b++)
+        for (int b = 0; b < s->table.count; b++) {
+            if (clock_every(s->clock, &s->ticks, 64)) {
+                status = 1;
+                goto done;
+            }
             for (int slot = 0; slot < BLOCK_NODES; slot++) {
                 if (!(s->data[b].node[slot].flags & F_CHECKED))
                     continue;
                 long long key = key_of(&s->table, b * BLOCK_NODES + slot);
                 unsigned int near = near_edges(s, key, s->data[b].node[slot].mask, tests, n_new);
-                if (near && candidates_push(&checked, key, near) < 0)
+                if (near && candidates_push(s, &checked, key, near) < 0)
                     goto done;
             }
+        }
     }
-    sort_candidates(&checked);
+    if ((sorted = sort_candidates(s, &checked)) != 0) {
+        status = sorted;
+        goto done;
+    }
     for (long long c = 0; c < checked.len; c++) {
+        if (clock_every(s->clock, &s->ticks, 64)) {
+            status = 1;
+            goto done;
+        }
         long long key = checked.items[c].key;
         int id = find_node(s, key);
         unsigned int bits = NODE(s, id)->mask;
@@ -233,15 +299,19 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
             NODE(s, id)->mask &= ~(1u << n);
             long long other = key + OFFSET[n];
             int oid = find_node(s, other);
-            if (NODE(s, id)->bp == n && keys_push(&changed, key) < 0)
+            if (NODE(s, id)->bp == n && candidates_push(s, &changed, key, 0) < 0)
                 goto done;
             if (oid >= 0 && (NODE(s, oid)->flags & F_CHECKED))
                 NODE(s, oid)->mask &= ~(1u << (25 - n));
-            if (oid >= 0 && NODE(s, oid)->bp == 25 - n && keys_push(&changed, other) < 0)
+            if (oid >= 0 && NODE(s, oid)->bp == 25 - n && candidates_push(s, &changed, other, 0) < 0)
                 goto done;
         }
     }
     for (long long r = 0; r < s->region.len; r++) {
+        if (clock_every(s->clock, &s->ticks, 1024)) {
+            status = 1;
+            goto done;
+        }
         long long key = s->region.items[r];
         int id = find_node(s, key);
         if (!(NODE(s, id)->flags & F_REGION_VALID))
@@ -251,7 +321,7 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
         s->delta_points++;
         if (!sc_point_valid(delta, p)) {
             NODE(s, id)->flags &= (unsigned char)~F_REGION_VALID;
-            if (keys_push(&changed, key) < 0)
+            if (candidates_push(s, &changed, key, 0) < 0)
                 goto done;
         }
     }
@@ -259,17 +329,28 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
     for (int o = 0; o < n_new; o++) {
         if (goal_distance(&s->lp, centers + 3 * o) - grown[o] <= tail_ball + margin) {
             for (long long r = 0; r < s->region.len; r++) {
+                if (clock_every(s->clock, &s->ticks, 4096)) {
+                    status = 1;
+                    goto done;
+                }
                 int id = find_node(s, s->region.items[r]);
                 NODE(s, id)->flags &= (unsigned char)~F_TAIL_FAILED;
-                if (keys_push(&changed, s->region.items[r]) < 0)
+                if (candidates_push(s, &changed, s->region.items[r], 0) < 0)
                     goto done;
             }
             break;
         }
     }
-    sort_unique(&changed);
+    if ((sorted = sort_candidates(s, &changed)) != 0) {
+        status = sorted;
+        goto done;
+    }
     for (long long c = 0; c < changed.len; c++) {
-        long long key = changed.items[c];
+        if (clock_every(s->clock, &s->ticks, 64)) {
+            status = 1;
+            goto done;
+        }
+        long long key = changed.items[c].key;
         if (recompute(s, key) < 0)
             goto done;
         if (update_vertex(s, find_node(s, key), key) < 0)
@@ -277,8 +358,8 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
     }
     status = 0;
 done:
-    free(tests);
-    free(checked.items);
-    free(changed.items);
+    mem_free(&s->mem, tests, tests_bytes);
+    candidates_free(s, &checked);
+    candidates_free(s, &changed);
     return status;
 }

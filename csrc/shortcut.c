@@ -1,6 +1,6 @@
 /* Exact shortcutting in C; see shortcut.h and planners/spec/shortcut.py (the
  * specification: each function here has its namesake there). */
-#include "shortcut.h"
+#include "shortcut.h"  /* first: core_clock.h sets _POSIX_C_SOURCE */
 
 #include <math.h>
 #include <stdlib.h>
@@ -104,7 +104,14 @@ typedef struct {
     long long motions;
     unsigned char *visible;  /* pull's answers */
     long long visible_capacity;
+    core_clock *clock;       /* looked at before every vertex and every PULL_CHUNK motions */
 } shortcut;
+
+/* pull asks the motions from one vertex to all later ones in chunks of this many, looking at the clock
+ * between them: a long path's first vertex alone would otherwise be a long call */
+#define PULL_CHUNK 4096
+/* what the steps return when the clock stopped them */
+#define STOPPED 1
 
 static int clear(shortcut *s, const double p[3], const double q[3])
 {
@@ -112,7 +119,8 @@ static int clear(shortcut *s, const double p[3], const double q[3])
     return sc_motion_valid(s->w, p, q);
 }
 
-/* from each kept vertex, the farthest later vertex (within window; < 0: any) in exact line of sight */
+/* from each kept vertex, the farthest later vertex (within window; < 0: any) in exact line of sight:
+ * 0, -1 no memory, or STOPPED */
 static int pull(shortcut *s, const points *in, int window, points *out)
 {
     out->n = 0;
@@ -129,7 +137,12 @@ static int pull(shortcut *s, const points *in, int window, points *out)
             s->visible = visible;
             s->visible_capacity = count;
         }
-        sc_motions_from(s->w, ROW(in, here), ROW(in, here + 1), (int)count, s->visible);
+        for (long long from = 0; from < count; from += PULL_CHUNK) {
+            if (clock_stop(s->clock))
+                return STOPPED;
+            long long chunk = count - from < PULL_CHUNK ? count - from : PULL_CHUNK;
+            sc_motions_from(s->w, ROW(in, here), ROW(in, here + 1 + from), (int)chunk, s->visible + from);
+        }
         s->motions += count;
         long long reached = 0;  /* the next vertex is always in sight */
         for (long long k = count - 1; k >= 0; k--)
@@ -361,12 +374,15 @@ static int merge(shortcut *s, points *p, long long i)
     return 0;
 }
 
-static void relax(shortcut *s, points *p, int sweeps)
+/* 0, or STOPPED (every move made so far is valid: the path stays valid) */
+static int relax(shortcut *s, points *p, int sweeps)
 {
     double length = length_of(p);
     for (int sweep = 0; sweep < sweeps; sweep++) {
         double moved = 0.0;
         for (long long i = 1; i < p->n - 1; i++) {
+            if (clock_stop(s->clock))
+                return STOPPED;
             double step = relax_vertex(s, p, i);
             if (step > moved)
                 moved = step;
@@ -375,9 +391,10 @@ static void relax(shortcut *s, points *p, int sweeps)
         }
         double shorter = length_of(p);
         if (moved <= s->p->tolerance || length - shorter < s->p->min_sweep_gain * shorter)
-            return;
+            return 0;
         length = shorter;
     }
+    return 0;
 }
 
 /* [v + s (a - v), v + s (b - v)] for the largest s <= 1/2 that passes: 2 points, or 1 (v) */
@@ -409,12 +426,15 @@ static int deepest_cut(shortcut *s, const double a[3], const double v[3], const 
     return 1;
 }
 
+/* 0, -1 no memory, or STOPPED */
 static int cut_corners(shortcut *s, const points *in, double straight, points *out)
 {
     out->n = 0;
     if (points_push(out, ROW(in, 0)) < 0)
         return -1;
     for (long long i = 1; i < in->n - 1; i++) {
+        if (clock_stop(s->clock))
+            return STOPPED;
         double a[3];
         memcpy(a, ROW(out, out->n - 1), sizeof(a));
         const double *v = ROW(in, i), *b = ROW(in, i + 1);
@@ -432,33 +452,48 @@ static int cut_corners(shortcut *s, const points *in, double straight, points *o
     return points_push(out, ROW(in, in->n - 1));
 }
 
-int sp_shortcut(sc_world *w, const sp_params *params, const double *path, long long n, double **out,
-                long long *out_n, long long *motions)
+const char *sp_params_error(const sp_params *p)
 {
-    shortcut s = {w, params, 0, NULL, 0};
+    if (!(isfinite(p->tolerance) && p->tolerance > 0) || !(isfinite(p->relax_resolution) && p->relax_resolution > 0))
+        return "tolerance and relax_resolution must be finite and > 0";
+    if (!(isfinite(p->min_sweep_gain) && p->min_sweep_gain >= 0) || !(isfinite(p->min_pass_gain) && p->min_pass_gain >= 0)
+        || !(isfinite(p->corner_excess) && p->corner_excess >= 0))
+        return "min_sweep_gain, min_pass_gain and corner_excess must be finite and >= 0";
+    if (p->max_sweeps < 0 || p->max_sweeps > 1000 || p->pass_sweeps < 0 || p->pass_sweeps > 1000 || p->max_passes < 0
+        || p->max_passes > 1000)
+        return "max_sweeps, pass_sweeps and max_passes must be between 0 and 1000";
+    if (p->cut_halvings < 0 || p->cut_halvings > 64)
+        return "cut_halvings must be between 0 and 64";
+    if (p->pull_window < 1 && p->pull_window != -1)
+        return "pull_window must be >= 1, or -1 for no window";
+    return NULL;
+}
+
+int sp_shortcut(sc_world *w, const sp_params *params, const double *path, long long n, core_clock *clock,
+                double **out, long long *out_n, long long *motions)
+{
+    shortcut s = {w, params, 0, NULL, 0, clock};
     points current = {NULL, 0, 0}, other = {NULL, 0, 0}, refined = {NULL, 0, 0};
-    int status = -1;
+    int status = -1, step;
     *out = NULL;
     *out_n = 0;
     if (points_reserve(&current, n > 0 ? n : 1) < 0)
         goto done;
     memcpy(current.xyz, path, (size_t)n * 3 * sizeof(double));
     current.n = n;
+    /* every step below returns 0, -1 (no memory) or STOPPED; `step` keeps the first that is not 0 */
     if (n >= 3) {
-        if (pull(&s, &current, -1, &other) < 0)
-            goto done;
-        relax(&s, &other, params->max_sweeps);
-        if (pull(&s, &other, -1, &current) < 0)
-            goto done;
+        if ((step = pull(&s, &current, -1, &other)) != 0 || (step = relax(&s, &other, params->max_sweeps)) != 0
+            || (step = pull(&s, &other, -1, &current)) != 0)
+            goto stopped;
         double length = length_of(&current);
         for (int pass = 0; pass < params->max_passes; pass++) {
             if (current.n < 3)
                 break;
-            if (cut_corners(&s, &current, params->corner_excess * length, &other) < 0)
-                goto done;
-            relax(&s, &other, params->pass_sweeps);
-            if (pull(&s, &other, params->pull_window, &refined) < 0)
-                goto done;
+            if ((step = cut_corners(&s, &current, params->corner_excess * length, &other)) != 0
+                || (step = relax(&s, &other, params->pass_sweeps)) != 0
+                || (step = pull(&s, &other, params->pull_window, &refined)) != 0)
+                goto stopped;
             double shorter = length_of(&refined);
             if (!(shorter < length))
                 break;
@@ -475,6 +510,9 @@ int sp_shortcut(sc_world *w, const sp_params *params, const double *path, long l
     *out_n = current.n;
     current.xyz = NULL;
     status = 0;
+    goto done;
+stopped:
+    status = step < 0 ? -1 : clock->stopped;
 done:
     *motions = s.motions;
     free(current.xyz);

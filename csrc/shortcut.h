@@ -13,6 +13,7 @@
 #ifndef SHORTCUT_H
 #define SHORTCUT_H
 
+#include "core_clock.h"
 #include "sphere_checker.h"
 
 #ifdef __cplusplus
@@ -32,10 +33,16 @@ typedef struct {
     double min_pass_gain;     /* MIN_PASS_GAIN */
 } sp_params;
 
-/* Shortcut path (n rows of 3) in world w.  On success returns 0 and sets *out (malloc'd,
- * *out_n rows of 3); -1 when out of memory.  *motions gets the motion checks asked. */
-int sp_shortcut(sc_world *w, const sp_params *params, const double *path, long long n, double **out,
-                long long *out_n, long long *motions);
+/* NULL when params are in range, else what is wrong: tolerance and relax_resolution finite and > 0; the
+ * gains and corner_excess finite and >= 0; max_sweeps, pass_sweeps, max_passes 0 to 1000; cut_halvings
+ * 0 to 64; pull_window >= 1 (or -1: no window). */
+const char *sp_params_error(const sp_params *params);
+
+/* Shortcut path (n rows of 3, finite) in world w.  On success returns 0 and sets *out (malloc'd,
+ * *out_n rows of 3); -1 when out of memory; CLOCK_TIMEOUT or CLOCK_INTERRUPTED when `clock` stopped
+ * it (*out NULL: the caller keeps the path it had).  *motions gets the motion checks asked. */
+int sp_shortcut(sc_world *w, const sp_params *params, const double *path, long long n, core_clock *clock,
+                double **out, long long *out_n, long long *motions);
 
 #ifdef __cplusplus
 }

@@ -36,6 +36,7 @@ counts, slower.
 
 from __future__ import annotations
 
+import math
 import time
 from typing import Any, ClassVar
 
@@ -43,7 +44,7 @@ import numpy as np
 
 from spherebench.errors import ParameterError
 from spherebench.planner import Budget, ParamSpec, Planner, PlanResult, Problem, Status, invalid_endpoint
-from spherebench.planners.lattice.shortcut import shortcut_path
+from spherebench.planners.lattice.shortcut import shortcut_within
 from spherebench.validity import COMPILED, CORE, ValidityChecker
 
 # Packed lattice keys: each of i, j, k is offset by _BIAS and given _BITS bits,
@@ -51,6 +52,12 @@ from spherebench.validity import COMPILED, CORE, ValidityChecker
 _BITS = 21
 _BIAS = 1 << (_BITS - 1)
 _MASK = (1 << _BITS) - 1
+# The most lattice steps from the start a search may need (the key range, with room for the
+# neighbours of the outermost nodes and for rounding; the compiled core allows one more).
+INDEX_SPAN = _BIAS - 4
+
+# The default memory cap of every lattice search, in MiB (parameter memory_limit_mb).
+DEFAULT_MEMORY_LIMIT_MB = 2048
 
 # The 26 lattice directions, in a fixed order (x slowest): also the tie order of
 # the convergence phase.
@@ -100,6 +107,41 @@ def safety_condition_violations(world, step: float) -> list[str]:
     ]
 
 
+def check_lattice_ranges(name: str, problem: Problem, params: dict[str, Any]) -> None:
+    """ParameterError unless ``params`` keep a lattice search on ``problem`` inside its ranges.
+
+    ``step`` and ``threshold`` at most the arena's diameter; and the lattice, anchored at the
+    start, must reach the far side of the arena and the goal's convergence ball within
+    ``INDEX_SPAN`` steps: ``(|start - centre| + radius + convergence radius) / step <= INDEX_SPAN``
+    (the convergence radius is ``max(threshold, step)``, or the tolerance without convergence).
+    The compiled core enforces the same ranges itself (a ValueError).
+    """
+    boundary = problem.world.boundary
+    diameter = 2 * boundary.radius
+    step = params["step"]
+    for key in ("step", "threshold"):
+        if params[key] > diameter:
+            raise ParameterError(
+                f"{name}: parameter {key} must be <= the arena's diameter {diameter:g}, got {params[key]:g}"
+            )
+    convergence_radius = max(params["threshold"], step) if params["accurate_convergence"] else params["tolerance"]
+    offset = problem.start - np.asarray(boundary.center, dtype=float)
+    extent = math.sqrt((offset[0] ** 2 + offset[1] ** 2) + offset[2] ** 2) + boundary.radius + convergence_radius
+    if extent / step > INDEX_SPAN:
+        raise ParameterError(
+            f"{name}: step {step:g} is too small for this arena: the lattice would need "
+            f"{extent / step:.0f} steps from the start (at most {INDEX_SPAN}); use step >= {extent / INDEX_SPAN:.3g}"
+        )
+
+
+def memory_message(params: dict[str, Any], expanded: int) -> str:
+    """The message of a search that reached its memory cap."""
+    return (
+        f"memory cap reached: the search stopped at memory_limit_mb={params['memory_limit_mb']} MiB after "
+        f"{expanded} expansions (raise it with bench run --memory-limit MB, or use a coarser step)"
+    )
+
+
 class ModifiedAStar(Planner):
     """Modified A* on a 26-connected lattice anchored at the start.
 
@@ -138,8 +180,10 @@ class ModifiedAStar(Planner):
     name = "astar"
     PARAMS: ClassVar[tuple[ParamSpec, ...]] = (
         ParamSpec("step", 0.5, low=0.0, low_inclusive=False, doc="lattice spacing (world units)"),
-        ParamSpec("weight", 2.0, low=1.0, doc="f = g + weight*h; 2 is the paper's F*"),
-        ParamSpec("threshold", 1.0, low=0.0, doc="goal distance that starts accurate convergence"),
+        ParamSpec("weight", 2.0, low=1.0, high=100.0, doc="f = g + weight*h; 2 is the paper's F*"),
+        ParamSpec(
+            "threshold", 1.0, low=0.0, doc="goal distance that starts accurate convergence (at most the arena's diameter)"
+        ),
         ParamSpec(
             "tolerance",
             None,
@@ -150,6 +194,14 @@ class ModifiedAStar(Planner):
         ParamSpec("accurate_convergence", True, kind=bool, doc="the paper's convergence phase on/off"),
         ParamSpec(
             "shortcut", False, kind=bool, doc="exact shortcutting after the search (planners/lattice/shortcut.py)"
+        ),
+        ParamSpec(
+            "memory_limit_mb",
+            DEFAULT_MEMORY_LIMIT_MB,
+            kind=int,
+            low=1,
+            high=1 << 20,
+            doc="memory cap of the search (MiB): reaching it ends the run with status error",
         ),
     )
     asymptotically_optimal = False
@@ -166,12 +218,7 @@ class ModifiedAStar(Planner):
                 f"{self.name}: tolerance {params['tolerance']:g} exceeds the world's goal_tolerance "
                 f"{problem.goal_tolerance:g}; its paths would not count as reaching the goal"
             )
-        radius = problem.world.boundary.radius
-        if 2 * radius / params["step"] >= _BIAS - 2:
-            raise ParameterError(
-                f"{self.name}: step {params['step']:g} is too small for a boundary of radius "
-                f"{radius:g} (at most {_BIAS - 2} lattice steps per axis)"
-            )
+        check_lattice_ranges(self.name, problem, params)
         return params
 
     def warnings(self, problem: Problem) -> list[str]:
@@ -202,7 +249,9 @@ class ModifiedAStar(Planner):
         status, path, message = search.run()
         solve_time_s = time.perf_counter() - search_start  # OMPL's measure: the search, without the set-up
         if params["shortcut"] and status is Status.EXACT and path is not None:
-            path = shortcut_path(world, checker, path)
+            path, finished = shortcut_within(world, checker, path, clock_start + budget.time_limit_s)
+            if not finished:
+                message = "the time limit stopped the shortcutting: the path is the search's, not shortened"
         elapsed = time.perf_counter() - clock_start
         solved = status is Status.EXACT
         return PlanResult(
@@ -244,6 +293,7 @@ class _Search:
         self.convergence = params["accurate_convergence"]
         self.convergence_radius = max(params["threshold"], self.step) if self.convergence else tolerance
         self.deadline = deadline
+        self.params = params
         self.expanded = 0
         self.generated = 0
         self.convergence_steps = 0
@@ -256,7 +306,7 @@ class _Search:
         if invalid is not None:
             return invalid[0], None, invalid[1]
         h_start = float(np.linalg.norm(self.goal - self.start))
-        status, path, self.expanded, self.generated, self.convergence_steps = CORE.lattice_astar(
+        status, path, self.expanded, self.generated, self.convergence_steps, self.peak_bytes = CORE.lattice_astar(
             checker.core,
             self.start.tolist(),
             self.goal.tolist(),
@@ -268,11 +318,18 @@ class _Search:
             h_start,
             self.edge_costs.tolist(),
             self.deadline - time.perf_counter(),
+            self.params["memory_limit_mb"],
         )
+        return self.outcome(status, path)
+
+    def outcome(self, status: str, path) -> tuple[Status, np.ndarray | None, str]:
+        """The core's answer as ``run`` returns it."""
         if status == "exact":
             return Status.EXACT, np.frombuffer(path, dtype=float).reshape(-1, 3), ""
         if status == "timeout":
             return Status.TIMEOUT, None, self.timeout_message()
+        if status == "memory":
+            return Status.ERROR, None, memory_message(self.params, self.expanded)
         return Status.INFEASIBLE, None, self.infeasible_message()
 
     def timeout_message(self) -> str:
@@ -291,7 +348,7 @@ class OriginalAStar(ModifiedAStar):
 
     name = "astar-w1"
     PARAMS = tuple(
-        ParamSpec("weight", 1.0, low=1.0, doc="f = g + weight*h; 1 is the original F")
+        ParamSpec("weight", 1.0, low=1.0, high=100.0, doc="f = g + weight*h; 1 is the original F")
         if spec.name == "weight"
         else spec
         for spec in ModifiedAStar.PARAMS

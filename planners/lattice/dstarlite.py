@@ -39,10 +39,12 @@ from typing import Any, ClassVar
 import numpy as np
 
 from spherebench.planner import Budget, ParamSpec, PlanResult, Problem, Status, invalid_endpoint
-from spherebench.planners.lattice.astar import _DIRECTION_LENGTHS, ModifiedAStar
+from spherebench.planners.lattice.astar import _DIRECTION_LENGTHS, ModifiedAStar, memory_message
 from spherebench.planners.spec.dstarlite import EXACT, TIMEOUT, ReferenceDStarLite
 from spherebench.validity import COMPILED, CORE, ValidityChecker
 from spherebench.world import World
+
+MEMORY = "memory"  # the compiled search's status when it reached its memory cap (the search is released)
 
 
 class DStarLite(ModifiedAStar):
@@ -65,7 +67,9 @@ class DStarLite(ModifiedAStar):
 
     name = "dstarlite"
     PARAMS: ClassVar[tuple[ParamSpec, ...]] = tuple(
-        spec for spec in ModifiedAStar.PARAMS if spec.name in ("step", "threshold", "tolerance", "accurate_convergence")
+        spec
+        for spec in ModifiedAStar.PARAMS
+        if spec.name in ("step", "threshold", "tolerance", "accurate_convergence", "memory_limit_mb")
     )
 
     def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
@@ -96,7 +100,11 @@ class DStarLiteSession:
         self.goal = problem.goal
         edge_costs = self.step * _DIRECTION_LENGTHS
         search_type = _search_type(reference)
-        self.search: Any = search_type(self.anchor, self.goal, self.step, self.tolerance, radius, edge_costs)
+        arguments = (self.anchor, self.goal, self.step, self.tolerance, radius, edge_costs)
+        if search_type is _CompiledDStarLite:  # the specification has no memory cap
+            self.search: Any = _CompiledDStarLite(*arguments, memory_limit_mb=self.params["memory_limit_mb"])
+        else:
+            self.search = search_type(*arguments)
         self.known: set[tuple] = set()
         self.checker: ValidityChecker | None = None
         self.started = False
@@ -144,6 +152,9 @@ class DStarLiteSession:
         if status == TIMEOUT:
             message = f"time limit reached after {search.expanded - counts[0]} expansions"
             return self._result(Status.TIMEOUT, None, message, clock_start, solve_time_s, checks, counts)
+        if status == MEMORY:
+            message = memory_message(self.params, search.expanded - counts[0])
+            return self._result(Status.ERROR, None, message, clock_start, solve_time_s, checks, counts)
         message = (
             f"no lattice path at step {self.step:g}: no goal node can be reached from the robot's node "
             "on the known world; a smaller step may find one"
@@ -177,7 +188,9 @@ class _CompiledDStarLite:
     from both.  It asks the checkers' compiled cores and adds to their counters.
     """
 
-    def __init__(self, anchor, goal, step: float, tolerance: float, convergence_radius: float, edge_costs):
+    def __init__(
+        self, anchor, goal, step: float, tolerance: float, convergence_radius: float, edge_costs, *, memory_limit_mb
+    ):
         self.core = CORE.DStarLite(
             np.asarray(anchor, dtype=float).tolist(),
             np.asarray(goal, dtype=float).tolist(),
@@ -185,6 +198,7 @@ class _CompiledDStarLite:
             float(tolerance),
             float(convergence_radius),
             np.asarray(edge_costs, dtype=float).tolist(),
+            float(memory_limit_mb),
         )
         self.expanded = self.generated = self.convergence_steps = 0
         self.lattice_count = 0

@@ -39,6 +39,9 @@ compiled core the specification itself runs: the same path and counts, slower.
 
 from __future__ import annotations
 
+import math
+import time
+
 import numpy as np
 
 from spherebench.planners.spec import shortcut as spec
@@ -48,9 +51,22 @@ from spherebench.world import World
 
 def shortcut_path(world: World, checker: ValidityChecker, path: np.ndarray) -> np.ndarray:
     """``path`` (n, 3), a valid path in ``world``, shortcut: (m, 3) float."""
+    return shortcut_within(world, checker, path, None)[0]
+
+
+def shortcut_within(
+    world: World, checker: ValidityChecker, path: np.ndarray, deadline: float | None
+) -> tuple[np.ndarray, bool]:
+    """``shortcut_path`` stopped at ``deadline`` (a ``time.perf_counter()`` value; None: no limit).
+
+    Returns (path, finished): the shortcut path and True, or ``path`` itself and False when the
+    deadline came first (the compiled core looks at the clock between steps; the plain-Python
+    specification, used without it, is not stopped).
+    """
     points = np.ascontiguousarray(path, dtype=float).reshape(-1, 3)
     if not COMPILED:
-        return np.array(spec.reference_shortcut(world, checker, points.tolist()), dtype=float).reshape(-1, 3)
+        return np.array(spec.reference_shortcut(world, checker, points.tolist()), dtype=float).reshape(-1, 3), True
+    time_left_s = math.inf if deadline is None else deadline - time.perf_counter()
     shortened = CORE.shortcut(
         checker.core,
         points,
@@ -64,5 +80,8 @@ def shortcut_path(world: World, checker: ValidityChecker, path: np.ndarray) -> n
         spec.PULL_WINDOW,
         spec.MAX_PASSES,
         spec.MIN_PASS_GAIN,
+        time_left_s,
     )
-    return np.frombuffer(shortened, dtype=float).reshape(-1, 3)
+    if shortened is None:
+        return points, False
+    return np.frombuffer(shortened, dtype=float).reshape(-1, 3), True

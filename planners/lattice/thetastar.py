@@ -109,7 +109,7 @@ class _ThetaSearch(_Search):
         invalid = invalid_endpoint(checker.point_valid, self.problem)
         if invalid is not None:
             return invalid[0], None, invalid[1]
-        status, path, self.expanded, self.generated, self.convergence_steps = CORE.lattice_thetastar(
+        status, path, self.expanded, self.generated, self.convergence_steps, self.peak_bytes = CORE.lattice_thetastar(
             checker.core,
             self.start.tolist(),
             self.goal.tolist(),
@@ -121,12 +121,9 @@ class _ThetaSearch(_Search):
             start_distance(self.start, self.goal),
             self.edge_costs.tolist(),
             self.deadline - time.perf_counter(),
+            self.params["memory_limit_mb"],
         )
-        if status == "exact":
-            return Status.EXACT, np.frombuffer(path, dtype=float).reshape(-1, 3), ""
-        if status == "timeout":
-            return Status.TIMEOUT, None, self.timeout_message()
-        return Status.INFEASIBLE, None, self.infeasible_message()
+        return self.outcome(status, path)
 
 
 LATTICE_VARIANTS: tuple[type[Planner], ...] = (ShortcutAStar, LazyThetaStar, ShortcutLazyThetaStar)
