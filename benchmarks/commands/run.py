@@ -76,6 +76,14 @@ def add_parser(subparsers) -> None:
         help="set a planner parameter, e.g. astar.step=0.25 (repeatable; overrides the world file)",
     )
     parser.add_argument(
+        "--memory-limit",
+        type=options.positive_int,
+        default=None,
+        metavar="MB",
+        help="memory cap of every lattice planner's search in MiB (their parameter memory_limit_mb, default "
+        "2048); a search that reaches it ends with status error. --param PLANNER.memory_limit_mb=... wins",
+    )
+    parser.add_argument(
         "--objective",
         choices=("length", "clearance"),
         default=None,
@@ -157,6 +165,7 @@ class RunRequest:
     report_path: str | None = None
     cluster: Any = None  # --scheduler: an open spherebench.benchmarks.running.cluster.client.ClusterSession
     sensing: SensingOptions | None = None  # --sensing R
+    memory_limit_mb: int | None = None  # --memory-limit MB
 
     @property
     def settings(self) -> dict[str, Any]:
@@ -172,6 +181,7 @@ class RunRequest:
             "objective": self.objective or "length",
             "simplify": None if self.simplify is None else {"smooth": self.simplify.smooth},
             "sensing_radius": None if self.sensing is None else self.sensing.radius,
+            "memory_limit_mb": self.memory_limit_mb,
         }
 
 
@@ -191,6 +201,9 @@ def build_request(args: argparse.Namespace) -> RunRequest:
     worlds = options.load_worlds(args.worlds)
     planners = options.parse_planner_list(args.planners, DEFAULT_PLANNERS)
     overrides = options.parse_param_overrides(args.param)
+    memory_limit_mb = getattr(args, "memory_limit", None)
+    if memory_limit_mb is not None:
+        overrides = with_memory_limit(planners, overrides, memory_limit_mb)
     options.check_planner_params(worlds, planners, overrides)
     if args.smooth and not args.simplify:
         raise UsageError("--smooth: only with --simplify")
@@ -241,7 +254,18 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         report_path=args.report,
         cluster=cluster,
         sensing=sensing,
+        memory_limit_mb=memory_limit_mb,
     )
+
+
+def with_memory_limit(planners: list[str], overrides: dict[str, dict[str, Any]], limit_mb: int) -> dict[str, dict[str, Any]]:
+    """``overrides`` with memory_limit_mb=limit_mb for every planner of the run that has that parameter
+    (the lattice planners), unless ``--param`` set it for that planner."""
+    updated = {name: dict(values) for name, values in overrides.items()}
+    for name in planners:
+        if any(spec.name == "memory_limit_mb" for spec in make_planner(name).PARAMS):
+            updated.setdefault(name, {}).setdefault("memory_limit_mb", limit_mb)
+    return updated
 
 
 def notices(request: RunRequest) -> list[str]:
