@@ -29,7 +29,8 @@ static void make_tables(void)
                 if (!dx && !dy && !dz)
                     continue;
                 DIR[n][0] = dx; DIR[n][1] = dy; DIR[n][2] = dz;
-                OFFSET[n] = ((long long)dx << (2 * BITS)) + ((long long)dy << BITS) + dz;
+                /* products, not shifts: a left shift of a negative value is undefined */
+                OFFSET[n] = (long long)dx * (1LL << (2 * BITS)) + (long long)dy * (1LL << BITS) + dz;
                 n++;
             }
     tables_ready = 1;

@@ -28,14 +28,20 @@ pytestmark = pytest.mark.skipif(not COMPILED, reason="the compiled core is not b
 
 LATE_S = 0.1  # slack over a time limit, for a shared machine (see the module docstring)
 LATTICE = ("astar", "astar-w1", "astar-sc", "thetastar", "thetastar-sc", "dstarlite")
-EDGES = (0.5 * np.linalg.norm(np.array([(x, y, z) for x in (-1, 0, 1) for y in (-1, 0, 1) for z in (-1, 0, 1)
-                                        if (x, y, z) != (0, 0, 0)]), axis=1)).tolist()
+EDGES = (
+    0.5
+    * np.linalg.norm(
+        np.array([(x, y, z) for x in (-1, 0, 1) for y in (-1, 0, 1) for z in (-1, 0, 1) if (x, y, z) != (0, 0, 0)]),
+        axis=1,
+    )
+).tolist()
 
 
 def big_arena(radius=1000.0):
     """A large arena with a ball between start and goal: a tiny step makes an enormous search."""
-    return make_world([((0.0, 0.0, 0.0), 0.4 * radius)], radius=radius, start=(-0.9 * radius, 0, 0),
-                      goal=(0.9 * radius, 0, 0))
+    return make_world(
+        [((0.0, 0.0, 0.0), 0.4 * radius)], radius=radius, start=(-0.9 * radius, 0, 0), goal=(0.9 * radius, 0, 0)
+    )
 
 
 # ------------------------------------------------------------------ ranges
@@ -73,9 +79,23 @@ def test_the_key_range_rule_admits_the_smallest_step_it_names():
 
 def test_bench_run_refuses_a_threshold_beyond_the_diameter_in_one_line(tmp_path):
     done = subprocess.run(
-        [sys.executable, "-m", "spherebench.benchmarks", "run", str(REPO / "worlds" / "crowded.json"),
-         "--planners", "dstarlite", "--param", "dstarlite.threshold=1e9", "--runs", "1"],
-        capture_output=True, text=True, timeout=120, cwd=tmp_path,
+        [
+            sys.executable,
+            "-m",
+            "spherebench.benchmarks",
+            "run",
+            str(REPO / "worlds" / "crowded.json"),
+            "--planners",
+            "dstarlite",
+            "--param",
+            "dstarlite.threshold=1e9",
+            "--runs",
+            "1",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        cwd=tmp_path,
     )
     assert done.returncode == 2
     lines = done.stderr.strip().splitlines()
@@ -83,9 +103,19 @@ def test_bench_run_refuses_a_threshold_beyond_the_diameter_in_one_line(tmp_path)
 
 
 def astar_arguments(checker, **changes):
-    arguments = dict(checker=checker, start=[-5.0, 0, 0], goal=[5.0, 0, 0], step=0.5, weight=2.0,
-                     convergence_radius=1.0, tolerance=0.02, convergence=True, h_start=10.0, edge_costs=EDGES,
-                     time_left_s=1.0)
+    arguments = dict(
+        checker=checker,
+        start=[-5.0, 0, 0],
+        goal=[5.0, 0, 0],
+        step=0.5,
+        weight=2.0,
+        convergence_radius=1.0,
+        tolerance=0.02,
+        convergence=True,
+        h_start=10.0,
+        edge_costs=EDGES,
+        time_left_s=1.0,
+    )
     arguments.update(changes)
     return arguments
 
@@ -149,8 +179,9 @@ def test_checker_and_shortcut_refuse_non_finite_input():
         CORE.Checker([], 0.0, (0.0, 0, 0), math.inf, 10.0, 1e-5)
     checker = ValidityChecker(make_world()).core
     with pytest.raises(ValueError, match="finite"):
-        CORE.shortcut(checker, np.array([[0.0, 0, 0], [math.nan, 0, 0]]), 1e-8, 2**-12, 20, 3, 1e-7, 8, 1e-6, 8, 6,
-                      1e-4)
+        CORE.shortcut(
+            checker, np.array([[0.0, 0, 0], [math.nan, 0, 0]]), 1e-8, 2**-12, 20, 3, 1e-7, 8, 1e-6, 8, 6, 1e-4
+        )
     with pytest.raises(ValueError, match="cut_halvings"):
         CORE.shortcut(checker, np.zeros((2, 3)), 1e-8, 2**-12, 20, 3, 1e-7, 10**6, 1e-6, 8, 6, 1e-4)
 
@@ -208,8 +239,9 @@ def test_the_cap_bounds_the_resident_size(tmp_path):
         print(result.status.value, (after - before) // 1024)
         """
     )
-    done = subprocess.run([sys.executable, "-c", script, str(REPO / "tests")], capture_output=True, text=True,
-                          timeout=300)
+    done = subprocess.run(
+        [sys.executable, "-c", script, str(REPO / "tests")], capture_output=True, text=True, timeout=300
+    )
     assert done.returncode == 0, done.stderr
     status, grown_mib = done.stdout.split()
     assert status == "error"
@@ -219,10 +251,29 @@ def test_the_cap_bounds_the_resident_size(tmp_path):
 def test_bench_run_memory_limit_sets_every_lattice_planner_and_is_recorded(tmp_path):
     out = tmp_path / "r.json"
     done = subprocess.run(
-        [sys.executable, "-m", "spherebench.benchmarks", "run", str(REPO / "worlds" / "crowded.json"),
-         "--planners", "astar,dstarlite,rrtconnect", "--memory-limit", "1", "--param", "astar.memory_limit_mb=3",
-         "--runs", "1", "--time-limit", "0.5", "--json", str(out), "--quiet"],
-        capture_output=True, text=True, timeout=300,
+        [
+            sys.executable,
+            "-m",
+            "spherebench.benchmarks",
+            "run",
+            str(REPO / "worlds" / "crowded.json"),
+            "--planners",
+            "astar,dstarlite,rrtconnect",
+            "--memory-limit",
+            "1",
+            "--param",
+            "astar.memory_limit_mb=3",
+            "--runs",
+            "1",
+            "--time-limit",
+            "0.5",
+            "--json",
+            str(out),
+            "--quiet",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert done.returncode in (0, 1), done.stderr
     import json
@@ -264,7 +315,7 @@ def test_the_shortcut_holds_the_budget():
 
 
 def _interrupt_after(seconds):
-    """Raise KeyboardInterrupt from a SIGALRM handler after ``seconds``; returns the list the handler's delay lands in."""
+    """Raise KeyboardInterrupt from a SIGALRM handler after ``seconds``; returns where its delay is put."""
     delays = []
     due = time.perf_counter() + seconds
 

@@ -258,7 +258,9 @@ def build_request(args: argparse.Namespace) -> RunRequest:
     )
 
 
-def with_memory_limit(planners: list[str], overrides: dict[str, dict[str, Any]], limit_mb: int) -> dict[str, dict[str, Any]]:
+def with_memory_limit(
+    planners: list[str], overrides: dict[str, dict[str, Any]], limit_mb: int
+) -> dict[str, dict[str, Any]]:
     """``overrides`` with memory_limit_mb=limit_mb for every planner of the run that has that parameter
     (the lattice planners), unless ``--param`` set it for that planner."""
     updated = {name: dict(values) for name, values in overrides.items()}

@@ -182,7 +182,10 @@ class ModifiedAStar(Planner):
         ParamSpec("step", 0.5, low=0.0, low_inclusive=False, doc="lattice spacing (world units)"),
         ParamSpec("weight", 2.0, low=1.0, high=100.0, doc="f = g + weight*h; 2 is the paper's F*"),
         ParamSpec(
-            "threshold", 1.0, low=0.0, doc="goal distance that starts accurate convergence (at most the arena's diameter)"
+            "threshold",
+            1.0,
+            low=0.0,
+            doc="goal distance that starts accurate convergence (at most the arena's diameter)",
         ),
         ParamSpec(
             "tolerance",
