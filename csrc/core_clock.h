@@ -9,7 +9,7 @@
 #define CORE_CLOCK_H
 
 #ifndef _POSIX_C_SOURCE
-#define _POSIX_C_SOURCE 199309L /* clock_gettime under -std=c99 */
+#define _POSIX_C_SOURCE 200112L /* clock_gettime and pthreads under -std=c99 */
 #endif
 
 #ifdef _WIN32

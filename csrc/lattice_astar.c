@@ -75,11 +75,41 @@ static void *mem_grow(la_memory *m, void *p, size_t old_bytes, size_t new_bytes)
     return q;
 }
 
+/* Giving a large block back to the kernel takes time: unmapping 600 MB of touched pages took 90 ms
+ * here, after a search had stopped at its deadline.  Blocks of RELEASE_LATER bytes or more are freed by
+ * a detached thread instead, so that a call returns at its deadline (the thread needs no lock: it only
+ * calls free).  Without threads, or when one cannot start, they are freed at once. */
+#define RELEASE_LATER ((size_t)32 << 20)
+#ifndef _WIN32
+#include <pthread.h>
+static void *free_block(void *p)
+{
+    free(p);
+    return NULL;
+}
+#endif
+
+static void give_back(void *p, size_t bytes)
+{
+#ifndef _WIN32
+    pthread_t thread;
+    pthread_attr_t attributes;
+    if (bytes >= RELEASE_LATER && pthread_attr_init(&attributes) == 0) {
+        int started = pthread_attr_setdetachstate(&attributes, PTHREAD_CREATE_DETACHED) == 0
+                      && pthread_create(&thread, &attributes, free_block, p) == 0;
+        pthread_attr_destroy(&attributes);
+        if (started)
+            return;
+    }
+#endif
+    free(p);
+}
+
 static void mem_free(la_memory *m, void *p, size_t bytes)
 {
     if (!p)
         return;
-    free(p);
+    give_back(p, bytes);
     m->used -= bytes;
 }
 
