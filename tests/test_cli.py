@@ -123,6 +123,7 @@ def test_results_file_has_the_contract_fields(crowded_run):
         "tolerance": 0.02,
         "accurate_convergence": True,
         "shortcut": False,
+        "memory_limit_mb": 2048,
     }
     assert all(r["graph_states"] > 0 and r["expanded"] is None for r in runs if r["planner"] == "rrtstar")
 
@@ -249,7 +250,7 @@ def test_bad_world_one_line_exit_2_nothing_written(tmp_path, name):
         (["--json", "/nonexistent-folder/r.json"], "does not exist"),
         # parameters that cannot serve this world, and parameters of a planner that is not run
         (["--param", "astar.tolerance=0.5"], "tolerance 0.5 exceeds the world's goal_tolerance 0.02"),
-        (["--param", "astar.step=1e-9"], "step 1e-09 is too small for a boundary of radius 10"),
+        (["--param", "astar.step=1e-9"], "step 1e-09 is too small for this arena"),
         (["--planners", "astar", "--param", "rrt.range=-1"], "rrt: parameter range must be >= 0.0"),
     ],
 )
