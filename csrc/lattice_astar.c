@@ -1,30 +1,11 @@
 /* The modified A* in C; see lattice_astar.h and planners/spec/astar.py. */
-#define _POSIX_C_SOURCE 199309L  /* clock_gettime under -std=c99 */
+#include "core_clock.h"  /* first: it sets _POSIX_C_SOURCE for clock_gettime */
 #include "lattice_astar.h"
 
 #include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-
-#ifdef _WIN32
-#include <windows.h>
-static double now_s(void)
-{
-    LARGE_INTEGER count, frequency;
-    QueryPerformanceCounter(&count);
-    QueryPerformanceFrequency(&frequency);
-    return (double)count.QuadPart / (double)frequency.QuadPart;
-}
-#else
-#include <time.h>
-static double now_s(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-#endif
 
 /* Packed keys exactly as planners/lattice/astar.py packs them: 21 bits per axis, biased. */
 #define BITS 21
@@ -48,7 +29,8 @@ static void make_tables(void)
                 if (!dx && !dy && !dz)
                     continue;
                 DIR[n][0] = dx; DIR[n][1] = dy; DIR[n][2] = dz;
-                OFFSET[n] = ((long long)dx << (2 * BITS)) + ((long long)dy << BITS) + dz;
+                /* products, not shifts: a left shift of a negative value is undefined */
+                OFFSET[n] = (long long)dx * (1LL << (2 * BITS)) + (long long)dy * (1LL << BITS) + dz;
                 n++;
             }
     tables_ready = 1;
@@ -57,6 +39,78 @@ static void make_tables(void)
 static long long pack(long long i, long long j, long long k)
 {
     return ((i + BIAS) << (2 * BITS)) | ((j + BIAS) << BITS) | (k + BIAS);
+}
+
+/* ------------------------------------------------------------------ the memory cap
+ *
+ * Every table, heap and list a search grows is allocated through mem_grow, which refuses (and sets
+ * `reached`) a growth that would take what the search holds past its cap.  realloc may hold the old
+ * and the new block at once while it copies, so a growth counts both: the cap bounds the peak.
+ */
+
+typedef struct {
+    size_t used, peak, limit;
+    int reached;
+} la_memory;
+
+static la_memory memory_cap(double limit_bytes)
+{
+    la_memory m = {0, 0, (size_t)limit_bytes, 0};
+    return m;
+}
+
+/* realloc(p, new_bytes) for a block of old_bytes (0 for a new one), within the cap; NULL when refused */
+static void *mem_grow(la_memory *m, void *p, size_t old_bytes, size_t new_bytes)
+{
+    if (new_bytes > m->limit || m->used > m->limit - new_bytes) {
+        m->reached = 1;
+        return NULL;
+    }
+    void *q = realloc(p, new_bytes ? new_bytes : 1);
+    if (!q)
+        return NULL;
+    if (m->used + new_bytes > m->peak)
+        m->peak = m->used + new_bytes;
+    m->used = m->used - old_bytes + new_bytes;
+    return q;
+}
+
+/* Giving a large block back to the kernel takes time: unmapping 600 MB of touched pages took 90 ms
+ * here, after a search had stopped at its deadline.  Blocks of RELEASE_LATER bytes or more are freed by
+ * a detached thread instead, so that a call returns at its deadline (the thread needs no lock: it only
+ * calls free).  Without threads, or when one cannot start, they are freed at once. */
+#define RELEASE_LATER ((size_t)32 << 20)
+#ifndef _WIN32
+#include <pthread.h>
+static void *free_block(void *p)
+{
+    free(p);
+    return NULL;
+}
+#endif
+
+static void give_back(void *p, size_t bytes)
+{
+#ifndef _WIN32
+    pthread_t thread;
+    pthread_attr_t attributes;
+    if (bytes >= RELEASE_LATER && pthread_attr_init(&attributes) == 0) {
+        int started = pthread_attr_setdetachstate(&attributes, PTHREAD_CREATE_DETACHED) == 0
+                      && pthread_create(&thread, &attributes, free_block, p) == 0;
+        pthread_attr_destroy(&attributes);
+        if (started)
+            return;
+    }
+#endif
+    free(p);
+}
+
+static void mem_free(la_memory *m, void *p, size_t bytes)
+{
+    if (!p)
+        return;
+    give_back(p, bytes);
+    m->used -= bytes;
 }
 
 /* ------------------------------------------------------------------ nodes, in blocks
@@ -90,6 +144,7 @@ typedef struct {
     int slot_bits;
     long long last_key;            /* one-entry memo of the last block looked up */
     int last_index;
+    la_memory *mem;
 } node_table;
 
 /* node id = block index * BLOCK_NODES + slot */
@@ -118,16 +173,19 @@ static unsigned long long slot_of(const node_table *t, long long block_key)
     return ((unsigned long long)block_key * 0x9E3779B97F4A7C15ULL) >> (64 - t->slot_bits);
 }
 
-static int table_init(node_table *t)
+static int table_init(node_table *t, la_memory *mem)
 {
+    t->mem = mem;
     t->count = 0;
     t->capacity = 64;
     t->slot_bits = 8;
     t->slot_mask = (1ULL << t->slot_bits) - 1;
     t->last_key = -1;
     t->last_index = -1;
-    t->blocks = (block *)malloc((size_t)t->capacity * sizeof(block));
-    t->slots = (int *)malloc(((size_t)t->slot_mask + 1) * sizeof(int));
+    t->slots = NULL;
+    t->blocks = (block *)mem_grow(mem, NULL, 0, (size_t)t->capacity * sizeof(block));
+    if (t->blocks)
+        t->slots = (int *)mem_grow(mem, NULL, 0, ((size_t)t->slot_mask + 1) * sizeof(int));
     if (!t->blocks || !t->slots)
         return -1;
     memset(t->slots, 0xff, ((size_t)t->slot_mask + 1) * sizeof(int));
@@ -136,8 +194,10 @@ static int table_init(node_table *t)
 
 static void table_free(node_table *t)
 {
-    free(t->blocks);
-    free(t->slots);
+    mem_free(t->mem, t->blocks, (size_t)t->capacity * sizeof(block));
+    mem_free(t->mem, t->slots, ((size_t)t->slot_mask + 1) * sizeof(int));
+    t->blocks = NULL;
+    t->slots = NULL;
 }
 
 static int block_find(node_table *t, long long block_key)
@@ -162,11 +222,11 @@ static int grow_slots(node_table *t)
 {
     int bits = t->slot_bits + 1;
     unsigned long long size = 1ULL << bits;
-    int *slots = (int *)malloc((size_t)size * sizeof(int));
+    int *slots = (int *)mem_grow(t->mem, NULL, 0, (size_t)size * sizeof(int));
     if (!slots)
         return -1;
     memset(slots, 0xff, (size_t)size * sizeof(int));
-    free(t->slots);
+    mem_free(t->mem, t->slots, ((size_t)t->slot_mask + 1) * sizeof(int));
     t->slots = slots;
     t->slot_bits = bits;
     t->slot_mask = size - 1;
@@ -185,7 +245,8 @@ static int block_add(node_table *t, long long block_key)
     if (t->count == t->capacity) {
         if (t->capacity >= (int)((1LL << ID_BITS) >> (3 * BLOCK_BITS)) / 2)
             return -1;
-        block *grown = (block *)realloc(t->blocks, (size_t)t->capacity * 2 * sizeof(block));
+        block *grown = (block *)mem_grow(t->mem, t->blocks, (size_t)t->capacity * sizeof(block),
+                                         (size_t)t->capacity * 2 * sizeof(block));
         if (!grown)
             return -1;
         t->blocks = grown;
@@ -230,7 +291,15 @@ typedef struct {
 typedef struct {
     entry *items;
     size_t size, capacity;
+    la_memory *mem;
 } heap;
+
+static void heap_free(heap *q)
+{
+    mem_free(q->mem, q->items, q->capacity * sizeof(entry));
+    q->items = NULL;
+    q->size = q->capacity = 0;
+}
 
 /* Python's tuple order on (f, h, counter, key) */
 static int before(const entry *a, const entry *b)
@@ -246,7 +315,7 @@ static int heap_push(heap *q, entry e)
 {
     if (q->size == q->capacity) {
         size_t capacity = q->capacity ? 2 * q->capacity : 1024;
-        entry *items = (entry *)realloc(q->items, capacity * sizeof(entry));
+        entry *items = (entry *)mem_grow(q->mem, q->items, q->capacity * sizeof(entry), capacity * sizeof(entry));
         if (!items)
             return -1;
         q->items = items;
@@ -264,26 +333,31 @@ static int heap_push(heap *q, entry e)
     return 0;
 }
 
-static entry heap_pop(heap *q)
+/* put e at position i of the first n items, moving it down past every child that comes before it */
+static void sift_down(entry *items, size_t n, size_t i, entry e)
 {
-    entry top = q->items[0];
-    entry last = q->items[--q->size];
-    size_t i = 0, n = q->size;
     for (;;) {
         size_t first = 4 * i + 1;
         if (first >= n)
             break;
         size_t best = first, end = first + 4 < n ? first + 4 : n;
         for (size_t child = first + 1; child < end; child++)
-            if (before(&q->items[child], &q->items[best]))
+            if (before(&items[child], &items[best]))
                 best = child;
-        if (!before(&q->items[best], &last))
+        if (!before(&items[best], &e))
             break;
-        q->items[i] = q->items[best];
+        items[i] = items[best];
         i = best;
     }
-    if (n)
-        q->items[i] = last;
+    items[i] = e;
+}
+
+static entry heap_pop(heap *q)
+{
+    entry top = q->items[0];
+    entry last = q->items[--q->size];
+    if (q->size)
+        sift_down(q->items, q->size, 0, last);
     return top;
 }
 
@@ -293,7 +367,8 @@ typedef struct {
     sc_world *world;
     const la_params *params;
     la_result *result;
-    double deadline;
+    core_clock *clock;
+    la_memory *mem;
     double *tail;          /* convergence points, (tail_len, 3) */
     long long tail_len, tail_capacity;
 } search;
@@ -324,7 +399,8 @@ static int tail_append(search *s, const double q[3])
 {
     if (s->tail_len == s->tail_capacity) {
         long long capacity = s->tail_capacity ? 2 * s->tail_capacity : 64;
-        double *tail = (double *)realloc(s->tail, (size_t)capacity * 3 * sizeof(double));
+        double *tail = (double *)mem_grow(s->mem, s->tail, (size_t)s->tail_capacity * 3 * sizeof(double),
+                                          (size_t)capacity * 3 * sizeof(double));
         if (!tail)
             return -1;
         s->tail = tail;
@@ -335,8 +411,7 @@ static int tail_append(search *s, const double q[3])
 }
 
 /* Accurate convergence from `point` at goal distance `distance`: 1 done (tail
- * filled), 0 blocked (or out of time: the main loop then reports the timeout),
- * -1 no memory. */
+ * filled), 0 blocked (or stopped by the clock: s->clock says so), -1 no memory. */
 static int converge(search *s, const double point[3], double distance)
 {
     const la_params *p = s->params;
@@ -345,7 +420,7 @@ static int converge(search *s, const double point[3], double distance)
     unsigned char valid[26];
     s->tail_len = 0;
     while (distance > p->tolerance) {
-        if (now_s() > s->deadline)
+        if (clock_stop(s->clock))
             return 0;
         double half = distance / 2.0;
         for (int n = 0; n < 26; n++)
@@ -374,37 +449,147 @@ static int converge(search *s, const double point[3], double distance)
     return 1;
 }
 
+static void tail_free(search *s)
+{
+    mem_free(s->mem, s->tail, (size_t)s->tail_capacity * 3 * sizeof(double));
+    s->tail = NULL;
+    s->tail_len = s->tail_capacity = 0;
+}
+
+/* The path from the start to node `id`, then the tail, into result->path: 0, -1 no memory, or 1
+ * stopped by the clock (a path can be as long as the table is large: its walk looks at the clock) */
 static int reconstruct(search *s, node_table *t, int id)
 {
+    unsigned long long ticks = 0;
     long long lattice = 0;
     for (int at = id; at >= 0; at = t->blocks[NODE_BLOCK(at)].parent[NODE_SLOT(at)])
-        lattice++;
+        if (lattice++, clock_every(s->clock, &ticks, 4096))
+            return 1;
     long long total = lattice + s->tail_len;
-    double *path = (double *)malloc((size_t)total * 3 * sizeof(double));
+    size_t bytes = (size_t)total * 3 * sizeof(double);
+    double *path = (double *)mem_grow(s->mem, NULL, 0, bytes);
     if (!path)
         return -1;
     long long row = lattice - 1;
     for (int at = id; at >= 0; at = t->blocks[NODE_BLOCK(at)].parent[NODE_SLOT(at)], row--) {
+        if (clock_every(s->clock, &ticks, 4096)) {
+            mem_free(s->mem, path, bytes);
+            return 1;
+        }
         long long i, j, k;
         index_of(key_of(t, at), &i, &j, &k);
         point_of(s->params, i, j, k, path + 3 * row);
     }
     if (s->tail_len)
         memcpy(path + 3 * lattice, s->tail, (size_t)s->tail_len * 3 * sizeof(double));
+    s->mem->used -= bytes;  /* the caller owns and frees the path from here on */
     s->result->path = path;
     s->result->path_len = total;
     return 0;
 }
 
-void la_search(sc_world *w, const la_params *params, la_result *result, int (*poll)(void *), void *poll_arg)
+/* ------------------------------------------------------------------ the ranges */
+
+static int finite3(const double v[3])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]);
+}
+
+static double distance3(const double a[3], const double b[3])
+{
+    double dx = a[0] - b[0], dy = a[1] - b[1], dz = a[2] - b[2];
+    return sqrt((dx * dx + dy * dy) + dz * dz);
+}
+
+/* NULL when a lattice anchored at `anchor` with this step keeps every index it can touch within
+ * LA_INDEX_SPAN: the nodes inside the boundary (centre, radius) and the box round the goal's
+ * convergence ball; else what is wrong */
+static const char *span_error(const double anchor[3], const double goal[3], double step, double convergence_radius,
+                              const double center[3], double radius)
+{
+    double inside = distance3(anchor, center) + radius, near_goal = distance3(goal, anchor) + convergence_radius;
+    double extent = inside > near_goal ? inside : near_goal;
+    if (!(extent / step <= (double)LA_INDEX_SPAN))
+        return "step is too small for this arena: the lattice would leave the 21-bit key range";
+    return NULL;
+}
+
+/* the checks every lattice search shares: step, tolerance, convergence radius, edge costs, memory cap */
+static const char *lattice_error(double step, double tolerance, double convergence_radius, const double edge_cost[26],
+                                 double memory_limit_bytes)
+{
+    if (!(isfinite(step) && step > 0))
+        return "step must be finite and > 0";
+    if (!(isfinite(tolerance) && tolerance > 0))
+        return "tolerance must be finite and > 0";
+    if (!(isfinite(convergence_radius) && convergence_radius > 0))
+        return "convergence_radius must be finite and > 0";
+    for (int n = 0; n < 26; n++)
+        if (!(isfinite(edge_cost[n]) && edge_cost[n] > 0))
+            return "edge_costs must be finite and > 0";
+    if (!(memory_limit_bytes >= LA_MEMORY_MIN_MB * 1048576.0 && memory_limit_bytes <= LA_MEMORY_MAX_MB * 1048576.0))
+        return "memory_limit_mb must be between 1 and 1048576";
+    return NULL;
+}
+
+/* the ranges that depend on the arena: step, tolerance and convergence radius at most its diameter */
+static const char *arena_error(double step, double tolerance, double convergence_radius, double radius)
+{
+    if (!(step <= 2 * radius))
+        return "step must be at most the arena's diameter";
+    if (!(tolerance <= 2 * radius) || !(convergence_radius <= 2 * radius))
+        return "tolerance and convergence_radius must be at most the arena's diameter";
+    return NULL;
+}
+
+const char *la_params_error(const la_params *p, const double center[3], double radius)
+{
+    const char *error;
+    if (!finite3(p->start) || !finite3(p->goal))
+        return "start and goal must be finite";
+    if ((error = lattice_error(p->step, p->tolerance, p->convergence_radius, p->edge_cost, p->memory_limit_bytes)))
+        return error;
+    if ((error = arena_error(p->step, p->tolerance, p->convergence_radius, radius)))
+        return error;
+    if (!(isfinite(p->weight) && p->weight >= 1 && p->weight <= LA_WEIGHT_MAX))
+        return "weight must be between 1 and 100";
+    if (!(isfinite(p->h_start) && p->h_start >= 0))
+        return "h_start must be finite and >= 0";
+    if (isnan(p->time_left_s))
+        return "time_left_s must be a number";
+    return span_error(p->start, p->goal, p->step, p->convergence_radius, center, radius);
+}
+
+/* Lazy Theta*'s own steps (lattice_thetastar.c, which includes this file: one translation unit) */
+static int set_vertex(sc_world *w, const la_params *params, la_result *result, node_table *t, int id,
+                      long long i, long long j, long long k, const double point[3]);
+static void attach_tail(sc_world *w, la_result *result, long long lattice);
+static double lattice_distance(const la_params *p, long long di, long long dj, long long dk);
+
+#if defined(__GNUC__) || defined(__clang__)
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define ALWAYS_INLINE inline
+#endif
+
+/* The lattice search of both planners: the A* (any_angle 0) and Lazy Theta* (1) share the set-up, the
+ * clock, the close list, the convergence phase and the successor scan; they differ in how a node gets
+ * its parent.  The A*'s parent of a successor is the node expanded, at g + the lattice edge; Lazy
+ * Theta*'s is the expanded node's own parent (path 2, at g + the straight distance), checked when the
+ * successor is expanded (set_vertex), and its convergence tail joins by line of sight (attach_tail).
+ * Inlined into each caller with a constant any_angle, so neither hot loop carries the other's branches. */
+static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, la_result *result, int (*poll)(void *),
+                                         void *poll_arg, const int any_angle)
 {
     make_tables();
     memset(result, 0, sizeof(*result));
-    search s = {w, params, result, now_s() + params->time_left_s, NULL, 0, 0};
+    core_clock clock = clock_for(params->time_left_s, poll, poll_arg);
+    la_memory mem = memory_cap(params->memory_limit_bytes);
+    search s = {w, params, result, &clock, &mem, NULL, 0, 0};
     node_table t;
-    heap open = {NULL, 0, 0};
+    heap open = {NULL, 0, 0, &mem};
     result->status = LA_NO_MEMORY;
-    if (table_init(&t) < 0)
+    if (table_init(&t, &mem) < 0)
         goto done;
     long long start_block;
     int start_slot;
@@ -426,16 +611,8 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
             result->status = LA_INFEASIBLE;
             break;
         }
-        if (result->expanded % CLOCK_EVERY == 0) {
-            if (poll && poll(poll_arg)) {
-                result->status = LA_INTERRUPTED;
-                break;
-            }
-            if (now_s() > s.deadline) {
-                result->status = LA_TIMEOUT;
-                break;
-            }
-        }
+        if ((clock.stopped || result->expanded % CLOCK_EVERY == 0) && clock_stop(&clock))
+            break;
         entry top = heap_pop(&open);
         int top_id = ENTRY_ID(top);
         block *home = &t.blocks[NODE_BLOCK(top_id)];
@@ -443,21 +620,35 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
         if (home->closed & bit)
             continue;  /* a stale entry: this node was already expanded with a better g */
         home->closed |= bit;
-        double g_here = home->g[NODE_SLOT(top_id)];
         long long key = key_of(&t, top_id), i, j, k;
         index_of(key, &i, &j, &k);
         double point[3];
         point_of(params, i, j, k, point);
+        if (any_angle && !set_vertex(w, params, result, &t, top_id, i, j, k, point))
+            continue;
         if (top.h <= params->convergence_radius) {
             int outcome = converge(&s, point, top.h);
             if (outcome < 0)
                 break;
             if (outcome > 0) {
-                result->status = reconstruct(&s, &t, top_id) < 0 ? LA_NO_MEMORY : LA_EXACT;
+                if (reconstruct(&s, &t, top_id) != 0)
+                    break;
+                if (any_angle)
+                    attach_tail(w, result, result->path_len - s.tail_len);
+                result->status = LA_EXACT;
                 break;
             }
         }
         result->expanded++;
+        /* the successors' parent and the g and lattice index their cost starts from: the A*'s is this
+         * node; Lazy Theta*'s (ComputeCost, path 2) this node's parent, the start being its own */
+        int via = top_id;
+        if (any_angle && home->parent[NODE_SLOT(top_id)] >= 0)
+            via = home->parent[NODE_SLOT(top_id)];
+        double g_via = t.blocks[NODE_BLOCK(via)].g[NODE_SLOT(via)];
+        long long vi = i, vj = j, vk = k;
+        if (any_angle)
+            index_of(key_of(&t, via), &vi, &vj, &vk);
         /* close-list check first: it is free, the geometric checks are not */
         int n_fresh = 0;
         for (int n = 0; n < 26; n++) {
@@ -482,7 +673,9 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
             if (!valid[f])
                 continue;
             int n = fresh[f];
-            double g_next = g_here + params->edge_cost[n];
+            double g_next = any_angle ? g_via + lattice_distance(params, i + DIR[n][0] - vi, j + DIR[n][1] - vj,
+                                                                 k + DIR[n][2] - vk)
+                                      : g_via + params->edge_cost[n];
             int index = fresh_block[f], slot = fresh_slot[f];
             if (index < 0) {
                 long long block_key;
@@ -496,7 +689,7 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
             if (!(g_next < b->g[slot]))
                 continue;
             b->g[slot] = g_next;
-            b->parent[slot] = top_id;
+            b->parent[slot] = via;
             if (++counter > (long long)MAX_COUNTER)
                 goto done;  /* 8.6e9 pushes: far beyond any search that fits in memory */
             result->generated++;
@@ -506,7 +699,17 @@ void la_search(sc_world *w, const la_params *params, la_result *result, int (*po
         }
     }
 done:
+    if (clock.stopped && result->status != LA_EXACT)
+        result->status = clock.stopped;  /* LA_TIMEOUT or LA_INTERRUPTED */
+    else if (result->status == LA_NO_MEMORY && mem.reached)
+        result->status = LA_MEMORY_LIMIT;
     table_free(&t);
-    free(open.items);
-    free(s.tail);
+    heap_free(&open);
+    tail_free(&s);
+    result->peak_bytes = (long long)mem.peak;
+}
+
+void la_search(sc_world *w, const la_params *params, la_result *result, int (*poll)(void *), void *poll_arg)
+{
+    lattice_search(w, params, result, poll, poll_arg, 0);
 }

@@ -71,8 +71,8 @@ def test_families_and_their_parameters():
 
 
 def test_bundled_worlds_and_file_formats():
-    from spherebench.world import resolve_world
     from spherebench.files import format_of
+    from spherebench.world import resolve_world
 
     with pytest.raises(WorldError, match=r"did you mean 'crowded'\?"):
         resolve_world("Crowded")

@@ -39,6 +39,7 @@ parameters.
 
 from __future__ import annotations
 
+import math
 import time
 from typing import Any, ClassVar
 
@@ -50,10 +51,17 @@ from spherebench.planners.lattice.constants import BIAS
 from spherebench.planners.lattice.constants import DIRECTIONS as DIRECTIONS  # re-exported: the planner's lattice
 from spherebench.planners.lattice.constants import pack as pack
 from spherebench.planners.lattice.constants import unpack as unpack
-from spherebench.planners.lattice.shortcut import shortcut_path
+from spherebench.planners.lattice.shortcut import shortcut_within
 from spherebench.planners.spec.astar import ReferenceSearch
 from spherebench.validity import COMPILED, CORE, ValidityChecker
 from spherebench.world import obstacle_label
+
+# The most lattice steps from the start a search may need (the key range, with room for the
+# neighbours of the outermost nodes and for rounding; the compiled core allows one more).
+INDEX_SPAN = BIAS - 4
+
+# The default memory cap of every lattice search, in MiB (parameter memory_limit_mb).
+DEFAULT_MEMORY_LIMIT_MB = 2048
 
 # the length of each of the 26 moves, in direction order (the compiled core's edge costs are step times these)
 _DIRECTION_LENGTHS = np.linalg.norm(DIRECTIONS, axis=1)
@@ -114,6 +122,41 @@ def safety_condition_warning(world, step: float, shown: int = SHOWN_OBSTACLES) -
     ]
 
 
+def check_lattice_ranges(name: str, problem: Problem, params: dict[str, Any]) -> None:
+    """ParameterError unless ``params`` keep a lattice search on ``problem`` inside its ranges.
+
+    ``step`` and ``threshold`` at most the arena's diameter; and the lattice, anchored at the
+    start, must reach the far side of the arena and the goal's convergence ball within
+    ``INDEX_SPAN`` steps: ``(|start - centre| + radius + convergence radius) / step <= INDEX_SPAN``
+    (the convergence radius is ``max(threshold, step)``, or the tolerance without convergence).
+    The compiled core enforces the same ranges itself (a ValueError).
+    """
+    boundary = problem.world.boundary
+    diameter = 2 * boundary.radius
+    step = params["step"]
+    for key in ("step", "threshold"):
+        if params[key] > diameter:
+            raise ParameterError(
+                f"{name}: parameter {key} must be <= the arena's diameter {diameter:g}, got {params[key]:g}"
+            )
+    convergence_radius = max(params["threshold"], step) if params["accurate_convergence"] else params["tolerance"]
+    offset = problem.start - np.asarray(boundary.center, dtype=float)
+    extent = math.sqrt((offset[0] ** 2 + offset[1] ** 2) + offset[2] ** 2) + boundary.radius + convergence_radius
+    if extent / step > INDEX_SPAN:
+        raise ParameterError(
+            f"{name}: step {step:g} is too small for this arena: the lattice would need "
+            f"{extent / step:.0f} steps from the start (at most {INDEX_SPAN}); use step >= {extent / INDEX_SPAN:.3g}"
+        )
+
+
+def memory_message(params: dict[str, Any], expanded: int) -> str:
+    """The message of a search that reached its memory cap."""
+    return (
+        f"memory cap reached: the search stopped at memory_limit_mb={params['memory_limit_mb']} MiB after "
+        f"{expanded} expansions (raise it with bench run --memory-limit MB, or use a coarser step)"
+    )
+
+
 class ModifiedAStar(Planner):
     """Modified A* on a 26-connected lattice anchored at the start.
 
@@ -152,8 +195,13 @@ class ModifiedAStar(Planner):
     name = "astar"
     PARAMS: ClassVar[tuple[ParamSpec, ...]] = (
         ParamSpec("step", 0.5, low=0.0, low_inclusive=False, doc="lattice spacing (world units)"),
-        ParamSpec("weight", 2.0, low=1.0, doc="f = g + weight*h; 2 is the paper's F*"),
-        ParamSpec("threshold", 1.0, low=0.0, doc="goal distance that starts accurate convergence"),
+        ParamSpec("weight", 2.0, low=1.0, high=100.0, doc="f = g + weight*h; 2 is the paper's F*"),
+        ParamSpec(
+            "threshold",
+            1.0,
+            low=0.0,
+            doc="goal distance that starts accurate convergence (at most the arena's diameter)",
+        ),
         ParamSpec(
             "tolerance",
             None,
@@ -164,6 +212,14 @@ class ModifiedAStar(Planner):
         ParamSpec("accurate_convergence", True, kind=bool, doc="the paper's convergence phase on/off"),
         ParamSpec(
             "shortcut", False, kind=bool, doc="exact shortcutting after the search (planners/lattice/shortcut.py)"
+        ),
+        ParamSpec(
+            "memory_limit_mb",
+            DEFAULT_MEMORY_LIMIT_MB,
+            kind=int,
+            low=1,
+            high=1 << 20,
+            doc="memory cap of the search (MiB): reaching it ends the run with status error",
         ),
     )
     asymptotically_optimal = False
@@ -180,12 +236,7 @@ class ModifiedAStar(Planner):
                 f"{self.name}: tolerance {params['tolerance']:g} exceeds the world's goal_tolerance "
                 f"{problem.goal_tolerance:g}; its paths would not count as reaching the goal"
             )
-        radius = problem.world.boundary.radius
-        if 2 * radius / params["step"] >= BIAS - 2:
-            raise ParameterError(
-                f"{self.name}: step {params['step']:g} is too small for a boundary of radius "
-                f"{radius:g} (at most {BIAS - 2} lattice steps per axis)"
-            )
+        check_lattice_ranges(self.name, problem, params)
         return params
 
     def warnings(self, problem: Problem) -> list[str]:
@@ -214,16 +265,11 @@ class ModifiedAStar(Planner):
         params = self.check_problem(problem)
         world = problem.world
         checker = ValidityChecker(world)
+        settings = {key: params[key] for key in ("step", "weight", "threshold", "tolerance", "accurate_convergence")}
+        if issubclass(search_type, _Search):  # the compiled search's memory cap (the specification has none)
+            settings["memory_limit_mb"] = params["memory_limit_mb"]
         search = search_type(
-            problem.start,
-            problem.goal,
-            checker,
-            step=params["step"],
-            weight=params["weight"],
-            threshold=params["threshold"],
-            tolerance=params["tolerance"],
-            accurate_convergence=params["accurate_convergence"],
-            deadline=clock_start + budget.time_limit_s,
+            problem.start, problem.goal, checker, **settings, deadline=clock_start + budget.time_limit_s
         )
         search_start = time.perf_counter()
         invalid = invalid_endpoint(checker.point_valid, problem)
@@ -231,11 +277,16 @@ class ModifiedAStar(Planner):
             (status, message), path = invalid, None
         else:
             outcome, path = search.run()
-            status = Status(outcome)
-            message = _message(status, search.expanded, params["step"])
+            if outcome == "memory":
+                status, message = Status.ERROR, memory_message(params, search.expanded)
+            else:
+                status = Status(outcome)
+                message = _message(status, search.expanded, params["step"])
         solve_time_s = time.perf_counter() - search_start  # OMPL's measure: the search, without the set-up
         if params["shortcut"] and status is Status.EXACT and path is not None:
-            path = shortcut_path(world, checker, path)
+            path, finished = shortcut_within(world, checker, path, clock_start + budget.time_limit_s)
+            if not finished:
+                message = "the time limit stopped the shortcutting: the path is the search's, not shortened"
         elapsed = time.perf_counter() - clock_start
         solved = status is Status.EXACT
         return PlanResult(
@@ -290,6 +341,7 @@ class _Search:
         tolerance: float,
         accurate_convergence: bool,
         deadline: float,
+        memory_limit_mb: int = DEFAULT_MEMORY_LIMIT_MB,
     ):
         self.start = np.asarray(start, dtype=float)
         self.goal = np.asarray(goal, dtype=float)
@@ -300,6 +352,8 @@ class _Search:
         self.convergence = accurate_convergence
         self.convergence_radius = max(threshold, step) if accurate_convergence else tolerance
         self.deadline = deadline
+        self.memory_limit_mb = memory_limit_mb
+        self.peak_bytes = 0
         self.expanded = 0
         self.generated = 0
         self.convergence_steps = 0
@@ -315,7 +369,8 @@ class _Search:
         return CORE.lattice_astar
 
     def run(self) -> tuple[str, np.ndarray | None]:
-        status, path, self.expanded, self.generated, self.convergence_steps = self.core_search()(
+        """(status, path): ``exact`` with the path, or ``timeout``, ``infeasible`` or ``memory`` (the cap)."""
+        status, path, self.expanded, self.generated, self.convergence_steps, self.peak_bytes = self.core_search()(
             self.checker.core,
             self.start.tolist(),
             self.goal.tolist(),
@@ -327,6 +382,7 @@ class _Search:
             self.start_distance(),
             self.edge_costs.tolist(),
             self.deadline - time.perf_counter(),
+            self.memory_limit_mb,
         )
         if status == "exact":
             return status, np.frombuffer(path, dtype=float).reshape(-1, 3)
@@ -355,7 +411,7 @@ class OriginalAStar(ModifiedAStar):
 
     name = "astar-w1"
     PARAMS = tuple(
-        ParamSpec("weight", 1.0, low=1.0, doc="f = g + weight*h; 1 is the original F")
+        ParamSpec("weight", 1.0, low=1.0, high=100.0, doc="f = g + weight*h; 1 is the original F")
         if spec.name == "weight"
         else spec
         for spec in ModifiedAStar.PARAMS

@@ -39,11 +39,13 @@ from typing import Any, ClassVar
 import numpy as np
 
 from spherebench.planner import Budget, ParamSpec, PlanResult, Problem, Status, invalid_endpoint
-from spherebench.planners.lattice.astar import _DIRECTION_LENGTHS, ModifiedAStar
+from spherebench.planners.lattice.astar import _DIRECTION_LENGTHS, ModifiedAStar, memory_message
 from spherebench.planners.spec.dstarlite import ReferenceDStarLite
 from spherebench.planners.spec.queries import EXACT, TIMEOUT
 from spherebench.validity import COMPILED, CORE, ValidityChecker
 from spherebench.world import World
+
+MEMORY = "memory"  # the compiled search's status when it reached its memory cap (the search is released)
 
 
 class DStarLite(ModifiedAStar):
@@ -66,7 +68,9 @@ class DStarLite(ModifiedAStar):
 
     name = "dstarlite"
     PARAMS: ClassVar[tuple[ParamSpec, ...]] = tuple(
-        spec for spec in ModifiedAStar.PARAMS if spec.name in ("step", "threshold", "tolerance", "accurate_convergence")
+        spec
+        for spec in ModifiedAStar.PARAMS
+        if spec.name in ("step", "threshold", "tolerance", "accurate_convergence", "memory_limit_mb")
     )
 
     def plan(self, problem: Problem, budget: Budget, *, seed: int | None = None) -> PlanResult:
@@ -94,14 +98,15 @@ class DStarLiteSession:
         self.anchor = problem.start
         self.goal = problem.goal
         search_type = _search_type(reference)
-        self.search: Any = search_type(
-            self.anchor,
-            self.goal,
-            step=self.step,
-            threshold=self.params["threshold"],
-            tolerance=self.tolerance,
-            accurate_convergence=self.params["accurate_convergence"],
-        )
+        settings = {
+            "step": self.step,
+            "threshold": self.params["threshold"],
+            "tolerance": self.tolerance,
+            "accurate_convergence": self.params["accurate_convergence"],
+        }
+        if search_type is _CompiledDStarLite:  # the specification has no memory cap
+            settings["memory_limit_mb"] = self.params["memory_limit_mb"]
+        self.search: Any = search_type(self.anchor, self.goal, **settings)
         self.known: set[tuple] = set()
         self.checker: ValidityChecker | None = None
         self.started = False
@@ -149,6 +154,9 @@ class DStarLiteSession:
         if status == TIMEOUT:
             message = f"time limit reached after {search.expanded - counts[0]} expansions"
             return self._result(Status.TIMEOUT, None, message, clock_start, solve_time_s, checks, counts)
+        if status == MEMORY:
+            message = memory_message(self.params, search.expanded - counts[0])
+            return self._result(Status.ERROR, None, message, clock_start, solve_time_s, checks, counts)
         message = (
             f"no lattice path at step {self.step:g}: no goal node can be reached from the robot's node "
             "on the known world; a smaller step may find one"
@@ -184,7 +192,17 @@ class _CompiledDStarLite:
     adds to their counters.
     """
 
-    def __init__(self, anchor, goal, *, step: float, threshold: float, tolerance: float, accurate_convergence: bool):
+    def __init__(
+        self,
+        anchor,
+        goal,
+        *,
+        step: float,
+        threshold: float,
+        tolerance: float,
+        accurate_convergence: bool,
+        memory_limit_mb: int,
+    ):
         convergence_radius = max(threshold, step) if accurate_convergence else tolerance
         edge_costs = step * _DIRECTION_LENGTHS
         self.core = CORE.DStarLite(
@@ -194,6 +212,7 @@ class _CompiledDStarLite:
             float(tolerance),
             float(convergence_radius),
             edge_costs.tolist(),
+            float(memory_limit_mb),
         )
         self.expanded = self.generated = self.convergence_steps = 0
         self.lattice_count = 0
