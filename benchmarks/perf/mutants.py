@@ -201,6 +201,71 @@ MUTANTS: tuple[Mutant, ...] = (
         "                self.km += 0.0",
         DSTAR_TESTS,
     ),
+    # ------------------------------------------------------------------ the compiled core (C): the checker
+    Mutant(
+        "C checker: segment parameter clamped to [0, 2]",
+        "csrc/sphere_checker.c",
+        "t = t < 0.0 ? 0.0 : (t > 1.0 ? 1.0 : t);",
+        "t = t < 0.0 ? 0.0 : (t > 2.0 ? 2.0 : t);",
+        CHECKER_TESTS,
+    ),
+    Mutant(
+        "C checker: obstacle point test not strict",
+        "csrc/sphere_checker.c",
+        "    return sqrt((ex * ex + ey * ey) + ez * ez) > g;\n}\n\n/* dist(segment",
+        "    return sqrt((ex * ex + ey * ey) + ez * ez) >= g;\n}\n\n/* dist(segment",
+        CHECKER_TESTS,
+    ),
+    Mutant(
+        "C checker: wall test strict",
+        "csrc/sphere_checker.c",
+        "return sqrt((dx * dx + dy * dy) + dz * dz) <= w->wall;",
+        "return sqrt((dx * dx + dy * dy) + dz * dz) < w->wall;",
+        CHECKER_TESTS,
+    ),
+    # ------------------------------------------------------------------ the compiled searches (C)
+    Mutant(
+        "C A*: the heuristic unweighted",
+        "csrc/lattice_astar.c",
+        "ENTRY(g_next + params->weight * h, h, counter, index * BLOCK_NODES + slot)",
+        "ENTRY(g_next + h, h, counter, index * BLOCK_NODES + slot)",
+        ASTAR_TESTS,
+    ),
+    Mutant(
+        "C A*: ties on f to the node farther from the goal",
+        "csrc/lattice_astar.c",
+        "ENTRY(g_next + params->weight * h, h, counter, index * BLOCK_NODES + slot)",
+        "ENTRY(g_next + params->weight * h, -h, counter, index * BLOCK_NODES + slot)",
+        ASTAR_TESTS,
+    ),
+    Mutant(
+        "C A*: goal test strict",
+        "csrc/lattice_astar.c",
+        "if (top.h <= params->convergence_radius) {",
+        "if (top.h < params->convergence_radius) {",
+        ASTAR_TESTS,
+    ),
+    Mutant(
+        "C Theta*: path 1 takes the last of equals",
+        "csrc/lattice_thetastar.c",
+        "if (g < best_g) {  /* the first of equals: direction order */",
+        "if (g <= best_g) {  /* the first of equals: direction order */",
+        THETA_TESTS,
+    ),
+    Mutant(
+        "C D* Lite: km left out of the key",
+        "csrc/lattice_dstarlite.c",
+        "s->start_index[2] - k)) + s->km;",
+        "s->start_index[2] - k));",
+        DSTAR_TESTS,
+    ),
+    Mutant(
+        "C D* Lite: km not grown when the robot moves",
+        "csrc/lattice_dstarlite.c",
+        "s->km += heuristic(s, s->s_last, start);",
+        "s->km += 0.0;",
+        DSTAR_TESTS,
+    ),
     # ------------------------------------------------------------------ the metrics of a record
     Mutant(
         "metrics: length of all but the last segment",
