@@ -22,9 +22,11 @@ longer matches the code (its ``old`` text is gone: update the list).
 from __future__ import annotations
 
 import argparse
+import ast
 import shutil
 import subprocess
 import sys
+import sysconfig
 import tempfile
 import time
 from dataclasses import dataclass
@@ -330,24 +332,33 @@ def _lay_out(source: Path, site: Path, core: Path) -> None:
     shutil.copy(core, site / "spherebench" / core.name)
 
 
+def _setup_extension(setup_py: Path) -> tuple[list[str], list[str]]:
+    """The compiled core's sources and compiler flags, as setup.py declares them (read, not run)."""
+    tree = ast.parse(setup_py.read_text())
+    flags: list[str] = []
+    sources: list[str] = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Assign) and any(isinstance(n, ast.Name) and n.id == "unix_flags" for n in node.targets):
+            flags = ast.literal_eval(node.value)
+        if isinstance(node, ast.keyword) and node.arg == "sources":
+            sources = ast.literal_eval(node.value)
+    if not flags or not sources:
+        raise LookupError(f"{setup_py}: no unix_flags or sources= found for the compiled core")
+    return sources, flags
+
+
 def _build_core(source: Path, scratch: Path) -> Path:
-    """The compiled core built from ``source``'s csrc/ (the mutated C), as setup.py builds it."""
+    """The compiled core built from ``source``'s csrc/ (the mutated C), with setup.py's sources and flags."""
+    sources, flags = _setup_extension(source / "setup.py")
+    out = scratch / ("_core" + sysconfig.get_config_var("EXT_SUFFIX"))
+    include = sysconfig.get_paths()["include"]
     subprocess.run(
-        [
-            sys.executable,
-            "setup.py",
-            "-q",
-            "build_ext",
-            "--build-temp",
-            str(scratch / "tmp"),
-            "--build-lib",
-            str(scratch / "lib"),
-        ],
+        ["gcc", "-shared", "-fPIC", *flags, f"-I{include}", *sources, "-lm", "-o", str(out)],
         cwd=source,
         check=True,
         capture_output=True,
     )
-    return next((scratch / "lib" / "spherebench").glob("_core*.so"))
+    return out
 
 
 def _copy_repository(scratch: Path) -> Path:
@@ -401,6 +412,8 @@ def run_mutant(mutant: Mutant | None, core: Path) -> tuple[str, float]:
             )
         except subprocess.TimeoutExpired:
             return "timeout", time.monotonic() - started
+        if mutant is None and done.returncode != 0:
+            sys.stderr.write(done.stdout[-4000:] + done.stderr[-2000:])  # why the unmutated code fails
         return ("killed" if done.returncode != 0 else "survived"), time.monotonic() - started
 
 
