@@ -39,7 +39,7 @@ def test_exit_status_and_table(crowded_run):
     done, _, _ = crowded_run
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
-    assert lines[0].split()[:3] == ["world", "planner", "solved"]
+    assert lines[0].split()[:3] == ["world", "config", "solved"]
     for planner in ("astar", "astar-w1", "rrtstar", "prm", "rrtconnect"):
         assert any(line.split()[:2] == ["crowded", planner] for line in lines), planner
 

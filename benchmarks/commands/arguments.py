@@ -7,7 +7,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.benchmarks.running.specs import Config, WorldEntry, planner_params
 from spherebench.errors import ParameterError, UsageError, WorldError
 from spherebench.planner import Problem, make_planner, planner_names
 from spherebench.world import load_world, resolve_world
@@ -54,7 +54,9 @@ def parse_planner_list(text: str, default: tuple[str, ...]) -> list[str]:
 def parse_param_overrides(items: list[str] | None) -> dict[str, dict[str, Any]]:
     """``--param PLANNER.NAME=VALUE`` items into {planner: {name: value}}.
 
-    VALUE is read as JSON when it parses (numbers, true/false), else as text.
+    VALUE is read as JSON when it parses (numbers, true/false), else as text.  The
+    same parameter given twice with different values is a UsageError: one run
+    cannot use both (a sweep or named configurations can).
     """
     overrides: dict[str, dict[str, Any]] = {}
     for item in items or []:
@@ -66,12 +68,20 @@ def parse_param_overrides(items: list[str] | None) -> dict[str, dict[str, Any]]:
             value = json.loads(raw)
         except ValueError:
             value = raw
-        overrides.setdefault(planner, {})[name] = value
+        given = overrides.setdefault(planner, {})
+        if name in given and given[name] != value:
+            raise UsageError(
+                f"--param {planner}.{name}: given twice ({given[name]!r} and {value!r}); to run both, "
+                f"sweep it (--sweep {planner}.{name}=V1,V2) or name configurations (--config NAME={planner}:{name}=V)"
+            )
+        given[name] = value
     return overrides
 
 
-def check_planner_params(worlds: list[WorldEntry], planners: list[str], overrides: dict[str, dict[str, Any]]) -> None:
-    """Refuse unknown planners or bad parameters (from files or options) before any run."""
+def check_planner_params(
+    worlds: list[WorldEntry], planners: list[str | Config], overrides: dict[str, dict[str, Any]]
+) -> None:
+    """Refuse unknown planners or bad parameters (from files, options or configurations) before any run."""
     for name in overrides:
         if name not in planner_names():
             raise UsageError(f"--param: unknown planner {name!r}; known planners: {', '.join(planner_names())}")
@@ -85,13 +95,18 @@ def check_planner_params(worlds: list[WorldEntry], planners: list[str], override
                 raise UsageError(
                     f"{entry.file}: planners: unknown planner {name!r}; known planners: {', '.join(planner_names())}"
                 )
-        for name in planners:
-            params = dict(entry.world.planners.get(name, {}))
-            params.update(overrides.get(name, {}))
+        for item in planners:
+            config = item if isinstance(item, Config) else Config(item, item)
+            params = planner_params(entry.world, config, overrides)
             try:
-                make_planner(name, **params).check_problem(Problem(entry.world))
+                make_planner(config.planner, **params).check_problem(Problem(entry.world))
             except ParameterError as error:
-                source = entry.file if name in entry.world.planners else "--param"
+                if config.params:
+                    source = f"--config {config.name}"
+                elif config.planner in overrides:
+                    source = "--param"
+                else:
+                    source = entry.file if config.planner in entry.world.planners else "--param"
                 raise UsageError(f"{source}: {error}") from None
 
 

@@ -1,4 +1,4 @@
-"""``bench run WORLD [WORLD...]``: every planner on every world, side by side."""
+"""``bench run WORLD [WORLD...]``: every planner (or named configuration) on every world, side by side."""
 
 from __future__ import annotations
 
@@ -16,6 +16,7 @@ from spherebench.benchmarks.present.formats import columns, write_stdout
 from spherebench.benchmarks.present.progress import ProgressBar, wanted
 from spherebench.benchmarks.present.run_table import comparison_table, error_lines, unsolved_notes
 from spherebench.benchmarks.results.write import results_csv, results_document, results_json
+from spherebench.benchmarks.running import configs as named
 from spherebench.benchmarks.running import journal
 from spherebench.benchmarks.running.cluster import connect as connect_cluster
 from spherebench.benchmarks.running.runner import run_benchmark
@@ -24,6 +25,7 @@ from spherebench.benchmarks.running.sensing.robot import SensingOptions
 from spherebench.benchmarks.running.simplify import SimplifyOptions
 from spherebench.benchmarks.running.specs import (
     DEFAULT_PLANNERS,
+    Config,
     WorldEntry,
     check_run_options,
     objective_spec,
@@ -51,7 +53,22 @@ def add_parser(subparsers) -> None:
     parser.add_argument(
         "--planners",
         default=None,
-        help=f"comma-separated planner names, or 'all' (default: {','.join(DEFAULT_PLANNERS)})",
+        help="comma-separated planner or configuration names, or 'all' (default: the --config and --sweep "
+        f"configurations, else {','.join(DEFAULT_PLANNERS)})",
+    )
+    parser.add_argument(
+        "--config",
+        action="append",
+        metavar="NAME=PLANNER[:KEY=VALUE,...]",
+        help="name a configuration: a planner with parameters of its own, e.g. fine=astar:step=0.25 "
+        "(repeatable; use the name in --planners)",
+    )
+    parser.add_argument(
+        "--sweep",
+        action="append",
+        metavar="PLANNER.KEY=V1,V2,...",
+        help="one configuration per value, named PLANNER[KEY=V], e.g. rrtstar.range=0.5,1,2 (repeatable; "
+        "in --planners, PLANNER stands for all of them)",
     )
     parser.add_argument("--runs", type=options.positive_int, default=10, help="runs per planner and world (default 10)")
     parser.add_argument(
@@ -156,7 +173,7 @@ class RunRequest:
     """A validated ``bench run``: what to run, with which settings, and where the results go."""
 
     worlds: list[WorldEntry]
-    planners: list[str]
+    configs: list[Config]
     overrides: dict[str, dict[str, Any]]
     runs: int
     time_limit_s: float
@@ -175,6 +192,16 @@ class RunRequest:
     sensing: SensingOptions | None = None  # --sensing R
 
     @property
+    def planners(self) -> list[str]:
+        """The configurations' names, in order (a plain planner's is its own)."""
+        return [c.name for c in self.configs]
+
+    @property
+    def planner_kinds(self) -> list[str]:
+        """The registered planners the configurations use, each once, in first-use order."""
+        return list(dict.fromkeys(c.planner for c in self.configs))
+
+    @property
     def settings(self) -> dict[str, Any]:
         """The settings recorded in the results file and journal (and compared by --resume)."""
         return {
@@ -182,6 +209,7 @@ class RunRequest:
             "time_limit_s": self.time_limit_s,
             "seed": self.seed,
             "planners": self.planners,
+            "configs": named.configs_setting(self.configs),
             "jobs": self.jobs,
             "iterations": self.iterations,
             "overrides": self.overrides,
@@ -205,9 +233,11 @@ class RunOutcome:
 def build_request(args: argparse.Namespace) -> RunRequest:
     """Parse and check every option and world (one ``SpherebenchError`` for the first problem)."""
     worlds = options.load_worlds(args.worlds)
-    planners = options.parse_planner_list(args.planners, DEFAULT_PLANNERS)
+    defined = [named.parse_config(item) for item in getattr(args, "config", None) or []]
+    swept = named.sweep_configs([named.parse_sweep(item) for item in getattr(args, "sweep", None) or []])
+    configs = named.resolve_configs(args.planners, defined, swept, DEFAULT_PLANNERS)
     overrides = options.parse_param_overrides(args.param)
-    options.check_planner_params(worlds, planners, overrides)
+    options.check_planner_params(worlds, configs, overrides)
     if args.smooth and not args.simplify:
         raise UsageError("--smooth: only with --simplify")
     for flag, path in {"--json": args.json, "--csv": args.csv}.items():
@@ -239,7 +269,7 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         cluster = connect_cluster(args.scheduler)  # last: every other refusal comes before connecting
     return RunRequest(
         worlds=worlds,
-        planners=planners,
+        configs=configs,
         overrides=overrides,
         runs=args.runs,
         time_limit_s=args.time_limit,
@@ -263,20 +293,20 @@ def notices(request: RunRequest) -> list[str]:
     """What the user should know before the runs start: warnings and notes, one line each."""
     lines = []
     if request.objective is not None:
-        lines += objective_notes(request.planners, request.objective)
-    threaded = [name for name in request.planners if make_planner(name).threaded]
+        lines += objective_notes(request.planner_kinds, request.objective)
+    threaded = [name for name in request.planner_kinds if make_planner(name).threaded]
     if request.iterations is not None and threaded:
         lines.append(
             f"--iterations: {', '.join(threaded)} grow their roadmap in a second thread and keep "
             "using the time limit; their paths are not reproducible"
         )
-    lines += safety_warnings(request.worlds, request.planners, request.overrides)
+    lines += safety_warnings(request.worlds, request.configs, request.overrides)
     if not COMPILED:
         lines.append(MISSING_CORE_NOTE)
     if request.cluster is not None:
         lines += request.cluster.notices()
     if request.sensing is not None:
-        lines += sensing_mode.notices(request.planners, request.sensing, request.iterations, request.time_limit_s)
+        lines += sensing_mode.notices(request.planner_kinds, request.sensing, request.iterations, request.time_limit_s)
     return lines
 
 
@@ -294,8 +324,8 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
             previous,
         )
     order = [
-        (s.world.world.name, s.planner)
-        for s in plan_runs(request.worlds, request.planners, runs=request.runs, seed=request.seed)
+        (s.world.world.name, s.config_name)
+        for s in plan_runs(request.worlds, request.configs, runs=request.runs, seed=request.seed)
         if s.key not in skip
     ]
     saved = False
@@ -310,7 +340,7 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
 
             result = run_benchmark(
                 request.worlds,
-                request.planners,
+                request.configs,
                 runs=request.runs,
                 time_limit_s=request.time_limit_s,
                 seed=request.seed,
@@ -389,26 +419,27 @@ def _in_plan_order(records: list[dict], worlds, planners: list[str]) -> list[dic
         records,
         key=lambda r: (
             world_rank.get(r["world"], len(world_rank)),
-            planner_rank.get(r["planner"], len(planner_rank)),
+            planner_rank.get(journal.config_of(r), len(planner_rank)),
             r["run"],
         ),
     )
 
 
-def safety_warnings(worlds: list[WorldEntry], planners: list[str], overrides=None) -> list[str]:
-    """One ``warning:`` line per world and message a planner has about its parameters there.
+def safety_warnings(worlds: list[WorldEntry], planners: list[str | Config], overrides=None) -> list[str]:
+    """One ``warning:`` line per world and message a configuration's planner has about its parameters there.
 
     Each planner says what it finds wrong (``Planner.warnings``; the A*: obstacles
-    with radius + rim < step, the paper's condition); planners with the same
+    with radius + rim < step, the paper's condition); configurations with the same
     message share its line.
     """
     lines = []
     for entry in worlds:
         by_message: dict[str, list[str]] = {}
-        for name in planners:
-            planner = make_planner(name, **planner_params(entry.world, name, overrides))
+        for item in planners:
+            config = item if isinstance(item, Config) else Config(item, item)
+            planner = make_planner(config.planner, **planner_params(entry.world, config, overrides))
             for message in planner.warnings(Problem(entry.world)):
-                by_message.setdefault(message, []).append(name)
+                by_message.setdefault(message, []).append(config.name)
         where = entry.file or entry.world.name
         lines += [f"warning: {where}: {', '.join(names)}: {message}" for message, names in by_message.items()]
     return lines
@@ -441,7 +472,7 @@ def simplification_table(records: list[dict]) -> str:
     groups: dict[tuple[str, str], list[dict]] = {}
     for record in records:
         if record["solved"]:
-            groups.setdefault((record["world"], record["planner"]), []).append(record)
+            groups.setdefault((record["world"], journal.config_of(record)), []).append(record)
     lines = [
         (
             "world",

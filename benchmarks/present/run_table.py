@@ -6,13 +6,14 @@ from typing import Any
 
 from spherebench.benchmarks.present.formats import columns, median, milliseconds, number
 from spherebench.benchmarks.present.sensing_table import sensing_table
+from spherebench.benchmarks.running.journal import config_of
 
 
 def summarize(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """One summary row per (world, planner), in first-seen order."""
+    """One summary row per (world, configuration), in first-seen order (``planner`` holds the configuration's name)."""
     groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for record in records:
-        groups.setdefault((record["world"], record["planner"]), []).append(record)
+        groups.setdefault((record["world"], config_of(record)), []).append(record)
     rows = []
     for (world, planner), group in groups.items():
         solved = [r for r in group if r["solved"]]
@@ -40,7 +41,8 @@ def summarize(records: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 
 def comparison_table(records: list[dict[str, Any]], references: dict[str, float] | None = None) -> str:
-    """The side-by-side table ``bench run`` prints: one row per world and planner.
+    """The side-by-side table ``bench run`` prints: one row per world and configuration (a plain planner's
+    configuration is named as the planner).
 
     Times are medians over all runs (time) or over solved runs (first
     solution); lengths and clearance over solved runs; "-" where nothing applies.
@@ -53,7 +55,7 @@ def comparison_table(records: list[dict[str, Any]], references: dict[str, float]
     references = references or {}
     header = (
         "world",
-        "planner",
+        "config",
         "solved",
         "time ms",
         "first sol ms",
@@ -104,10 +106,10 @@ def unsolved_notes(records: list[dict[str, Any]]) -> list[str]:
 
 
 def error_lines(records: list[dict[str, Any]]) -> list[str]:
-    """One line per planner with runs that ended in ``error``: how many, and the first message."""
+    """One line per configuration with runs that ended in ``error``: how many, and the first message."""
     by_planner: dict[str, list[dict[str, Any]]] = {}
     for record in records:
-        by_planner.setdefault(record["planner"], []).append(record)
+        by_planner.setdefault(config_of(record), []).append(record)
     lines = []
     for planner, group in by_planner.items():
         errors = [r for r in group if r["status"] == "error"]

@@ -19,10 +19,10 @@ def sensing_table(records: list[dict[str, Any]], references: dict[str, float] | 
     references = references or {}
     groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
     for record in records:
-        groups.setdefault((record["world"], record["planner"]), []).append(record)
+        groups.setdefault((record["world"], record.get("config") or record["planner"]), []).append(record)
     header = [
         "world",
-        "planner",
+        "config",
         "reached",
         "time ms",
         "replans",

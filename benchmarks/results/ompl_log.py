@@ -9,7 +9,7 @@ package) reads into the SQLite database Planner Arena opens::
 One log holds one *experiment* (OMPL's word for one problem), so a log is
 one world: a header (library and version, experiment name and properties,
 host, date, the set-up text, the CPU, seed, time limit, runs per planner,
-total time, the ``status`` enum), then one block per planner, A* included:
+total time, the ``status`` enum), then one block per configuration (planner), A* included:
 its parameters as "common properties", the run properties and one line per
 run, and for anytime planners a progress block (best cost over time).
 
@@ -159,9 +159,10 @@ def benchmark_log(
     settings = document.get("settings", {})
     environment = document.get("environment", {})
     records = [r for r in document.get("runs", []) if r.get("world") == world]
+    # one block per configuration (a plain planner's is named as the planner), as OMPL names one per planner
     planners = list(dict.fromkeys(settings.get("planners") or []))
-    planners += [p for p in dict.fromkeys(r["planner"] for r in records) if p not in planners]
-    planners = [p for p in planners if any(r["planner"] == p for r in records)]
+    planners += [p for p in dict.fromkeys(_config(r) for r in records) if p not in planners]
+    planners = [p for p in planners if any(_config(r) == p for r in records)]
     if total_time_s is None:
         total_time_s = sum(r.get("time_s") or 0.0 for r in records)
     started = started or datetime.now()
@@ -209,8 +210,12 @@ def benchmark_log(
         f"{len(planners)} planners",
     ]
     for planner in planners:
-        lines += _planner_block(planner, [r for r in records if r["planner"] == planner])
+        lines += _planner_block(planner, [r for r in records if _config(r) == planner])
     return "\n".join(lines) + "\n"
+
+
+def _config(record: dict[str, Any]) -> str:
+    return record.get("config") or record["planner"]
 
 
 def _setup_text(data: dict[str, Any], settings: dict[str, Any]) -> list[str]:

@@ -16,7 +16,12 @@ RESULTS_FORMAT = "spherebench-results/1"
 # CSV columns: every scalar field of a run record (paths and histories stay in the JSON)
 CSV_FIELDS = (
     "world",
+    "world_sha256",
+    "config",
     "planner",
+    "time_limit_s",
+    "iterations",
+    "objective",
     "run",
     "seed",
     "status",

@@ -24,15 +24,21 @@ from spherebench.errors import UsageError
 
 JOURNAL_FORMAT = "spherebench-journal/1"
 # settings that must match for finished runs to be reused
-RESUME_KEYS = ("time_limit_s", "seed", "planners", "overrides", "objective", "simplify", "iterations")
+RESUME_KEYS = ("time_limit_s", "seed", "planners", "configs", "overrides", "objective", "simplify", "iterations")
 
 
 def journal_path(results_path: str | Path) -> Path:
     return Path(f"{results_path}.journal")
 
 
+def config_of(record: dict[str, Any]) -> str:
+    """A record's configuration name (a record from before configurations existed: its planner's)."""
+    return record.get("config") or record["planner"]
+
+
 def run_key(record: dict[str, Any]) -> tuple[str, str, int]:
-    return (record["world"], record["planner"], int(record["run"]))
+    """(world, configuration, run)."""
+    return (record["world"], config_of(record), int(record["run"]))
 
 
 class Journal:
@@ -112,9 +118,13 @@ def finished_runs(results_path: str | Path, settings: dict[str, Any]) -> list[di
     return list(found.values())
 
 
+# what a setting missing from an older file means
+_MISSING = {"configs": {}}
+
+
 def _check_same(previous: dict[str, Any], current: dict[str, Any], source: Path) -> None:
     for key in RESUME_KEYS:
-        if previous.get(key) != current.get(key):
+        if previous.get(key, _MISSING.get(key)) != current.get(key, _MISSING.get(key)):
             raise UsageError(
                 f"--resume: {source} was made with {key} = {previous.get(key)!r}, "
                 f"not {current.get(key)!r}; rerun without --resume or with the same settings"

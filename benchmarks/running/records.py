@@ -38,8 +38,12 @@ def make_record(spec: RunSpec, plan: PlanResult, *, host: str | None = None) -> 
     solved = status is Status.EXACT
     record = {
         "world": world.name,
+        "world_sha256": spec.world.sha256,
+        "config": spec.config_name,
         "planner": spec.planner,
         "params": _plain(plan.params or spec.params),
+        "time_limit_s": spec.time_limit_s,
+        "iterations": spec.iterations,
         "objective": plan.objective if plan.objective is not None else (plan.params or spec.params).get("objective"),
         "run": spec.run,
         "seed": spec.seed,

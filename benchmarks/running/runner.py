@@ -40,7 +40,7 @@ from spherebench.benchmarks.running.records import make_record
 from spherebench.benchmarks.running.sensing import runs as sensing_mode
 from spherebench.benchmarks.running.sensing.robot import SensingOptions
 from spherebench.benchmarks.running.simplify import SimplifyOptions
-from spherebench.benchmarks.running.specs import Dispatcher, RunSpec, WorldEntry, plan_runs
+from spherebench.benchmarks.running.specs import Config, Dispatcher, RunSpec, WorldEntry, plan_runs
 from spherebench.isolation import RunningPlan, start_isolated
 from spherebench.planner import Budget, Problem
 
@@ -56,7 +56,7 @@ class BenchmarkResult:
 
 def run_benchmark(
     worlds: list[WorldEntry],
-    planners: Iterable[str],
+    planners: Iterable[str | Config],
     *,
     runs: int = 10,
     time_limit_s: float = 1.0,
@@ -76,13 +76,14 @@ def run_benchmark(
     ``jobs`` worker processes run at once (every run happens in a worker
     either way, seeded before its planner exists, so results do not depend on
     ``jobs`` beyond what the load changes: times, and what anytime planners
-    reach within the limit).  ``skip`` holds (world,
-    planner, run) keys already done (for resuming).  ``on_record(record,
+    reach within the limit).  ``planners`` holds planner names or configurations
+    (``specs.Config``).  ``skip`` holds (world, configuration, run) keys already
+    done (for resuming).  ``on_record(record,
     done, total)`` is called as each run finishes.  A KeyboardInterrupt stops
     the children and returns what finished, with ``interrupted`` set.
     ``cluster`` sends the runs there instead (``jobs`` is then unused).
     ``sensing`` makes every run a sensing run (``spherebench.benchmarks.running.sensing.robot``); each
-    (world, planner) is first planned once on the whole world, for the
+    (world, configuration) is first planned once on the whole world, for the
     records' ``full_knowledge_length``.
     """
     budget = Budget(time_limit_s, iterations)
@@ -97,6 +98,8 @@ def run_benchmark(
             objective=objective,
             simplify=simplify,
             sensing=sensing,
+            time_limit_s=time_limit_s,
+            iterations=iterations,
         )
         if s.key not in skip
     ]

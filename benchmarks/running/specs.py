@@ -1,14 +1,19 @@
-"""What a benchmark runs: the worlds, each run's planner, parameters and seed, and the objective.
+"""What a benchmark runs: the worlds, each run's configuration, parameters and seed, and the objective.
 
-``plan_runs`` turns worlds and planner names into ``RunSpec`` values, plain data that
+A configuration (``Config``) is a name for a registered planner with parameters of its own
+(``bench run --config fine=astar:step=0.25``, ``--sweep``); a plain planner name is its own
+configuration.  ``plan_runs`` turns worlds and configurations into ``RunSpec`` values, plain data that
 travels to worker processes and Dask workers; the runner (``spherebench.benchmarks.running.runner``)
 runs them and the records (``records``) describe them.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any, Protocol
 
 from spherebench.benchmarks.running.sensing.robot import SensingOptions, SensingPlanner
@@ -48,6 +53,35 @@ def check_run_options(simplify: SimplifyOptions | bool | None, sensing: SensingO
         raise UsageError("--simplify: not with --sensing (the record's path is the path the robot travelled)")
 
 
+def world_sha256(data: dict[str, Any]) -> str:
+    """The SHA-256 of a world's canonical JSON (``World.to_dict()``, keys sorted, no spaces): its identity.
+
+    The results file embeds ``to_dict()`` as each world's ``data``, and JSON keeps
+    every float exactly, so the hash of the embedded data is the hash of the world run.
+    """
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), allow_nan=False)
+    return hashlib.sha256(text.encode("utf-8")).hexdigest()
+
+
+@dataclass(frozen=True)
+class Config:
+    """A named configuration: a registered planner and the parameters this name gives it.
+
+    ``params`` are the configuration's own (``--config``, ``--sweep``, an experiment's
+    ``[configs]``); for each world they go above the world file's ``planners`` entry and
+    ``--param``.  A plain planner name is ``Config(name, name)``.
+    """
+
+    name: str
+    planner: str
+    params: dict[str, Any] = field(default_factory=dict)
+
+
+def as_config(item: str | Config) -> Config:
+    """A configuration from a planner name or a configuration."""
+    return item if isinstance(item, Config) else Config(item, item)
+
+
 @dataclass(frozen=True)
 class WorldEntry:
     """A loaded world and the file it came from (None when built in code)."""
@@ -55,10 +89,15 @@ class WorldEntry:
     world: World
     file: str | None = None
 
+    @cached_property
+    def sha256(self) -> str:
+        """``world_sha256`` of this world (computed once)."""
+        return world_sha256(self.world.to_dict())
+
 
 @dataclass(frozen=True)
 class RunSpec:
-    """One run to do: which world, which planner with which parameters, which seed."""
+    """One run to do: which world, which configuration (planner and parameters), which seed, which budget."""
 
     world: WorldEntry
     planner: str
@@ -68,6 +107,9 @@ class RunSpec:
     objective: str | None = None
     simplify: SimplifyOptions | None = None
     sensing: SensingOptions | None = None
+    config: str | None = None  # the configuration's name; None: the planner's name
+    time_limit_s: float | None = None  # recorded in the run's record (the runner's budget)
+    iterations: int | None = None
 
     def make_planner(self) -> Planner:
         """The planner this run uses (parameters only: it is pickled into the run's process)."""
@@ -82,8 +124,13 @@ class RunSpec:
         )
 
     @property
+    def config_name(self) -> str:
+        return self.config or self.planner
+
+    @property
     def key(self) -> tuple[str, str, int]:
-        return (self.world.world.name, self.planner, self.run)
+        """(world, configuration, run): what identifies a run within one benchmark (journal, --resume)."""
+        return (self.world.world.name, self.config_name, self.run)
 
 
 class Dispatcher(Protocol):
@@ -97,16 +144,19 @@ class Dispatcher(Protocol):
     def dispatch(self, specs: list[RunSpec], budget: Budget) -> Iterator[tuple[int, PlanResult, str]]: ...
 
 
-def planner_params(world: World, planner: str, overrides: dict[str, dict[str, Any]] | None) -> dict[str, Any]:
-    """A planner's parameters for one world: the world file's ``planners`` entry, then overrides."""
-    params = dict(world.planners.get(planner, {}))
-    params.update((overrides or {}).get(planner, {}))
+def planner_params(world: World, planner: str | Config, overrides: dict[str, dict[str, Any]] | None) -> dict[str, Any]:
+    """A configuration's parameters for one world: the world file's ``planners`` entry, then overrides,
+    then the configuration's own parameters."""
+    config = as_config(planner)
+    params = dict(world.planners.get(config.planner, {}))
+    params.update((overrides or {}).get(config.planner, {}))
+    params.update(config.params)
     return params
 
 
 def plan_runs(
     worlds: Iterable[WorldEntry],
-    planners: Iterable[str],
+    planners: Iterable[str | Config],
     *,
     runs: int,
     seed: int,
@@ -114,19 +164,38 @@ def plan_runs(
     objective: str | None = None,
     simplify: SimplifyOptions | None = None,
     sensing: SensingOptions | None = None,
+    time_limit_s: float | None = None,
+    iterations: int | None = None,
 ) -> list[RunSpec]:
-    """Every run of the benchmark, world by world, planner by planner, run by run.
+    """Every run of the benchmark, world by world, configuration by configuration, run by run.
 
-    ``objective`` None leaves each planner's own setting (length by default).
+    ``planners`` holds planner names or configurations (``Config``).  ``objective``
+    None leaves each planner's own setting (length by default).
     """
-    planners = list(planners)
+    configs = [as_config(item) for item in planners]
     specs: list[RunSpec] = []
     for entry in worlds:
-        for name in planners:
+        for config in configs:
             params = with_objective(
-                name, planner_params(entry.world, name, overrides), objective, source=entry.file or "--param"
+                config.planner,
+                planner_params(entry.world, config, overrides),
+                objective,
+                source=entry.file or "--param",
             )
             specs.extend(
-                RunSpec(entry, name, params, run, seed + run, objective, simplify, sensing) for run in range(runs)
+                RunSpec(
+                    entry,
+                    config.planner,
+                    params,
+                    run,
+                    seed + run,
+                    objective,
+                    simplify,
+                    sensing,
+                    config.name,
+                    time_limit_s,
+                    iterations,
+                )
+                for run in range(runs)
             )
     return specs

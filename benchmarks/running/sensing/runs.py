@@ -30,17 +30,17 @@ from spherebench.planner import Budget, PlanResult, Problem, Status, make_planne
 def with_full_knowledge(specs: list, budget: Budget, jobs: int) -> list:
     """``specs`` with each sensing run's ``full_knowledge_length``: its planner's path on the whole world.
 
-    Planned once per (world, planner), in worker processes (``jobs`` at once), with
+    Planned once per (world, configuration), in worker processes (``jobs`` at once), with
     the benchmark's seed and the budget of one planning call; the path is re-proven
     before its length is used.  A KeyboardInterrupt stops them and propagates.
     """
     pairs: dict[tuple[str, str], Any] = {}
     for spec in specs:
         if spec.sensing is not None:
-            pairs.setdefault((spec.world.world.name, spec.planner), spec)
+            pairs.setdefault((spec.world.world.name, spec.config_name), spec)
     lengths = dict(_plan_whole_worlds(list(pairs.values()), budget, jobs))
     return [
-        replace(s, sensing=replace(s.sensing, full_knowledge_length=lengths.get((s.world.world.name, s.planner))))
+        replace(s, sensing=replace(s.sensing, full_knowledge_length=lengths.get((s.world.world.name, s.config_name))))
         if s.sensing is not None
         else s
         for s in specs
@@ -65,7 +65,7 @@ def _plan_whole_worlds(specs: list, budget: Budget, jobs: int) -> Iterator[tuple
             length = None
             if result.status is Status.EXACT and result.path is not None and check_path(world, result.path).valid:
                 length = path_length(result.path)
-            yield (world.name, spec.planner), length
+            yield (world.name, spec.config_name), length
     except BaseException:
         for _, job in running.values():
             job.kill()
