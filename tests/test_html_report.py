@@ -26,6 +26,7 @@ from spherebench.benchmarks.present.html import page as html_report
 from spherebench.benchmarks.present.html import world_view as html_scene
 from spherebench.benchmarks.results import aggregate
 from spherebench.benchmarks.results.load import load_results
+from spherebench.palette import Style
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = [
@@ -175,8 +176,16 @@ def test_the_data_block_round_trips_and_holds_the_report_document(run):
         "chart-time-s",
         "chart-first-solution-s",
         "chart-length-ratio",
+        "chart-tradeoff",
     ]
-    assert all(len(c["figure"]["data"]) == len(PLANNERS) for c in data["charts"])
+    assert all(len(c["figure"]["data"]) == len(PLANNERS) for c in data["charts"][:4])
+    # time against length: one point per configuration and family that solved (two families here)
+    assert len(data["charts"][4]["figure"]["data"]) == len(data["report"]["groups"])
+    # success over time: per family, a band and a line per configuration
+    assert [(c["family"], len(c["figure"]["data"])) for c in data["success"]] == [
+        ("single", 2 * len(PLANNERS)),
+        ("multi", 2 * len(PLANNERS)),
+    ]
     assert [(c["family"], c["objective"], len(c["figure"]["data"])) for c in data["progress"]] == [
         ("single", "length", 2),
         ("multi", "length", 2),
@@ -248,8 +257,8 @@ def test_progress_chart_resamples_first_solution_and_history_relative_to_the_yar
     worlds = aggregate.world_data([results])
     records = [copy.deepcopy(r) for r in results.runs if r["world"] == "single"]
     anytime = [r for r in records if r["planner"] == "rrtstar"]
-    colors = {p: (0.0, 0.0, 0.0, 1.0) for p in PLANNERS}
-    (chart,) = html_charts.progress_charts(records, worlds, colors, 0.95)
+    styles = {p: Style((0.0, 0.0, 0.0, 1.0), 0) for p in PLANNERS}
+    (chart,) = html_charts.progress_charts(records, worlds, styles, 0.95)
     band, mean = chart["figure"]["data"]
     yardstick = aggregate.reference_lengths(records, worlds)["single"]
     ends = [min(c for _, c in r["cost_history"] if c is not None) / yardstick for r in anytime]
@@ -265,8 +274,8 @@ def test_on_a_family_of_worlds_the_progress_band_is_over_worlds(run):
     worlds = copy.deepcopy(aggregate.world_data([results]))
     for data in worlds.values():
         data["generator"] = {"family": "pair"}
-    colors = {p: (0.0, 0.0, 0.0, 1.0) for p in PLANNERS}
-    (chart,) = html_charts.progress_charts(results.runs, worlds, colors, 0.95)
+    styles = {p: Style((0.0, 0.0, 0.0, 1.0), 0) for p in PLANNERS}
+    (chart,) = html_charts.progress_charts(results.runs, worlds, styles, 0.95)
     assert chart["family"] == "pair"
     band, mean = chart["figure"]["data"]
     assert "of 2 worlds have a path" in mean["hovertemplate"]

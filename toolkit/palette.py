@@ -1,22 +1,31 @@
 """The colours every picture and mesh uses, so a planner looks the same in all of them.
 
-Colours are RGBA tuples of floats in [0, 1].  Planners get colours in the
-order they are first named (the order of ``bench run --planners``), so the
-plot and the mesh of one run give a planner the same colour.  There are 24
+Colours are RGBA tuples of floats in [0, 1].  Each planner Spherebench ships
+has its own colour (``PLANNER_ORDER``), whatever order planners are given in,
+so a planner looks the same in every figure of every run; a planner from
+another package takes one of the colours left, by a hash of its name.
+Configurations of one planner (``bench run --config``, ``--sweep``) share its
+hue and differ in shade and marker (``config_styles``).  There are 24
 planner colours: the first 17 differ from each other by CIEDE2000 17 or more,
 all 24 by 13 or more (the source list holds no more at a larger difference,
 see below), and every one from the start (green), goal (vermillion) and
 obstacle (grey) colours by 20 or more; the first four are Okabe-Ito's,
 readable for colour-blind viewers.
 
->>> colors = planner_colors(["astar", "rrtstar", "astar"])
->>> list(colors), colors["astar"] == PLANNER_PALETTE[0]
-(['astar', 'rrtstar'], True)
+>>> colors = planner_colors(["rrtstar", "astar", "rrtstar"])
+>>> list(colors), colors["astar"] == PLANNER_PALETTE[0], colors["rrtstar"] == planner_colors(["rrtstar"])["rrtstar"]
+(['rrtstar', 'astar'], True, True)
+>>> styles = config_styles([("fine", "astar"), ("astar", "astar")])
+>>> styles["astar"].color == PLANNER_PALETTE[0], styles["fine"].marker, styles["fine"].color != styles["astar"].color
+(True, 1, True)
 """
 
 from __future__ import annotations
 
+import colorsys
+import zlib
 from collections.abc import Iterable
+from dataclasses import dataclass
 from typing import Any
 
 
@@ -91,10 +100,96 @@ def never_sensed(world_name: str, obstacle_count: int, records: Iterable[dict[st
     return set(range(obstacle_count)) - known
 
 
+# The planners Spherebench ships, each with the palette's colour of its position: the default
+# benchmark's five first, in the colours they always had, then the others.
+PLANNER_ORDER = (
+    "astar",
+    "astar-w1",
+    "rrtstar",
+    "prm",
+    "rrtconnect",
+    "astar-sc",
+    "thetastar",
+    "thetastar-sc",
+    "dstarlite",
+    "rrt",
+    "informedrrtstar",
+    "sorrtstar",
+    "prmstar",
+    "bitstar",
+    "fmt",
+    "bfmt",
+    "kpiece1",
+    "bkpiece1",
+    "lbkpiece1",
+    "aorrtc",
+)
+
+
+def planner_color(planner: str) -> tuple[float, float, float, float]:
+    """The fixed colour of a registered planner: its own for a shipped one, else one of the rest by name."""
+    if planner in PLANNER_ORDER:
+        return PLANNER_PALETTE[PLANNER_ORDER.index(planner)]
+    spare = len(PLANNER_PALETTE) - len(PLANNER_ORDER)
+    return PLANNER_PALETTE[len(PLANNER_ORDER) + zlib.crc32(planner.encode("utf-8")) % spare]
+
+
 def planner_colors(planners: Iterable[str]) -> dict[str, tuple[float, float, float, float]]:
-    """A colour for each distinct planner name, in first-seen order (the palette repeats after 24)."""
-    colors: dict[str, tuple[float, float, float, float]] = {}
-    for name in planners:
-        if name not in colors:
-            colors[name] = PLANNER_PALETTE[len(colors) % len(PLANNER_PALETTE)]
-    return colors
+    """Each distinct planner name, in first-seen order, with its fixed colour (``planner_color``)."""
+    return {name: planner_color(name) for name in dict.fromkeys(planners)}
+
+
+# a configuration's shade: lightness moved by these amounts (HLS), in turn; and its marker's index
+SHADES = (0.0, -0.16, 0.16, -0.28, 0.28, -0.08, 0.08, -0.22, 0.22)
+MARKERS = ("circle", "diamond", "square", "triangle-up", "cross", "x", "pentagon", "star", "hexagon")
+MATPLOTLIB_MARKERS = ("o", "D", "s", "^", "P", "X", "p", "*", "h")
+
+
+@dataclass(frozen=True)
+class Style:
+    """How a configuration is drawn: its colour and its marker (an index into ``MARKERS``)."""
+
+    color: tuple[float, float, float, float]
+    marker: int
+
+    @property
+    def plotly_marker(self) -> str:
+        return MARKERS[self.marker]
+
+    @property
+    def matplotlib_marker(self) -> str:
+        return MATPLOTLIB_MARKERS[self.marker]
+
+
+def shade(color: tuple[float, float, float, float], step: int) -> tuple[float, float, float, float]:
+    """``color`` lighter or darker by ``SHADES[step]`` (the hue kept)."""
+    hue, lightness, saturation = colorsys.rgb_to_hls(*color[:3])
+    lightness = min(0.85, max(0.15, lightness + SHADES[step % len(SHADES)]))
+    return (*colorsys.hls_to_rgb(hue, lightness, saturation), color[3])
+
+
+def config_styles(configs: Iterable[tuple[str, str]]) -> dict[str, Style]:
+    """A style for each (configuration, planner): the planner's hue, a shade and a marker of its own.
+
+    Within a planner, the configuration named as the planner comes first (its
+    plain colour and a circle), then the others by name, so a configuration's
+    style does not depend on the order configurations are given in.
+    """
+    pairs = dict.fromkeys(configs)
+    by_planner: dict[str, list[str]] = {}
+    for config, planner in pairs:
+        by_planner.setdefault(planner, [])
+        if config not in by_planner[planner]:
+            by_planner[planner].append(config)
+    styles: dict[str, Style] = {}
+    for planner, names in by_planner.items():
+        ordered = sorted(names, key=lambda name: (name != planner, name))
+        for step, name in enumerate(ordered):
+            styles[name] = Style(shade(planner_color(planner), step), step % len(MARKERS))
+    return {config: styles[config] for config, _ in pairs}
+
+
+def config_colors(records: Iterable[dict[str, Any]]) -> dict[str, tuple[float, float, float, float]]:
+    """Each configuration of ``records`` (``config``, else ``planner``) with its colour (``config_styles``)."""
+    styles = config_styles((r.get("config") or r["planner"], r["planner"]) for r in records)
+    return {name: style.color for name, style in styles.items()}

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from spherebench.benchmarks.present import report_tables as report_text
 from spherebench.benchmarks.present.formats import write_stdout
@@ -13,17 +14,25 @@ from spherebench.files import check_writable, write_atomic
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
         "report",
-        help="aggregate results files: success, times and lengths with intervals, paired tests",
-        description="Group the runs of one or more results files (bench run --json) by family and planner: "
-        "success rate with its 95%% Wilson interval, median times and length ratio with 95%% bootstrap "
-        "intervals, median clearance, and a paired Wilcoxon test of every planner against --against.",
+        help="aggregate results files: success, times and lengths with intervals, tests",
+        description="Group the runs of one or more results files (bench run --json) by family and configuration "
+        "(never pooling runs of different settings or worlds), and by world: success rate with its 95%% Wilson "
+        "interval, median times and length ratio with 95%% bootstrap intervals, median clearance, and a test of "
+        "every configuration against --against (Wilcoxon over a family's worlds, Mann-Whitney over one world's "
+        "runs; docs/statistics.md).",
     )
     parser.add_argument("results", nargs="+", metavar="RESULTS", help="results files (spherebench-results/1)")
     parser.add_argument(
         "--against",
-        default="astar",
-        metavar="PLANNER",
-        help="the reference planner of the paired comparisons (default astar)",
+        default=None,
+        metavar="CONFIG",
+        help="the reference configuration (or planner) of the comparisons (default astar)",
+    )
+    parser.add_argument(
+        "--dedupe",
+        action="store_true",
+        help="keep one copy of a run given twice (same world, configuration, seed and time limit) instead of "
+        "refusing; says how many were dropped",
     )
     parser.add_argument("--markdown", metavar="FILE", help="also write the report as Markdown")
     parser.add_argument("--json", metavar="FILE", help="also write the report as JSON (spherebench-report/1)")
@@ -45,7 +54,8 @@ def main(args: argparse.Namespace) -> int:
     from spherebench.benchmarks.results import aggregate
 
     results = [load_results(path) for path in args.results]
-    document = aggregate.report_document(results, against=args.against)
+    prepared = aggregate.prepare(results, dedupe=args.dedupe)
+    document = aggregate.report_document(results, against=args.against, prepared=prepared)
     if args.json:
         write_atomic(args.json, aggregate.report_json(document))
     if args.markdown:
@@ -53,6 +63,8 @@ def main(args: argparse.Namespace) -> int:
     if args.html:
         from spherebench.benchmarks.present.html import page as html_report  # heavy: plotly takes a moment to import
 
-        html_report.write_html_report(args.html, results, against=args.against, document=document)
+        html_report.write_html_report(args.html, results, document=document, prepared=prepared)
     write_stdout(report_text.terminal_tables(document))
+    for note in document["notes"]:
+        sys.stderr.write(note + "\n")
     return 0

@@ -8,7 +8,7 @@ from spherebench.benchmarks.present.formats import columns
 
 GROUP_HEADER = (
     "family",
-    "planner",
+    "config",
     "worlds",
     "runs",
     "success [95% CI]",
@@ -17,7 +17,30 @@ GROUP_HEADER = (
     "length ratio [CI]",
     "clearance med",
 )
-COMPARISON_HEADER = ("family", "planner", "against", "metric", "n", "median ratio", "p", "p (Holm)")
+WORLD_HEADER = (
+    "world",
+    "config",
+    "solved",
+    "success [95% CI]",
+    "time ms",
+    "first sol ms",
+    "length ratio",
+    "clearance med",
+)
+COMPARISON_HEADER = (
+    "family",
+    "config",
+    "against",
+    "metric",
+    "test",
+    "n",
+    "median ratio [CI]",
+    "p",
+    "p (Holm)",
+    "note",
+)
+# the terminal prints the per-world table up to this many rows (the files always hold it)
+TERMINAL_WORLD_ROWS = 60
 
 
 def _number(value: float | None, scale: float = 1.0, digits: int = 3) -> str:
@@ -39,14 +62,17 @@ def _block(block: dict[str, Any], scale: float = 1.0, digits: int = 3) -> str:
 
 
 def _success(row: dict[str, Any]) -> str:
-    low, high = row["success_ci"] or (None, None)
-    return f"{row['success_rate']:.0%} [{_number(low, 100, 3)}, {_number(high, 100, 3)}]%"
+    if row["success_ci"] is None:
+        return f"{row['success_rate']:.0%} (one observation)"
+    low, high = row["success_ci"]
+    text = f"{row['success_rate']:.0%} [{_number(low, 100, 3)}, {_number(high, 100, 3)}]%"
+    return text + (" of worlds" if row.get("success_unit") == "worlds" else "")
 
 
 def group_cells(row: dict[str, Any]) -> tuple:
     return (
         row["family"],
-        row["planner"],
+        row["config"],
         row["worlds"],
         row["runs"],
         _success(row),
@@ -57,26 +83,68 @@ def group_cells(row: dict[str, Any]) -> tuple:
     )
 
 
-def comparison_cells(row: dict[str, Any]) -> tuple:
+def world_cells(row: dict[str, Any]) -> tuple:
+    unsolved = {k: v for k, v in row["statuses"].items() if k != "exact"}
+    solved = f"{row['solved']}/{row['runs']}"
+    if unsolved:
+        solved += " (" + ", ".join(f"{n} {k}" for k, n in sorted(unsolved.items())) + ")"
     return (
-        row["family"],
-        row["planner"],
-        row["against"],
-        row["metric"],
-        row["n"],
-        _number(row["median_ratio"], 1, 4),
-        _number(row["p_value"]),
-        _number(row["p_holm"]),
+        row["world"],
+        row["config"],
+        solved,
+        _success(row),
+        _number(row["time_s"], 1000),
+        _number(row["first_solution_s"], 1000),
+        _number(row["length_ratio"], 1, 4),
+        _number(row["clearance"]),
     )
 
 
+def comparison_cells(row: dict[str, Any]) -> tuple:
+    ratio = _number(row["median_ratio"], 1, 4)
+    if row.get("ratio_ci") is not None:
+        ratio += f" [{_number(row['ratio_ci'][0], 1, 4)}, {_number(row['ratio_ci'][1], 1, 4)}]"
+    n = row["n"] if row.get("unit") != "runs" else f"{row['n']} vs {row['n_against']} runs"
+    return (
+        row["family"],
+        row["config"],
+        row["against"],
+        row["metric"],
+        row.get("test") or "-",
+        n if row.get("unit") == "runs" else f"{n} worlds",
+        ratio,
+        _number(row["p_value"]),
+        _number(row["p_holm"]),
+        row.get("note") or "",
+    )
+
+
+def deterministic_lines(document: dict[str, Any]) -> list[str]:
+    """One line naming the deterministic configurations and what that means for their intervals."""
+    fixed = list(dict.fromkeys(r["config"] for r in document["groups"] if r.get("deterministic")))
+    if not fixed:
+        return []
+    return [
+        f"{', '.join(fixed)}: deterministic: the runs of one world are one observation, so success and length "
+        "carry no interval over runs (over worlds they do); times vary and keep theirs"
+    ]
+
+
 def terminal_tables(document: dict[str, Any]) -> str:
-    """What ``bench report`` prints: the groups, then the paired comparisons."""
+    """What ``bench report`` prints: the groups, the worlds, then the comparisons."""
     text = columns([GROUP_HEADER] + [group_cells(r) for r in document["groups"]], left=2)
+    rows = document.get("worlds") or []
+    if rows and len(rows) <= TERMINAL_WORLD_ROWS:
+        text += "\n\n" + columns([WORLD_HEADER] + [world_cells(r) for r in rows], left=3)
+    elif rows:
+        text += f"\n\nper world: {len(rows)} rows, in the --markdown, --json and --html reports"
     if document["comparisons"]:
-        text += "\n\n" + columns([COMPARISON_HEADER] + [comparison_cells(r) for r in document["comparisons"]], left=4)
+        text += "\n\n" + columns([COMPARISON_HEADER] + [comparison_cells(r) for r in document["comparisons"]], left=5)
     else:
-        text += f"\n\nno paired comparisons: no family has runs of the reference planner {document['against']!r}"
+        text += f"\n\nno comparisons: no family has runs of the reference configuration {document['against']!r}"
+    lines = deterministic_lines(document)
+    if lines:
+        text += "\n\n" + "\n".join(lines)
     return text
 
 
@@ -90,21 +158,32 @@ def _markdown_table(header: tuple, rows: list[tuple], numeric_from: int) -> str:
 
 
 def markdown(document: dict[str, Any]) -> str:
-    """The report as Markdown: what was aggregated, the groups and the comparisons."""
+    """The report as Markdown: what was aggregated, the groups, the worlds and the comparisons."""
     sources = ", ".join(f"`{source}`" for source in document["sources"])
     parts = [
         "# Spherebench report",
         f"From {sources}. Intervals are {document['confidence']:.0%}: Wilson score intervals for success rates, "
         "percentile-bootstrap intervals for medians. Length ratio: a run's path length over its world's reference "
         "length (or the best length any planner found there).",
-        "## Planners by family",
+        *(f"> {note}" for note in document.get("notes") or []),
+        "## Configurations by family",
         _markdown_table(GROUP_HEADER, [group_cells(r) for r in document["groups"]], numeric_from=2),
-        f"## Paired comparisons against `{document['against']}`",
-        "On the worlds both planners solved: Wilcoxon's signed-rank test on the per-world medians; "
-        "median ratio = median over those worlds of this planner's median over the reference's; "
-        "p (Holm) corrects for testing every planner of a family on the same metric.",
-        _markdown_table(COMPARISON_HEADER, [comparison_cells(r) for r in document["comparisons"]], numeric_from=4)
+        *deterministic_lines(document),
+        "## Per world",
+        _markdown_table(WORLD_HEADER, [world_cells(r) for r in document.get("worlds") or []], numeric_from=2),
+        f"## Comparisons against `{document['against']}`",
+        COMPARISON_TEXT,
+        _markdown_table(COMPARISON_HEADER, [comparison_cells(r) for r in document["comparisons"]], numeric_from=5)
         if document["comparisons"]
-        else "No family has runs of the reference planner.",
+        else "No family has runs of the reference configuration.",
     ]
     return "\n\n".join(parts) + "\n"
+
+
+COMPARISON_TEXT = (
+    "A family of two or more worlds: Wilcoxon's signed-rank test on the per-world medians of the worlds both "
+    "solved (6 worlds at least); median ratio = median over those worlds of this configuration's median over the "
+    "reference's. A single world: Mann-Whitney's U over the solved runs (4 runs each at least; a deterministic "
+    "configuration's lengths are one observation); median ratio = ratio of the two medians, with a bootstrap "
+    "interval. Below those sizes no p-value is given. p (Holm) corrects for every comparison of the report."
+)

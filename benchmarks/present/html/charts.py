@@ -1,7 +1,13 @@
-"""The HTML report's charts: per planner and family, success, times and length ratio; best cost over time.
+"""The HTML report's charts: per configuration and family, success, times and length ratio; success over
+time; time against length; best cost over time.
 
 The summary charts draw the medians and intervals of ``aggregate.report_document``
-(the same numbers as the tables).  The progress charts resample each anytime
+(the same numbers as the tables); the time-against-length chart puts each
+configuration at its median time (log axis) and median length ratio, with both
+intervals.  Success over time is ``aggregate.success_over_time``: the share of
+runs solved by each time, with its Wilson band.  Every configuration has its
+planner's hue and a shade and marker of its own (``spherebench.palette.config_styles``).
+The progress charts resample each anytime
 run's step function (its first solution, then its ``cost_history``) onto a
 grid common to the family, and draw the mean with a 95% band (Student's t
 interval of the mean, ``scipy.stats``), as OMPL's Planner Arena draws its
@@ -22,6 +28,7 @@ from scipy import stats
 
 from spherebench.benchmarks.present.html.common import figure_json, hex_color, plotly_text, rgba
 from spherebench.benchmarks.results import aggregate
+from spherebench.palette import Style
 
 # the best-cost-over-time charts sample every run's step function at this many times
 PROGRESS_POINTS = 101
@@ -47,7 +54,7 @@ def _chart_layout(title: str, ytitle: str, *, log: bool = False, grouped: str = 
         "xaxis": {"title": {"text": "family"}, "type": "category"},
         # a log axis labels its powers of ten only
         "yaxis": {"title": {"text": ytitle}, "type": "log", "dtick": 1} if log else {"title": {"text": ytitle}},
-        "legend": {"title": {"text": "planner"}},
+        "legend": {"title": {"text": "configuration"}},
         "hovermode": "closest",
     }
     if grouped == "bar":
@@ -62,12 +69,14 @@ def _span_is_wide(values: list[float | None]) -> bool:
     return bool(present) and max(present) / min(present) > LOG_TIME_RATIO
 
 
-def summary_charts(document: dict[str, Any], colors: dict[str, tuple]) -> list[dict[str, Any]]:
-    """Success rate, time, first solution and length ratio: one trace per planner, families along x."""
+def summary_charts(document: dict[str, Any], styles: dict[str, Style]) -> list[dict[str, Any]]:
+    """Success rate, time, first solution and length ratio: one trace per configuration, families along x;
+    then time against length ratio, one point per configuration and family."""
     groups = document["groups"]
     families = list(dict.fromkeys(row["family"] for row in groups))
-    planners = list(dict.fromkeys(row["planner"] for row in groups))
-    by_key = {(row["family"], row["planner"]): row for row in groups}
+    planners = list(dict.fromkeys(row["config"] for row in groups))
+    colors = {name: style.color for name, style in styles.items()}
+    by_key = {(row["family"], row["config"]): row for row in groups}
     ticks = [plotly_text(f) for f in families]
     charts = []
 
@@ -104,11 +113,104 @@ def summary_charts(document: dict[str, Any], colors: dict[str, tuple]) -> list[d
                 y=[b["median"] * scale for _, b in present],
                 error_y=_error_bars([(b["median"], b["ci"]) for _, b in present], scale),
                 mode="markers",
-                marker={"color": hex_color(colors[planner]), "size": 10, "symbol": "diamond"},
+                marker={"color": hex_color(colors[planner]), "size": 10, "symbol": styles[planner].plotly_marker},
                 name=plotly_text(planner),
                 hovertemplate="%{x}: median %{y:.4g}",
             )
         charts.append({"id": f"chart-{key.replace('_', '-')}", "figure": figure_json(figure)})
+    charts.append({"id": "chart-tradeoff", "figure": figure_json(tradeoff_figure(groups, styles))})
+    return charts
+
+
+def tradeoff_figure(groups: list[dict[str, Any]], styles: dict[str, Style]) -> go.Figure:
+    """Median time (log axis) against median length ratio, each with its interval: one point per
+    configuration and family (the family in the hover text and, with several families, the legend)."""
+    several = len({row["family"] for row in groups}) > 1
+    figure = go.Figure(
+        layout={
+            "title": {"text": "time against path length, medians [95% bootstrap intervals]", "x": 0.02},
+            "height": CHART_HEIGHT,
+            "margin": {"l": 60, "r": 20, "t": 50, "b": 60},
+            "xaxis": {"title": {"text": "time (ms), all runs"}, "type": "log"},
+            "yaxis": {"title": {"text": "path length / reference"}},
+            "legend": {"title": {"text": "configuration"}},
+            "hovermode": "closest",
+        }
+    )
+    for row in groups:
+        time, ratio = row["time_s"], row["length_ratio"]
+        if time["median"] is None or ratio["median"] is None or time["median"] <= 0:
+            continue
+        style = styles[row["config"]]
+        name = row["config"] + (f" ({row['family']})" if several else "")
+        figure.add_scatter(
+            x=[time["median"] * 1000],
+            y=[ratio["median"]],
+            error_x=_error_bars([(time["median"], time["ci"])], 1000.0),
+            error_y=_error_bars([(ratio["median"], ratio["ci"])], 1.0),
+            mode="markers",
+            marker={
+                "color": hex_color(style.color),
+                "size": 11,
+                "symbol": style.plotly_marker,
+                "line": {"color": "black", "width": 0.5},
+            },
+            name=plotly_text(name),
+            hovertemplate=f"{plotly_text(row['config'])} on {plotly_text(row['family'])}: "
+            "%{x:.4g} ms, length ratio %{y:.4g}<extra></extra>",
+        )
+    return figure
+
+
+def success_charts(
+    records: Sequence[dict[str, Any]], worlds: dict[str, dict[str, Any]], styles: dict[str, Style]
+) -> list[dict[str, Any]]:
+    """Per family: the share of runs solved by each time, per configuration, with its 95% Wilson band."""
+    by_family: dict[str, list[dict[str, Any]]] = defaultdict(list)
+    for record in records:
+        by_family[aggregate.family_of(worlds[record["world"]])].append(record)
+    charts = []
+    for family, runs in by_family.items():
+        curves = aggregate.success_over_time(runs)
+        if not curves:
+            continue
+        figure = go.Figure(
+            layout={
+                "title": {"text": f"{plotly_text(family)}: solved by time t [95% Wilson band]", "x": 0.02},
+                "height": CHART_HEIGHT,
+                "margin": {"l": 60, "r": 20, "t": 50, "b": 50},
+                "xaxis": {"title": {"text": "time t (s), from each run's first solution"}, "type": "log"},
+                "yaxis": {"title": {"text": "runs solved (%)"}, "range": [0, 105]},
+                "legend": {"title": {"text": "configuration"}},
+                "hovermode": "closest",
+            }
+        )
+        for config, curve in curves.items():
+            style = styles[config]
+            name = plotly_text(config)
+            figure.add_scatter(
+                x=curve["t"] + curve["t"][::-1],
+                y=[100 * v for v in curve["high"]] + [100 * v for v in curve["low"][::-1]],
+                fill="toself",
+                fillcolor=rgba((*style.color[:3], 0.15)),
+                line={"width": 0},
+                mode="lines",
+                name=name,
+                legendgroup=name,
+                showlegend=False,
+                hoverinfo="skip",
+            )
+            figure.add_scatter(
+                x=curve["t"],
+                y=[100 * v for v in curve["rate"]],
+                mode="lines+markers",
+                line={"color": hex_color(style.color), "width": 2, "shape": "hv"},
+                marker={"symbol": style.plotly_marker, "size": 6, "maxdisplayed": 8},
+                name=name,
+                legendgroup=name,
+                hovertemplate=f"t %{{x:.3g}} s: %{{y:.0f}}% of {curve['runs']} runs solved<extra>{name}</extra>",
+            )
+        charts.append({"id": f"success-{len(charts)}", "family": family, "figure": figure_json(figure)})
     return charts
 
 
@@ -190,16 +292,17 @@ def unit_values(worlds: Sequence[str], values: np.ndarray) -> tuple[np.ndarray, 
 def progress_charts(
     records: Sequence[dict[str, Any]],
     worlds: dict[str, dict[str, Any]],
-    colors: dict[str, tuple],
+    styles: dict[str, Style],
     confidence: float,
 ) -> list[dict[str, Any]]:
-    """One chart per family and objective with anytime runs: per planner a mean line and its band."""
+    """One chart per family and objective with anytime runs: per configuration a mean line and its band."""
+    colors = {name: style.color for name, style in styles.items()}
     yardstick = aggregate.reference_lengths(records, worlds)
     keyed: dict[tuple[str, str], dict[str, list[dict[str, Any]]]] = defaultdict(lambda: defaultdict(list))
     for record in records:
         if record.get("solved") and record.get("cost_history"):
             family = aggregate.family_of(worlds[record["world"]])
-            keyed[(family, record.get("objective") or "length")][record["planner"]].append(record)
+            keyed[(family, record.get("objective") or "length")][record["config"]].append(record)
     charts: list[dict[str, Any]] = []
     for (family, objective), by_planner in keyed.items():
         relative = objective == "length"
@@ -219,7 +322,7 @@ def progress_charts(
                 "margin": {"l": 60, "r": 20, "t": 50, "b": 50},
                 "xaxis": {"title": {"text": "time (s)"}},
                 "yaxis": {"title": {"text": ytitle}},
-                "legend": {"title": {"text": "planner"}},
+                "legend": {"title": {"text": "configuration"}},
                 "hovermode": "closest",
             }
         )

@@ -10,12 +10,15 @@ write it through ``spherebench.files.write_atomic``.
 
 What it shows:
 
-* the tables of ``bench report``: the groups and the paired comparisons of
-  ``aggregate.report_document``, each cell formatted by ``report_text``, so
-  the terminal, Markdown and HTML agree;
-* per planner and family: the success rate with its Wilson interval, and the
+* the tables of ``bench report``: the groups, the per-world table and the
+  comparisons of ``aggregate.report_document``, each cell formatted by
+  ``report_text``, so the terminal, Markdown and HTML agree;
+* per configuration and family: the success rate with its Wilson interval, and the
   medians of time, first-solution time and length ratio with their bootstrap
-  intervals (the same numbers as the tables);
+  intervals (the same numbers as the tables), and time against length ratio,
+  one point per configuration;
+* per family: the share of runs solved by each time (from each run's first
+  solution), per configuration, with its Wilson band;
 * per family, for anytime planners: the best cost over time as a mean with a
   95% band (Student's t interval of the mean, ``scipy.stats``), over the runs
   that have a solution by then, as OMPL's Planner Arena draws its progress
@@ -26,8 +29,9 @@ What it shows:
   the unit is the world (each world's mean first), as in ``aggregate.units``;
 * one world at a time, picked from a list: the boundary faint, the obstacles
   as coarse spheres (inscribed polyhedra: a drawn path never seems to cut
-  one), start and goal, and every solved path in its planner's colour
-  (``spherebench.palette.planner_colors``, as in the pictures and meshes).
+  one), start and goal, and every solved path in its configuration's colour
+  (``spherebench.palette.config_styles``: the planner's hue, as in the pictures
+  and meshes).
 
 The obstacles travel as centres and radii: the page builds their meshes
 from one coarse unit sphere, so a world of hundreds of obstacles adds tens of
@@ -48,14 +52,13 @@ from typing import Any
 from plotly.offline import get_plotlyjs
 
 from spherebench.benchmarks.present import report_tables as report_text
-from spherebench.benchmarks.present.html.charts import CHART_HEIGHT, progress_charts, summary_charts
+from spherebench.benchmarks.present.html.charts import CHART_HEIGHT, progress_charts, success_charts, summary_charts
 from spherebench.benchmarks.present.html.common import data_json, figure_json, hex_color, text
 from spherebench.benchmarks.present.html.world_view import VIEW_HEIGHT, unit_meshes, world_figure
 from spherebench.benchmarks.results import aggregate
 from spherebench.benchmarks.results.load import Results
 from spherebench.files import write_atomic
-from spherebench.palette import planner_colors
-from spherebench.world import World
+from spherebench.palette import config_styles
 
 DATA_ID = "report-data"
 # the page's own format, recorded in its data block beside the report document
@@ -127,7 +130,7 @@ SCRIPT = """
   var data = JSON.parse(document.getElementById("DATA_ID").textContent);
   var config = {displaylogo: false, responsive: true, showLink: false, showSendToCloud: false,
                 showEditInChartStudio: false};
-  var drawn = data.charts.concat(data.progress).map(function (chart) {
+  var drawn = data.charts.concat(data.success, data.progress).map(function (chart) {
     return Plotly.newPlot(document.getElementById(chart.id), chart.figure.data, chart.figure.layout, config);
   });
   var view = document.getElementById("world-view");
@@ -176,19 +179,21 @@ SCRIPT = """
 """.replace("DATA_ID", DATA_ID)
 
 
-def page_data(results: Sequence[Results], document: dict[str, Any]) -> dict[str, Any]:
-    """Everything the page draws: the report document, the charts, the progress charts and the worlds."""
-    worlds = aggregate.world_data(results)
-    records = [record for result in results for record in result.runs]
-    colors = planner_colors(r["planner"] for r in records)
-    built: dict[str, World] = {}
-    for result in results:
-        for world in result.worlds:
-            built.setdefault(world.name, world)
+def page_data(
+    results: Sequence[Results], document: dict[str, Any], prepared: aggregate.Prepared | None = None
+) -> dict[str, Any]:
+    """Everything the page draws: the report document, the charts, the progress charts and the worlds.
+
+    ``prepared`` is ``aggregate.prepare(results)`` (as the document was made) when the caller has it.
+    """
+    prepared = prepared or aggregate.prepare(results, dedupe=True)
+    worlds, records = prepared.worlds, prepared.records
+    styles = config_styles((r["config"], r["planner"]) for r in records)
+    colors = {name: style.color for name, style in styles.items()}
     views = []
     for name, data in worlds.items():
         family = aggregate.family_of(data)
-        world = built[name]
+        world = prepared.built[name]
         runs = [r for r in records if r["world"] == name]
         figure, spheres = world_figure(world, family, runs, colors)
         views.append(
@@ -203,22 +208,32 @@ def page_data(results: Sequence[Results], document: dict[str, Any]) -> dict[str,
     return {
         "format": HTML_FORMAT,
         "report": document,
-        "colors": {planner: hex_color(color) for planner, color in colors.items()},
-        "charts": summary_charts(document, colors) if document["groups"] else [],
-        "progress": progress_charts(records, worlds, colors, document["confidence"]),
+        "colors": {config: hex_color(color) for config, color in colors.items()},
+        "charts": summary_charts(document, styles) if document["groups"] else [],
+        "success": success_charts(records, worlds, styles),
+        "progress": progress_charts(records, worlds, styles, document["confidence"]),
         "meshes": unit_meshes(),
         "worlds": views,
     }
 
 
-def report_html(results: Sequence[Results], *, against: str = "astar", document: dict[str, Any] | None = None) -> str:
+def report_html(
+    results: Sequence[Results],
+    *,
+    against: str | None = None,
+    document: dict[str, Any] | None = None,
+    prepared: aggregate.Prepared | None = None,
+) -> str:
     """The whole page for one or more loaded results files (``UsageError`` as ``report_document``).
 
-    ``document`` is their ``aggregate.report_document`` when the caller has it already.
+    ``document`` is their ``aggregate.report_document`` and ``prepared`` their
+    ``aggregate.prepare`` when the caller has them already.
     """
+    if prepared is None:
+        prepared = aggregate.prepare(results)
     if document is None:
-        document = aggregate.report_document(results, against=against)
-    data = page_data(results, document)
+        document = aggregate.report_document(results, against=against, prepared=prepared)
+    data = page_data(results, document, prepared)
     swatches = data["colors"]
     sources = ", ".join(f"<code>{text(s)}</code>" for s in document["sources"])
     groups = _table(
@@ -228,20 +243,30 @@ def report_html(results: Sequence[Results], *, against: str = "astar", document:
         "groups",
         swatches,
     )
+    per_world = _table(
+        report_text.WORLD_HEADER,
+        [report_text.world_cells(r) for r in document.get("worlds") or []],
+        2,
+        "per-world",
+        swatches,
+    )
     if document["comparisons"]:
         comparisons = _table(
             report_text.COMPARISON_HEADER,
             [report_text.comparison_cells(r) for r in document["comparisons"]],
-            4,
+            5,
             "comparisons",
             swatches,
         )
     else:
         comparisons = (
-            f'<p class="note" id="comparisons">No paired comparisons: no family has runs of the reference planner '
+            f'<p class="note" id="comparisons">No comparisons: no family has runs of the reference configuration '
             f"<code>{text(document['against'])}</code>.</p>"
         )
+    notes = "".join(f'<p class="note warning">{text(note)}</p>' for note in document.get("notes") or [])
+    fixed = "".join(f'<p class="note">{text(line)}</p>' for line in report_text.deterministic_lines(document))
     charts = "".join(f'<div class="chart" id="{c["id"]}"></div>' for c in data["charts"])
+    success = "".join(f'<div class="chart" id="{c["id"]}"></div>' for c in data["success"])
     progress = "".join(f'<div class="chart" id="{c["id"]}"></div>' for c in data["progress"])
     if not progress:
         progress = '<p class="note">No run in these results carries a cost history (no anytime planner solved).</p>'
@@ -257,21 +282,30 @@ def report_html(results: Sequence[Results], *, against: str = "astar", document:
 <p class="note">From {sources}. Intervals are {confidence}: Wilson score intervals for success rates,
 percentile-bootstrap intervals for medians, Student's t intervals for the mean best cost over time. Length ratio: a
 run's path length over its world's reference length (or the best length any planner found there).</p>
+{notes}
 </header>
 <section id="summary">
-<h2>Planners by family</h2>
+<h2>Configurations by family</h2>
 <div class="scroll">{groups}</div>
-<h2>Paired comparisons against <code>{text(document["against"])}</code></h2>
-<p class="note">On the worlds both planners solved: Wilcoxon's signed-rank test on the per-world medians; median
-ratio = median over those worlds of this planner's median over the reference's; p (Holm) corrects for testing every
-planner of a family on the same metric.</p>
+{fixed}
+<h2>Per world</h2>
+<div class="scroll">{per_world}</div>
+<h2>Comparisons against <code>{text(document["against"])}</code></h2>
+<p class="note">{text(report_text.COMPARISON_TEXT)}</p>
 <div class="scroll">{comparisons}</div>
 </section>
 <section id="charts-section">
 <h2>Success, time and path length</h2>
-<p class="note">Per family and planner: the success rate with its Wilson interval; the medians of time (every run),
-first-solution time and length ratio (solved runs) with their bootstrap intervals: the numbers of the table above.</p>
+<p class="note">Per family and configuration: the success rate with its Wilson interval; the medians of time (every
+run), first-solution time and length ratio (solved runs) with their bootstrap intervals: the numbers of the table
+above; then time against length ratio, one point per configuration, with both intervals.</p>
 <div class="charts">{charts}</div>
+</section>
+<section id="success-section">
+<h2>Success over time</h2>
+<p class="note">Per family: the share of runs solved by time t (a run counts from its first solution), per
+configuration, with its {confidence} Wilson band; every run of every world counts once.</p>
+<div class="charts">{success}</div>
 </section>
 <section id="progress-section">
 <h2>Best cost over time</h2>
@@ -314,7 +348,12 @@ polyhedra inside their spheres; the boundary is the faint ball.</p>
 
 
 def write_html_report(
-    path: str | Path, results: Sequence[Results], *, against: str = "astar", document: dict[str, Any] | None = None
+    path: str | Path,
+    results: Sequence[Results],
+    *,
+    against: str | None = None,
+    document: dict[str, Any] | None = None,
+    prepared: aggregate.Prepared | None = None,
 ) -> None:
     """Write ``report_html`` to ``path`` atomically."""
-    write_atomic(path, report_html(results, against=against, document=document))
+    write_atomic(path, report_html(results, against=against, document=document, prepared=prepared))

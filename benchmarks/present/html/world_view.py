@@ -96,7 +96,7 @@ def side_view(start: Sequence[float], goal: Sequence[float]) -> dict[str, float]
 def world_figure(
     world: World, family: str, records: Sequence[dict[str, Any]], colors: dict[str, tuple]
 ) -> tuple[go.Figure, list[dict[str, Any]]]:
-    """The world, its start and goal, and every solved run's path in its planner's colour.
+    """The world, its start and goal, and every solved run's path in its configuration's colour.
 
     The boundary's and the obstacles' mesh traces come without vertices: the
     second value lists their spheres (``{"trace", "mesh", "centers", "radii"}``),
@@ -122,7 +122,7 @@ def world_figure(
     for record in records:
         if not record.get("solved") or not record.get("path"):
             continue
-        planner = record["planner"]
+        planner = record.get("config") or record["planner"]
         path = np.asarray(record["path"], dtype=float).reshape(-1, 3)
         length = record.get("path_length")
         figure.add_scatter3d(
