@@ -315,8 +315,15 @@ def test_every_planner_has_its_plot_colour_in_the_glb(world, records):
     over, under = records[0]["path"], records[2]["path"]
     names = planner_names()
     assert len(names) <= len(PLANNER_PALETTE), "more planners than colours: grow spherebench.palette"
-    # planners still to come take the palette's other colours: all of them must survive the round trip
-    names += [f"future{k}" for k in range(len(PLANNER_PALETTE) - len(names))]
+    # planners from other packages take the palette's other colours (by a hash of their name): all of
+    # them must survive the round trip, so take names that reach every one of them
+    from spherebench.palette import planner_color
+
+    spare = {}
+    for k in range(1000):
+        spare.setdefault(planner_color(f"future{k}"), f"future{k}")
+    assert len(spare) == len(PLANNER_PALETTE) - len(names)
+    names += list(spare.values())
     runs = [
         {
             "world": world.name,

@@ -416,3 +416,74 @@ def test_a_few_planners_keep_their_legend_outside_too(world, records):
         "start",
         "goal",
     ]
+
+
+# --------------------------------------------------------------------------- configurations and the new charts
+
+
+def test_a_planner_has_the_same_colour_whatever_the_order(world, records):
+    from spherebench.palette import PLANNER_ORDER, planner_color
+
+    first = plot.world_figure(world, records, **SMALL).axes[0]
+    reversed_order = plot.world_figure(world, records[::-1], **SMALL).axes[0]
+    colour = {line.get_label(): tuple(line.get_color()) for line in first.lines if not line.get_label().startswith("_")}
+    again = {
+        line.get_label(): tuple(line.get_color())
+        for line in reversed_order.lines
+        if not line.get_label().startswith("_")
+    }
+    assert colour and colour == again
+    for name in colour:
+        assert np.allclose(colour[name], planner_color(name))
+    assert planner_color("rrtconnect") == PLANNER_PALETTE[PLANNER_ORDER.index("rrtconnect")]
+    assert planner_colors(["rrtconnect"])["rrtconnect"] == planner_colors(["astar", "rrtconnect"])["rrtconnect"]
+
+
+def test_configurations_of_one_planner_share_its_hue_in_other_shades_and_markers():
+    import colorsys
+
+    from spherebench.palette import config_styles, planner_color
+
+    styles = config_styles(
+        [("astar[step=0.25]", "astar"), ("rrtstar", "rrtstar"), ("astar", "astar"), ("fine", "astar")]
+    )
+    again = config_styles([("fine", "astar"), ("astar", "astar"), ("astar[step=0.25]", "astar")])
+    assert styles["astar"].color == planner_color("astar") and styles["rrtstar"].color == planner_color("rrtstar")
+    shades = [styles[name] for name in ("astar", "astar[step=0.25]", "fine")]
+    assert all(again[name] == styles[name] for name in again)  # the order given changes nothing
+    hues = {round(colorsys.rgb_to_hls(*style.color[:3])[0], 3) for style in shades}
+    lightness = {round(colorsys.rgb_to_hls(*style.color[:3])[1], 3) for style in shades}
+    assert len(hues) == 1 and len(lightness) == 3
+    assert len({style.marker for style in shades}) == 3
+
+
+def test_the_benchmark_figure_adds_success_over_time_and_time_against_length(world, records):
+    from spherebench.benchmarks.results import aggregate
+    from spherebench.benchmarks.results.load import Results
+
+    configured = [{**r, "config": r["planner"] + "-x"} if r["planner"] == "astar" else r for r in records]
+    document = {
+        "format": "spherebench-results/1",
+        "worlds": [{"name": world.name, "file": None, "data": world.to_dict()}],
+        "runs": configured + records,
+    }
+    # the same records twice would be refused: give the copies other seeds
+    document["runs"] = [{**r, "seed": i} for i, r in enumerate(document["runs"])]
+    prepared = aggregate.prepare([Results(document, [world], "r.json")])
+    summaries = aggregate.plot_summaries(prepared)
+    figure = plot.benchmark_figure([world], document["runs"], summaries=summaries, **SMALL)
+    titles = [axes.get_title() for axes in figure.axes]
+    assert "solved over time [95% Wilson band]" in titles and "time against length [95% intervals]" in titles
+    success = figure.axes[titles.index("solved over time [95% Wilson band]")]
+    configs = list(summaries[world.name]["success"])
+    assert len(success.lines) == len(configs) and len(success.collections) == 2 * len(configs)  # band, markers
+    tradeoff = figure.axes[titles.index("time against length [95% intervals]")]
+    assert tradeoff.get_xscale() == "log"
+    drawn = [r for r in summaries[world.name]["tradeoff"] if r["length_ratio"]["median"] is not None]
+    assert 0 < len(drawn) == len(tradeoff.containers)  # a configuration that solved nothing has no point
+    # the last point of each success curve: the share of its runs solved
+    for config, curve in summaries[world.name]["success"].items():
+        runs = [r for r in prepared.records if r["config"] == config]
+        assert curve["rate"][-1] == sum(r["solved"] for r in runs) / len(runs)
+    without = plot.benchmark_figure([world], document["runs"], **SMALL)
+    assert "solved over time [95% Wilson band]" not in [axes.get_title() for axes in without.axes]

@@ -56,8 +56,8 @@ from spherebench.palette import (
     RIM_COLOR,
     START_COLOR,
     UNSENSED_OBSTACLE_COLOR,
+    config_colors,
     never_sensed,
-    planner_colors,
 )
 from spherebench.world import World
 
@@ -253,10 +253,10 @@ def scene_parts(
 
     records = [r for r in records if r.get("world", world.name) == world.name]
     # colours from every run, solved or not, so a planner has the colour it has in the pictures
-    colors = planner_colors(r["planner"] for r in records)
+    colors = config_colors(records)  # per configuration: its planner's hue, a shade of its own
     solved = [r for r in records if r.get("path")]
     for record in solved:
-        planner = record["planner"]
+        planner = record.get("config") or record["planner"]
         parts.append(
             ScenePart(
                 f"path {planner} run {record['run']}",

@@ -162,7 +162,9 @@ class Style:
 
 
 def shade(color: tuple[float, float, float, float], step: int) -> tuple[float, float, float, float]:
-    """``color`` lighter or darker by ``SHADES[step]`` (the hue kept)."""
+    """``color`` lighter or darker by ``SHADES[step]`` (the hue kept; step 0 is ``color`` itself)."""
+    if SHADES[step % len(SHADES)] == 0.0:
+        return color
     hue, lightness, saturation = colorsys.rgb_to_hls(*color[:3])
     lightness = min(0.85, max(0.15, lightness + SHADES[step % len(SHADES)]))
     return (*colorsys.hls_to_rgb(hue, lightness, saturation), color[3])

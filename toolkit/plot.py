@@ -11,8 +11,13 @@ uses pyplot itself.
   faint wire ball, start and goal marked, equal axis scaling) with each
   solved run's path, one colour per planner (``spherebench.palette``).
 * ``benchmark_figure``: per world, that 3D view beside box plots of time,
-  path length and clearance per planner (as Planner Arena draws them) and,
-  when any run carries a ``cost_history``, the best cost over time.  The
+  path length and clearance per configuration (as Planner Arena draws them) and,
+  when any run carries a ``cost_history``, the best cost over time; given the
+  statistics (``summaries``, from ``bench plot``), also the share of runs solved
+  by each time with its Wilson band, and median time against median length
+  ratio with their intervals, one point per configuration.  A configuration
+  (``bench run --config``) is drawn in its planner's hue, in a shade (and, in
+  those two charts, a marker) of its own (``spherebench.palette.config_styles``).  The
   charts widen with the number of planners, and the planners' names under
   them stand upright on one line each when side by side they would overlap.
 * Legends sit outside every axes (right of the world view, below the
@@ -45,7 +50,15 @@ from mpl_toolkits.mplot3d import Axes3D  # noqa: F401  (registers the "3d" proje
 
 from spherebench.errors import UsageError
 from spherebench.files import format_of, write_atomic
-from spherebench.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR, never_sensed, planner_colors
+from spherebench.palette import (
+    BOUNDARY_COLOR,
+    GOAL_COLOR,
+    OBSTACLE_COLOR,
+    START_COLOR,
+    config_colors,
+    config_styles,
+    never_sensed,
+)
 from spherebench.world import World
 
 # extension -> matplotlib format name
@@ -136,9 +149,10 @@ def draw_world(
         cstride=3,
     )
     records = [r for r in records if r.get("world", world.name) == world.name]
-    solved = [r for r in records if r.get("path")]
     # colours from every run, solved or not, as in the mesh and the benchmark charts
-    colors = colors or planner_colors(r["planner"] for r in records)
+    colors = colors or config_colors(records)
+    records = by_config(records)
+    solved = [r for r in records if r.get("path")]
     labelled: set[str] = set()
     for record in solved:
         path = np.asarray(record["path"], dtype=float).reshape(-1, 3)
@@ -223,7 +237,7 @@ def world_figure(
     assert isinstance(engine, ConstrainedLayoutEngine)
     engine.set(w_pad=AXIS_LABEL_ROOM_IN, h_pad=AXIS_LABEL_ROOM_IN)
     axes = figure.add_subplot(projection="3d")
-    colors = planner_colors(r["planner"] for r in records if r.get("world", world.name) == world.name)
+    colors = config_colors(r for r in records if r.get("world", world.name) == world.name)
     drawn = draw_world(axes, world, records, colors=colors)
     axes.set_title(world.name if title is None else title, fontsize=10)
     _outside_legend(figure, drawn, colors, "outside right upper")
@@ -239,6 +253,11 @@ def write_world_picture(
 
 
 # --------------------------------------------------------------------------- benchmark panels
+
+
+def by_config(records: Iterable[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The records with ``planner`` set to their configuration's name: every panel groups by that name."""
+    return [r if not r.get("config") or r["config"] == r["planner"] else {**r, "planner": r["config"]} for r in records]
 
 
 def _planner_order(records: list[dict[str, Any]]) -> list[str]:
@@ -396,29 +415,44 @@ def _cost_panel(axes, planners, runs, colors) -> None:
 
 
 def benchmark_figure(
-    worlds: list[World], records: list[dict[str, Any]], *, dpi: float = 100, panel_in: float = 3.2
+    worlds: list[World],
+    records: list[dict[str, Any]],
+    *,
+    dpi: float = 100,
+    panel_in: float = 3.2,
+    summaries: dict[str, dict[str, Any]] | None = None,
 ) -> Figure:
     """Per world: the 3D view (left, two panels tall), then time and path length above,
     clearance and the best cost over time (when runs carry ``cost_history``) below;
-    one legend of every planner below it all.
+    one legend of every configuration below it all.
 
-    records : contract run records; colours follow the planners' first-seen
-    order over all records, so a planner has one colour in every row.
+    records : contract run records; each configuration has its planner's fixed
+    colour in a shade of its own (``config_styles``), the same in every row.
     panel_in : the 3D view is ``VIEW_WIDTH`` x 2 panels; each chart is a panel
     wide, or ``CHART_IN_PER_PLANNER`` per planner if that is wider.
+    summaries : per world name, ``{"success": curves, "tradeoff": rows}`` (the
+    statistics are computed by the caller, ``aggregate.plot_summaries``): adds a
+    column with the share of runs solved by each time and time against length.
     """
     if not worlds:
         raise UsageError("nothing to plot: no worlds")
-    colors = planner_colors(r["planner"] for r in records)
+    styles = config_styles((r.get("config") or r["planner"], r["planner"]) for r in records)
+    colors = {name: style.color for name, style in styles.items()}
+    records = by_config(records)
     with_costs = any(r.get("cost_history") for r in records)
     most = max((len(_planner_order([r for r in records if r.get("world") == w.name])) for w in worlds), default=0)
     chart_in = max(panel_in, CHART_IN_PER_PLANNER * most)
     # constrained layout: keeps tick labels of the upper charts off the titles of the lower ones,
     # and makes room for the legend outside the axes
-    figure = _new_figure(panel_in * VIEW_WIDTH + 2 * chart_in, panel_in * 2 * len(worlds), dpi, layout="constrained")
+    extra = 1 if summaries else 0
+    figure = _new_figure(
+        panel_in * VIEW_WIDTH + (2 + extra) * chart_in, panel_in * 2 * len(worlds), dpi, layout="constrained"
+    )
     rows = figure.add_gridspec(len(worlds), 1)
     for row, world in enumerate(worlds):
-        grid = rows[row].subgridspec(2, 3, width_ratios=[panel_in * VIEW_WIDTH, chart_in, chart_in])
+        grid = rows[row].subgridspec(
+            2, 3 + extra, width_ratios=[panel_in * VIEW_WIDTH, chart_in, chart_in] + [chart_in] * extra
+        )
         runs = [r for r in records if r.get("world") == world.name]
         planners = _planner_order(runs)
         view = figure.add_subplot(grid[:, 0], projection="3d")
@@ -451,14 +485,94 @@ def benchmark_figure(
             )
         if with_costs:
             _cost_panel(figure.add_subplot(grid[1, 2]), planners, runs, colors)
+        summary = (summaries or {}).get(world.name)
+        if summary:
+            _success_panel(figure.add_subplot(grid[0, 3]), summary["success"], styles)
+            _tradeoff_panel(figure.add_subplot(grid[1, 3]), summary["tradeoff"], styles)
     if colors:
         _outside_legend(figure, colors, colors, "outside lower center", ncols=min(len(colors) + 2, 9))
     return figure
 
 
+def _success_panel(axes, curves: dict[str, dict[str, list[float]]], styles) -> None:
+    """The share of runs solved by each time (log axis), per configuration, with its Wilson band."""
+    for config, curve in curves.items():
+        style = styles[config]
+        t = np.asarray(curve["t"])
+        axes.fill_between(
+            t,
+            np.asarray(curve["low"]) * 100,
+            np.asarray(curve["high"]) * 100,
+            step="post",
+            color=style.color[:3],
+            alpha=0.15,
+            linewidth=0,
+        )
+        axes.step(t, np.asarray(curve["rate"]) * 100, where="post", color=style.color[:3], linewidth=1.4)
+        marks = np.linspace(0, len(t) - 1, 6).astype(int)
+        axes.scatter(
+            t[marks],
+            np.asarray(curve["rate"])[marks] * 100,
+            marker=style.matplotlib_marker,
+            s=14,
+            color=style.color[:3],
+            edgecolors="black",
+            linewidths=0.3,
+            zorder=3,
+        )
+    axes.set_xscale("log")
+    axes.set_ylim(0, 105)
+    axes.set_xlabel("time t (s), from each run's first solution", fontsize=8)
+    axes.set_ylabel("runs solved by t (%)", fontsize=8)
+    axes.tick_params(labelsize=7)
+    axes.grid(alpha=0.3)
+    axes.set_title("solved over time [95% Wilson band]", fontsize=9)
+
+
+def _tradeoff_panel(axes, rows: list[dict[str, Any]], styles) -> None:
+    """Median time (log axis) against median length ratio, with both intervals: a point per configuration."""
+    for row in rows:
+        time, ratio = row["time_s"], row["length_ratio"]
+        if time["median"] is None or ratio["median"] is None or time["median"] <= 0:
+            continue
+        style = styles[row["config"]]
+
+        def spread(block):
+            return (
+                None
+                if block["ci"] is None
+                else [[block["median"] - block["ci"][0]], [block["ci"][1] - block["median"]]]
+            )
+
+        axes.errorbar(
+            [time["median"]],
+            [ratio["median"]],
+            xerr=spread(time),
+            yerr=spread(ratio),
+            fmt=style.matplotlib_marker,
+            color=style.color[:3],
+            markeredgecolor="black",
+            markeredgewidth=0.4,
+            markersize=6,
+            elinewidth=1.0,
+            capsize=2,
+        )
+    axes.set_xscale("log")
+    axes.set_xlabel("median time (s), all runs", fontsize=8)
+    axes.set_ylabel("median path length / reference", fontsize=8)
+    axes.tick_params(labelsize=7)
+    axes.grid(alpha=0.3)
+    axes.set_title("time against length [95% intervals]", fontsize=9)
+
+
 def write_benchmark_plot(
-    path: str | Path, worlds: list[World], records: list[dict[str, Any]], *, dpi: float = 100
+    path: str | Path,
+    worlds: list[World],
+    records: list[dict[str, Any]],
+    *,
+    dpi: float = 100,
+    summaries: dict[str, dict[str, Any]] | None = None,
 ) -> None:
     """``benchmark_figure`` written to ``path`` (format from the extension), atomically."""
     plot_format(path)
-    write_figure(path, benchmark_figure(worlds, records, dpi=dpi))
+    write_figure(path, benchmark_figure(worlds, records, dpi=dpi, summaries=summaries))

@@ -1,8 +1,10 @@
 """``bench plot RESULTS --out FILE``: the picture of a benchmark from its results file.
 
 One row per world: the world in 3D with every solved path, box plots of
-time, path length and clearance per planner, and the best cost over time
-when anytime planners recorded it.  PNG, SVG or PDF, from the extension.
+time, path length and clearance per configuration, the best cost over time
+when anytime planners recorded it, the share of runs solved by each time
+(with its Wilson band) and median time against median length ratio (with
+their intervals).  PNG, SVG or PDF, from the extension.
 """
 
 from __future__ import annotations
@@ -19,7 +21,8 @@ def add_parser(subparsers) -> None:
         "plot",
         help="draw a results file: paths in 3D and box plots per planner",
         description="Draw RESULTS (from bench run --json): per world, the paths in 3D, box plots of time, "
-        "path length and clearance per planner, and the best cost over time of anytime planners.",
+        "path length and clearance per configuration, the best cost over time of anytime planners, the share "
+        "of runs solved by each time and median time against median length ratio.",
     )
     parser.add_argument("results", metavar="RESULTS", help="results file from bench run --json")
     parser.add_argument("--out", metavar="FILE", required=True, help="picture to write: .png, .svg or .pdf")
@@ -50,5 +53,9 @@ def main(args: argparse.Namespace) -> int:
         worlds = [known[n] for n in wanted]
     if not worlds:
         raise UsageError(f"{args.results}: holds no worlds to draw")
-    write_benchmark_plot(args.out, worlds, results.runs)
+    # heavy: scipy and statsmodels (the Wilson bands and bootstrap intervals)
+    from spherebench.benchmarks.results import aggregate
+
+    summaries = aggregate.plot_summaries(aggregate.prepare([results]))
+    write_benchmark_plot(args.out, worlds, results.runs, summaries=summaries)
     return 0

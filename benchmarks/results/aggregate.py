@@ -660,5 +660,20 @@ def success_over_time(records: Sequence[dict[str, Any]], points: int = 61) -> di
     return curves
 
 
+def plot_summaries(prepared: Prepared) -> dict[str, dict[str, Any]]:
+    """Per world (by name): what ``spherebench.plot.benchmark_figure`` draws beside the box plots.
+
+    ``success``: ``success_over_time`` of the world's runs; ``tradeoff``: its
+    ``group_rows`` (median time and length ratio with their intervals, per configuration).
+    """
+    summaries = {}
+    for label, data in prepared.worlds.items():
+        runs = [r for r in prepared.records if r["world"] == label]
+        if runs:
+            name = data.get("name", label)
+            summaries[name] = {"success": success_over_time(runs), "tradeoff": group_rows(runs, {label: data})}
+    return summaries
+
+
 def report_json(document: dict[str, Any]) -> str:
     return json.dumps(document, indent=1, allow_nan=False) + "\n"
