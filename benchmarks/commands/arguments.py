@@ -134,11 +134,17 @@ def load_worlds(paths: list[str]) -> list[WorldEntry]:
     for argument in world_arguments(paths):
         path = resolve_world(argument)
         entries.append(WorldEntry(load_world(path), argument if str(path) == argument else str(path)))
+    return unique_names(entries)
+
+
+def unique_names(entries: list[WorldEntry]) -> list[WorldEntry]:
+    """``entries`` if no two worlds share a name (UsageError otherwise): results are keyed by them."""
     seen: dict[str, str | None] = {}
     for entry in entries:
         if entry.world.name in seen:
             raise UsageError(
-                f"{entry.file}: world name {entry.world.name!r} is also the name of {seen[entry.world.name]}; "
+                f"{entry.file or entry.world.name}: world name {entry.world.name!r} is also the name of "
+                f"{seen[entry.world.name] or 'a generated world'}; "
                 'results are keyed by name, so give one of them another "name"'
             )
         seen[entry.world.name] = entry.file

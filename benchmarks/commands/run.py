@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -17,6 +17,7 @@ from spherebench.benchmarks.present.progress import ProgressBar, wanted
 from spherebench.benchmarks.present.run_table import comparison_table, error_lines, unsolved_notes
 from spherebench.benchmarks.results.write import results_csv, results_document, results_json
 from spherebench.benchmarks.running import configs as named
+from spherebench.benchmarks.running import experiment as experiments
 from spherebench.benchmarks.running import journal
 from spherebench.benchmarks.running.cluster import connect as connect_cluster
 from spherebench.benchmarks.running.runner import run_benchmark
@@ -48,7 +49,9 @@ def add_parser(subparsers) -> None:
         "worlds",
         nargs="+",
         metavar="WORLD",
-        help="world files (JSON, see docs/world-format.md), or bundled worlds' names (bench worlds)",
+        help="world files (JSON, see docs/world-format.md), folders of them, or bundled worlds' names "
+        "(bench worlds); or one experiment file (EXPERIMENT.toml, docs/experiments.md), or one results file "
+        "to run its recorded experiment again",
     )
     parser.add_argument(
         "--planners",
@@ -145,6 +148,43 @@ def add_parser(subparsers) -> None:
         "--quiet", action="store_true", help="no progress bar (it is also off when stderr is not a terminal)"
     )
     parser.set_defaults(handler=main)
+    _DEFAULTS.update({dest: parser.get_default(dest) for dest in (*experiments.SETTINGS, *EXPERIMENT_OPTIONS)})
+
+
+# what an experiment sets that the command line must then leave alone; outputs may be given (they win)
+EXPERIMENT_OPTIONS = ("planners", "config", "sweep", "param")
+_OUTPUT_DESTS = {
+    "json": "--json",
+    "csv": "--csv",
+    "report": "--report",
+    "plot": "--plot",
+    "mesh": "--mesh",
+    "ompl_log": "--ompl-log",
+}
+_DEFAULTS: dict[str, Any] = {}
+
+
+def apply_experiment(args: argparse.Namespace) -> argparse.Namespace:
+    """``args`` for ``bench run EXPERIMENT.toml`` (or ``RESULTS.json``): the experiment's settings and worlds.
+
+    An option the experiment sets is refused on the command line (the file holds
+    the experiment); outputs given on the command line replace the file's.
+    """
+    if not experiments.is_experiment_argument(args.worlds):
+        return args
+    source = args.worlds[0]
+    for dest in (*experiments.SETTINGS, *EXPERIMENT_OPTIONS):
+        if dest in _DEFAULTS and getattr(args, dest, None) != _DEFAULTS[dest]:
+            flag = "--" + dest.replace("_", "-")
+            raise UsageError(f"{flag}: set it in {source} (an experiment holds every setting; outputs may be given)")
+    loaded = experiments.load(source)
+    values = dict(vars(args))
+    values.update({k: v for k, v in loaded.values.items() if k not in _OUTPUT_DESTS})
+    for dest in _OUTPUT_DESTS:
+        if values.get(dest) is None:
+            values[dest] = loaded.values.get(dest)
+    values.update(worlds=loaded.worlds, experiment=loaded, experiment_source=loaded.source)
+    return argparse.Namespace(**values)
 
 
 def main(args: argparse.Namespace) -> int:
@@ -190,6 +230,7 @@ class RunRequest:
     report_path: str | None = None
     cluster: Any = None  # --scheduler: an open spherebench.benchmarks.running.cluster.client.ClusterSession
     sensing: SensingOptions | None = None  # --sensing R
+    experiment: dict[str, Any] | None = None  # the experiment as run (experiments.recorded), for the results file
 
     @property
     def planners(self) -> list[str]:
@@ -232,11 +273,20 @@ class RunOutcome:
 
 def build_request(args: argparse.Namespace) -> RunRequest:
     """Parse and check every option and world (one ``SpherebenchError`` for the first problem)."""
+    args = apply_experiment(args)
+    loaded = getattr(args, "experiment", None)
     worlds = options.load_worlds(args.worlds)
-    defined = [named.parse_config(item) for item in getattr(args, "config", None) or []]
-    swept = named.sweep_configs([named.parse_sweep(item) for item in getattr(args, "sweep", None) or []])
-    configs = named.resolve_configs(args.planners, defined, swept, DEFAULT_PLANNERS)
-    overrides = options.parse_param_overrides(args.param)
+    if loaded is not None:
+        worlds = options.unique_names(worlds + loaded.entries)
+        defined, swept, overrides = loaded.defined, loaded.swept, loaded.overrides
+        configs = named.resolve_configs(
+            loaded.planners, defined, swept, DEFAULT_PLANNERS, source=f"{loaded.source}: planners"
+        )
+    else:
+        defined = [named.parse_config(item) for item in getattr(args, "config", None) or []]
+        swept = named.sweep_configs([named.parse_sweep(item) for item in getattr(args, "sweep", None) or []])
+        configs = named.resolve_configs(args.planners, defined, swept, DEFAULT_PLANNERS)
+        overrides = options.parse_param_overrides(args.param)
     options.check_planner_params(worlds, configs, overrides)
     if args.smooth and not args.simplify:
         raise UsageError("--smooth: only with --simplify")
@@ -267,7 +317,7 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         if args.jobs != 1:
             raise UsageError("--jobs: not with --scheduler (the cluster's worker threads decide how many runs at once)")
         cluster = connect_cluster(args.scheduler)  # last: every other refusal comes before connecting
-    return RunRequest(
+    request = RunRequest(
         worlds=worlds,
         configs=configs,
         overrides=overrides,
@@ -287,6 +337,18 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         cluster=cluster,
         sensing=sensing,
     )
+    outputs = {key: getattr(args, key, None) for key in _OUTPUT_DESTS}
+    request_experiment = experiments.recorded(
+        request.settings,
+        configs,
+        overrides,
+        worlds,
+        outputs,
+        objective=args.objective,
+        scheduler=args.scheduler,
+        source=getattr(args, "experiment_source", None),
+    )
+    return replace(request, experiment=request_experiment)
 
 
 def notices(request: RunRequest) -> list[str]:
@@ -356,7 +418,12 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
             )
         records = _in_plan_order(previous + result.records, request.worlds, request.planners)
         document = results_document(
-            records, request.worlds, settings, interrupted=result.interrupted, not_run=result.not_run
+            records,
+            request.worlds,
+            settings,
+            interrupted=result.interrupted,
+            not_run=result.not_run,
+            experiment=request.experiment,
         )
         if request.json_path:
             write_atomic(request.json_path, results_json(document))

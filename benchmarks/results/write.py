@@ -49,15 +49,19 @@ def results_document(
     *,
     interrupted: bool = False,
     not_run: int = 0,
+    experiment: dict[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """The contract's results document (section 6)."""
-    document = {
+    """The contract's results document (section 6); ``experiment``: the experiment as run (``bench run`` on
+    the results file runs it again)."""
+    document: dict[str, Any] = {
         "format": RESULTS_FORMAT,
         "settings": settings,
         "environment": environment(),
         "worlds": [{"name": e.world.name, "file": e.file, "data": e.world.to_dict()} for e in worlds],
         "runs": records,
     }
+    if experiment is not None:
+        document["experiment"] = experiment
     if interrupted:
         document["interrupted"] = {"runs_not_finished": not_run}
     return document
