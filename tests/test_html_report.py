@@ -504,3 +504,49 @@ def test_names_with_markup_show_as_text_in_the_browser(browser, evil_page):
         assert EVIL in ticks
     finally:
         opened.close()
+
+
+def test_the_3d_view_tick_labels_do_not_overlap(browser, run):
+    """Every tick label of the 3D view drawn apart from the others, inside the view.
+
+    The labels are drawn in WebGL, so the test looks at pixels: with the traces
+    transparent and the grid, axis lines, titles and legend off, only the tick
+    labels leave ink; each label (its characters joined by a 3-pixel dilation)
+    must be one blob of its own, so there are as many blobs as ticks.  Two
+    labels that touch or overlap make one blob; one cut off by the view's edge
+    makes none.
+    """
+    from PIL import Image
+    from scipy import ndimage
+
+    opened = Opened(browser, run / "report.html")
+    try:
+        page = opened.page
+        for index in (0, 1):
+            page.select_option("#world-select", str(index))
+            page.wait_for_selector(f"#world-view[data-shown='{index}']")
+            ticks = page.evaluate(
+                "() => ['xaxis', 'yaxis', 'zaxis'].map(a => "
+                "(document.getElementById('world-view')._fullLayout.scene[a].tickvals || []).length)"
+            )
+            assert all(1 <= n <= html_scene.MAX_TICKS for n in ticks), ticks
+            page.evaluate(
+                """() => { const v = document.getElementById('world-view');
+                const off = {showgrid: false, showline: false, zeroline: false, showbackground: false,
+                             showspikes: false, title: {text: ''}};
+                const axes = {};
+                ['xaxis', 'yaxis', 'zaxis'].forEach(a => {
+                  axes['scene.' + a] = Object.assign({}, v.layout.scene[a], off);
+                });
+                return Plotly.relayout(v, Object.assign(axes, {showlegend: false, 'title.text': ''}))
+                  .then(() => Plotly.restyle(v, {opacity: 0})); }"""
+            )
+            page.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+            shot = page.locator("#world-view").screenshot()
+            ink = np.asarray(Image.open(io.BytesIO(shot)).convert("L"), dtype=int)[2:-2, 2:-2] < 200
+            _, blobs = ndimage.label(ndimage.binary_dilation(ink, iterations=3))
+            assert blobs == sum(ticks), f"world {index}: {blobs} separate tick labels drawn for {sum(ticks)} ticks"
+            page.reload()
+            page.wait_for_selector("body[data-ready=true]", timeout=60_000)
+    finally:
+        opened.close()

@@ -81,7 +81,7 @@ def side_view(start: Sequence[float], goal: Sequence[float]) -> dict[str, float]
     """A camera position (plotly's ``eye``) looking across the start-goal line from a little above.
 
     >>> side_view((-1, 0, 0), (1, 0, 0))
-    {'x': 0.0, 'y': -1.85, 'z': 0.65}
+    {'x': 0.0, 'y': -2.1, 'z': 0.75}
     """
     along = np.asarray(goal, dtype=float) - np.asarray(start, dtype=float)
     up = np.array([0.0, 0.0, 1.0])
@@ -89,8 +89,47 @@ def side_view(start: Sequence[float], goal: Sequence[float]) -> dict[str, float]
     if np.linalg.norm(side) < 1e-9 * max(float(np.linalg.norm(along)), 1.0):  # a vertical line: look along y
         side = np.array([0.0, -1.0, 0.0])
     side = side / np.linalg.norm(side)
-    eye = 1.85 * side + 0.65 * up
+    eye = 2.1 * side + 0.75 * up  # far enough that the whole box, tick labels included, fits the view
     return {axis: round(float(v), 3) + 0.0 for axis, v in zip("xyz", eye)}
+
+
+# at most this many tick labels per axis of the 3D view, none at an end of its range: the three axes meet
+# at the box's corners, where their end labels would sit on each other
+MAX_TICKS = 4
+TICK_FONT_SIZE = 12
+
+
+def axis_ticks(low: float, high: float) -> list[float]:
+    """Tick values for a 3D axis from ``low`` to ``high``: a round step (1, 2 or 5 x 10^k), at most
+    ``MAX_TICKS`` of them, none within a tenth of a step of either end.
+
+    >>> axis_ticks(-10.0, 10.0)
+    [-5.0, 0.0, 5.0]
+    >>> axis_ticks(0.0, 3.0)
+    [1.0, 2.0]
+    """
+    span = high - low
+    if not span > 0:
+        return []
+    for exponent in range(int(np.floor(np.log10(span))) - 2, int(np.ceil(np.log10(span))) + 2):
+        for mantissa in (1.0, 2.0, 5.0):
+            step = mantissa * 10.0**exponent
+            first = np.ceil((low + 0.1 * step) / step) * step
+            ticks = [float(v) for v in np.arange(first, high - 0.1 * step + step * 1e-9, step)]
+            if 0 < len(ticks) <= MAX_TICKS:
+                return [round(v, 12) + 0.0 for v in ticks]
+    return [round((low + high) / 2, 12)]
+
+
+def _axis(low: float, high: float, title: str) -> dict[str, Any]:
+    ticks = axis_ticks(low, high)
+    return {
+        "range": [low, high],
+        "title": {"text": title},
+        "tickmode": "array",
+        "tickvals": ticks,
+        "tickfont": {"size": TICK_FONT_SIZE},
+    }
 
 
 def world_figure(
@@ -162,9 +201,9 @@ def world_figure(
         scene={
             "aspectmode": "cube",
             "camera": {"eye": side_view(world.start, world.goal)},
-            "xaxis": {"range": [low[0], high[0]], "title": {"text": "x"}},
-            "yaxis": {"range": [low[1], high[1]], "title": {"text": "y"}},
-            "zaxis": {"range": [low[2], high[2]], "title": {"text": "z"}},
+            "xaxis": _axis(float(low[0]), float(high[0]), "x"),
+            "yaxis": _axis(float(low[1]), float(high[1]), "y"),
+            "zaxis": _axis(float(low[2]), float(high[2]), "z"),
         },
     )
     return figure, spheres
