@@ -116,8 +116,11 @@ def write_outputs(
         for name, target in plan.meshes.items():
             write_mesh(target, by_name[name], [r for r in records if r["world"] == name])
     if plan.picture is not None:
+        from spherebench.benchmarks.results import aggregate  # heavy: scipy, for the plot's bands and intervals
+        from spherebench.benchmarks.results.load import Results
         from spherebench.plot import write_benchmark_plot
 
-        write_benchmark_plot(plan.picture, worlds, records)
+        summaries = aggregate.plot_summaries(aggregate.prepare([Results(document, worlds, "this run")]))
+        write_benchmark_plot(plan.picture, worlds, records, summaries=summaries)
     for name, target in plan.ompl_logs.items():
         ompl_log.write_benchmark_log(target, document, name, started=started, total_time_s=total_time_s)

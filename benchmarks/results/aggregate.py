@@ -75,11 +75,20 @@ class Prepared:
 
 
 def setting_key(record: dict[str, Any]) -> tuple:
-    """What must be equal for two runs to be pooled: configuration, planner, parameters, budget, objective."""
+    """What must be equal for two runs to be pooled: configuration, planner, parameters, budget, objective.
+
+    The parameters as sorted (name, value) pairs (values are JSON scalars; anything else as its JSON).
+    """
+    params = record.get("params") or {}
+    try:
+        pairs = tuple(sorted(params.items()))
+        hash(pairs)
+    except TypeError:
+        pairs = tuple(sorted((k, json.dumps(v, sort_keys=True)) for k, v in params.items()))
     return (
         record["config_name"],
         record["planner"],
-        json.dumps(record.get("params") or {}, sort_keys=True),
+        pairs,
         record.get("time_limit_s"),
         record.get("iterations"),
         record.get("objective"),
@@ -126,9 +135,10 @@ def prepare(results: Sequence[Results], *, dedupe: bool = False) -> Prepared:
                 run["iterations"] = settings.get("iterations")
             run.setdefault("objective", None)
             seed = record.get("seed")
+            run["_setting"] = setting_key(run)  # computed once: the grouping and the labels read it
             key = (
                 run["world_sha256"],
-                setting_key(run),
+                run["_setting"],
                 ("seed", seed) if seed is not None else ("run", record["run"]),
             )
             if key in seen:
@@ -161,7 +171,7 @@ def prepare(results: Sequence[Results], *, dedupe: bool = False) -> Prepared:
     groups = _group_labels(derived, prepared.notes)
     for run in derived:
         run["world"] = labels[run["world_sha256"]]
-        run["config"] = groups[setting_key(run)]
+        run["config"] = groups[run.pop("_setting")]
         prepared.records.append(run)
     return prepared
 
@@ -170,7 +180,7 @@ def _group_labels(records: Sequence[dict[str, Any]], notes: list[str]) -> dict[t
     """Each setting key's label: its configuration's name, with what differs when the name holds several."""
     keys_of: dict[str, list[tuple]] = defaultdict(list)
     for record in records:
-        key = setting_key(record)
+        key = record["_setting"]
         if key not in keys_of[key[0]]:
             keys_of[key[0]].append(key)
     labels: dict[tuple, str] = {}
@@ -178,7 +188,7 @@ def _group_labels(records: Sequence[dict[str, Any]], notes: list[str]) -> dict[t
         if len(keys) == 1:
             labels[keys[0]] = name
             continue
-        params = [json.loads(key[2]) for key in keys]
+        params = [dict(key[2]) for key in keys]
         varying = [
             k for k in dict.fromkeys(k for p in params for k in p) if len({json.dumps(p.get(k)) for p in params}) > 1
         ]
