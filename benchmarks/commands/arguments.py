@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -79,7 +80,7 @@ def parse_param_overrides(items: list[str] | None) -> dict[str, dict[str, Any]]:
 
 
 def check_planner_params(
-    worlds: list[WorldEntry], planners: list[str | Config], overrides: dict[str, dict[str, Any]]
+    worlds: list[WorldEntry], planners: Sequence[str | Config], overrides: dict[str, dict[str, Any]]
 ) -> None:
     """Refuse unknown planners or bad parameters (from files, options or configurations) before any run."""
     for name in overrides:
@@ -106,7 +107,7 @@ def check_planner_params(
                 elif config.planner in overrides:
                     source = "--param"
                 else:
-                    source = entry.file if config.planner in entry.world.planners else "--param"
+                    source = (entry.file or entry.world.name) if config.planner in entry.world.planners else "--param"
                 raise UsageError(f"{source}: {error}") from None
 
 

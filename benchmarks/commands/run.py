@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from datetime import datetime
 from pathlib import Path
@@ -492,7 +493,7 @@ def _in_plan_order(records: list[dict], worlds, planners: list[str]) -> list[dic
     )
 
 
-def safety_warnings(worlds: list[WorldEntry], planners: list[str | Config], overrides=None) -> list[str]:
+def safety_warnings(worlds: list[WorldEntry], planners: Sequence[str | Config], overrides=None) -> list[str]:
     """One ``warning:`` line per world and message a configuration's planner has about its parameters there.
 
     Each planner says what it finds wrong (``Planner.warnings``; the A*: obstacles

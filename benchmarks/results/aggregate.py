@@ -205,8 +205,8 @@ def _group_labels(records: Sequence[dict[str, Any]], notes: list[str]) -> dict[t
             if len({k[5] for k in keys}) > 1:
                 parts.append(f"objective {key[5] or 'none'}")
             parts_of.append(", ".join(parts))
-        for key, parts in zip(keys, parts_of):
-            labels[key] = f"{name} ({parts})"
+        for key, label in zip(keys, parts_of):
+            labels[key] = f"{name} ({label})"
         notes.append(
             f"note: {name}: runs with different settings are reported as separate groups: " + " | ".join(parts_of)
         )

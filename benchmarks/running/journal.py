@@ -119,7 +119,7 @@ def finished_runs(results_path: str | Path, settings: dict[str, Any]) -> list[di
 
 
 # what a setting missing from an older file means
-_MISSING = {"configs": {}}
+_MISSING: dict[str, Any] = {"configs": {}}
 
 
 def _check_same(previous: dict[str, Any], current: dict[str, Any], source: Path) -> None:

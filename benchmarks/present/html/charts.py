@@ -169,7 +169,7 @@ def success_charts(
     by_family: dict[str, list[dict[str, Any]]] = defaultdict(list)
     for record in records:
         by_family[aggregate.family_of(worlds[record["world"]])].append(record)
-    charts = []
+    charts: list[dict[str, Any]] = []
     for family, runs in by_family.items():
         curves = aggregate.success_over_time(runs)
         if not curves:
