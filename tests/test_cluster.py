@@ -494,3 +494,18 @@ def test_a_worker_with_another_version_is_refused(processes, capsys, tmp_path):
     assert f"has spherebench 9.9.9-other-{spherebench.__version__}, ompl " in stderr
     assert f"this machine spherebench {spherebench.__version__}, ompl " in stderr
     assert not out.exists() and not Path(f"{out}.journal").exists()
+
+
+def test_configurations_travel_to_the_cluster(tmp_path):
+    """Named and swept configurations of one planner run on Dask workers as here: same names, parameters, paths."""
+    common = ["run", "crowded", "--config", "fine=astar:step=0.25", "--sweep", "rrtconnect.range=1,2"]
+    common += ["--planners", "astar,fine,rrtconnect", "--runs", "2", "--quiet"]
+    status, _, stderr = bench_status(*common, "--json", str(tmp_path / "local.json"))
+    assert status == 0, stderr
+    status, _, stderr = bench_status(*common, "--json", str(tmp_path / "cluster.json"), "--scheduler", "local:2")
+    assert status == 0, stderr
+    local = json.loads((tmp_path / "local.json").read_text())["runs"]
+    remote = json.loads((tmp_path / "cluster.json").read_text())["runs"]
+    keys = ("config", "planner", "run", "seed", "params", "status", "path", "world_sha256")
+    assert [{k: r[k] for k in keys} for r in remote] == [{k: r[k] for k in keys} for r in local]
+    assert [r["config"] for r in remote[::2]] == ["astar", "fine", "rrtconnect[range=1]", "rrtconnect[range=2]"]

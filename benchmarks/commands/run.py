@@ -178,7 +178,7 @@ def apply_experiment(args: argparse.Namespace) -> argparse.Namespace:
         if dest in _DEFAULTS and getattr(args, dest, None) != _DEFAULTS[dest]:
             flag = "--" + dest.replace("_", "-")
             raise UsageError(f"{flag}: set it in {source} (an experiment holds every setting; outputs may be given)")
-    loaded = experiments.load(source)
+    loaded = experiments.load(source, generated_worlds)
     values = dict(vars(args))
     values.update({k: v for k, v in loaded.values.items() if k not in _OUTPUT_DESTS})
     for dest in _OUTPUT_DESTS:
@@ -186,6 +186,18 @@ def apply_experiment(args: argparse.Namespace) -> argparse.Namespace:
             values[dest] = loaded.values.get(dest)
     values.update(worlds=loaded.worlds, experiment=loaded, experiment_source=loaded.source)
     return argparse.Namespace(**values)
+
+
+def generated_worlds(name: str, count: int, seed: int, params: dict[str, Any]) -> list[WorldEntry]:
+    """An experiment's ``[[families]]`` table: ``count`` worlds of family ``name``, as ``bench generate`` makes them."""
+    # imported here: the families pull in the proof planners, which only a generating experiment needs
+    from spherebench.benchmarks.worlds.families import family, resolve_params
+    from spherebench.benchmarks.worlds.families.build import generate
+    from spherebench.world import world_from_dict
+
+    chosen = family(name)
+    resolved = resolve_params(chosen.name, [f"{k}={v}" for k, v in params.items()])
+    return [WorldEntry(world_from_dict(generate(chosen, resolved, seed, index).data)) for index in range(count)]
 
 
 def main(args: argparse.Namespace) -> int:

@@ -22,6 +22,7 @@ from __future__ import annotations
 import json
 import math
 import tomllib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -32,6 +33,8 @@ from spherebench.errors import SpherebenchError, UsageError
 from spherebench.world import world_from_dict
 
 EXPERIMENT_FORMAT = "spherebench-experiment/1"
+# (family, count, seed, params) -> the generated worlds
+WorldMaker = Callable[[str, int, int, dict[str, Any]], list[WorldEntry]]
 TOP_KEYS = (
     "worlds",
     "families",
@@ -107,16 +110,20 @@ def _is_results_file(argument: str) -> bool:
     return '"format": "spherebench-results/1"' in head
 
 
-def load(argument: str) -> ExperimentOptions:
+def load(argument: str, generate: WorldMaker | None = None) -> ExperimentOptions:
     """The experiment an argument names (``read_experiment`` or ``from_results``)."""
-    return from_results(argument) if argument.endswith(".json") else read_experiment(argument)
+    return from_results(argument) if argument.endswith(".json") else read_experiment(argument, generate)
 
 
 # --------------------------------------------------------------------------- reading an experiment file
 
 
-def read_experiment(path: str | Path) -> ExperimentOptions:
-    """Read and check the experiment file ``path`` (UsageError naming the file and the key otherwise)."""
+def read_experiment(path: str | Path, generate: WorldMaker | None = None) -> ExperimentOptions:
+    """Read and check the experiment file ``path`` (UsageError naming the file and the key otherwise).
+
+    ``generate(family, count, seed, params)`` makes the worlds of a ``[[families]]`` table (``bench
+    run`` passes the families of ``spherebench.benchmarks.worlds``, which this layer may not import).
+    """
     source = str(path)
     try:
         text = Path(path).read_bytes().decode("utf-8")
@@ -155,7 +162,7 @@ def read_experiment(path: str | Path) -> ExperimentOptions:
     if not isinstance(families, list) or not all(isinstance(f, dict) for f in families):
         raise UsageError(f"{source}: families: must be a list of tables ([[families]])")
     for index, table in enumerate(families):
-        options.entries += _generate(where, table, f"families[{index}].")
+        options.entries += _generate(where, table, f"families[{index}].", generate)
     if not options.worlds and not options.entries:
         raise UsageError(f"{source}: worlds: no world named (give worlds = [...] or a [[families]] table)")
     planners = data.get("planners")
@@ -257,12 +264,8 @@ class _Where:
         return value
 
 
-def _generate(where: _Where, table: dict, prefix: str) -> list[WorldEntry]:
-    """The worlds of one ``[[families]]`` table, generated as ``bench generate`` would."""
-    # imported here: the families pull in the proof planners, which only a generating experiment needs
-    from spherebench.benchmarks.worlds.families import family, resolve_params
-    from spherebench.benchmarks.worlds.families.build import generate
-
+def _generate(where: _Where, table: dict, prefix: str, generate: WorldMaker | None) -> list[WorldEntry]:
+    """The worlds of one ``[[families]]`` table, made by ``generate`` (as ``bench generate`` would)."""
     where.keys(table, FAMILY_KEYS, prefix)
     name = where.text(table, "family", prefix)
     if name is None:
@@ -270,16 +273,13 @@ def _generate(where: _Where, table: dict, prefix: str) -> list[WorldEntry]:
     count = where.whole(table, "count", 1, prefix)
     seed = where.whole(table, "seed", 1, prefix, low=0)
     params = where.table(table, "params", prefix)
+    if generate is None:
+        where.fail(prefix + "family", "no world generator given (generate=...)")
+    assert generate is not None
     try:
-        chosen = family(str(name))
-        resolved = resolve_params(chosen.name, [f"{k}={v}" for k, v in params.items()])
+        return generate(str(name), int(count or 0), int(seed or 0), dict(params))
     except UsageError as error:
         raise UsageError(f"{where.source}: {prefix}{error}") from None
-    entries = []
-    for index in range(count or 0):
-        made = generate(chosen, resolved, int(seed or 0), index)
-        entries.append(WorldEntry(world_from_dict(made.data, source=f"{where.source}: {prefix}family")))
-    return entries
 
 
 # --------------------------------------------------------------------------- the experiment as run
