@@ -176,3 +176,34 @@ def test_parsing_and_resolution():
     assert [c.name for c in resolve_configs(None, [], [], ("astar", "prm"))] == ["astar", "prm"]
     with pytest.raises(UsageError, match="defined twice"):
         resolve_configs(None, [fine, fine], [], ())
+
+
+def test_sensing_runs_and_the_ompl_log_keep_configurations_apart(tmp_path):
+    log = tmp_path / "x.log"
+    done = bench(
+        "run",
+        "single",
+        "--config",
+        "fine=astar:step=0.25",
+        "--planners",
+        "astar,fine",
+        "--runs",
+        "1",
+        "--sensing",
+        "3",
+        "--json",
+        str(tmp_path / "s.json"),
+        "--ompl-log",
+        str(log),
+        "--quiet",
+    )
+    assert done.returncode == 0, done.stderr
+    runs = {r["config"]: r for r in json.loads((tmp_path / "s.json").read_text())["runs"]}
+    assert set(runs) == {"astar", "fine"} and runs["fine"]["params"]["step"] == 0.25
+    # each configuration's full-knowledge plan is its own (its own step), not the planner's
+    assert runs["astar"]["full_knowledge_length"] != runs["fine"]["full_knowledge_length"]
+    lines = log.read_text().splitlines()
+    assert "2 planners" in lines
+    start = lines.index("2 planners")
+    assert lines[start + 1] == "astar" and "fine" in lines[start + 2 :]
+    assert "step = 0.25" in lines[lines.index("fine") :]
