@@ -1,7 +1,7 @@
 """Run planners on worlds, repeatedly and seeded, and collect contract records.
 
 ``run_benchmark`` is the pure function behind ``bench run``: it takes loaded
-worlds and planner names, runs every (world, planner, run) in a worker
+worlds and planner names or configurations, runs every (world, configuration, run) in a worker
 process (``spherebench.isolation``), re-proves every returned path with the
 closed-form rule (``spherebench.geometry.check_path``), computes the metrics and
 returns the records.  Nothing here prints or writes files.
