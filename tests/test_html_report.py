@@ -26,6 +26,7 @@ from spherebench.benchmarks.present.html import page as html_report
 from spherebench.benchmarks.present.html import world_view as html_scene
 from spherebench.benchmarks.results import aggregate
 from spherebench.benchmarks.results.load import load_results
+from spherebench.palette import Style
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = [
@@ -175,8 +176,16 @@ def test_the_data_block_round_trips_and_holds_the_report_document(run):
         "chart-time-s",
         "chart-first-solution-s",
         "chart-length-ratio",
+        "chart-tradeoff",
     ]
-    assert all(len(c["figure"]["data"]) == len(PLANNERS) for c in data["charts"])
+    assert all(len(c["figure"]["data"]) == len(PLANNERS) for c in data["charts"][:4])
+    # time against length: one point per configuration and family that solved (two families here)
+    assert len(data["charts"][4]["figure"]["data"]) == len(data["report"]["groups"])
+    # success over time: per family, a band and a line per configuration
+    assert [(c["family"], len(c["figure"]["data"])) for c in data["success"]] == [
+        ("single", 2 * len(PLANNERS)),
+        ("multi", 2 * len(PLANNERS)),
+    ]
     assert [(c["family"], c["objective"], len(c["figure"]["data"])) for c in data["progress"]] == [
         ("single", "length", 2),
         ("multi", "length", 2),
@@ -248,8 +257,8 @@ def test_progress_chart_resamples_first_solution_and_history_relative_to_the_yar
     worlds = aggregate.world_data([results])
     records = [copy.deepcopy(r) for r in results.runs if r["world"] == "single"]
     anytime = [r for r in records if r["planner"] == "rrtstar"]
-    colors = {p: (0.0, 0.0, 0.0, 1.0) for p in PLANNERS}
-    (chart,) = html_charts.progress_charts(records, worlds, colors, 0.95)
+    styles = {p: Style((0.0, 0.0, 0.0, 1.0), 0) for p in PLANNERS}
+    (chart,) = html_charts.progress_charts(records, worlds, styles, 0.95)
     band, mean = chart["figure"]["data"]
     yardstick = aggregate.reference_lengths(records, worlds)["single"]
     ends = [min(c for _, c in r["cost_history"] if c is not None) / yardstick for r in anytime]
@@ -265,8 +274,8 @@ def test_on_a_family_of_worlds_the_progress_band_is_over_worlds(run):
     worlds = copy.deepcopy(aggregate.world_data([results]))
     for data in worlds.values():
         data["generator"] = {"family": "pair"}
-    colors = {p: (0.0, 0.0, 0.0, 1.0) for p in PLANNERS}
-    (chart,) = html_charts.progress_charts(results.runs, worlds, colors, 0.95)
+    styles = {p: Style((0.0, 0.0, 0.0, 1.0), 0) for p in PLANNERS}
+    (chart,) = html_charts.progress_charts(results.runs, worlds, styles, 0.95)
     assert chart["family"] == "pair"
     band, mean = chart["figure"]["data"]
     assert "of 2 worlds have a path" in mean["hovertemplate"]
@@ -493,5 +502,51 @@ def test_names_with_markup_show_as_text_in_the_browser(browser, evil_page):
         assert page.evaluate("document.querySelector('#world-view .gtitle').querySelectorAll('tspan').length") in (0, 1)
         ticks = page.locator("#chart-success .xtick text").all_text_contents()
         assert EVIL in ticks
+    finally:
+        opened.close()
+
+
+def test_the_3d_view_tick_labels_do_not_overlap(browser, run):
+    """Every tick label of the 3D view drawn apart from the others, inside the view.
+
+    The labels are drawn in WebGL, so the test looks at pixels: with the traces
+    transparent and the grid, axis lines, titles and legend off, only the tick
+    labels leave ink; each label (its characters joined by a 3-pixel dilation)
+    must be one blob of its own, so there are as many blobs as ticks.  Two
+    labels that touch or overlap make one blob; one cut off by the view's edge
+    makes none.
+    """
+    from PIL import Image
+    from scipy import ndimage
+
+    opened = Opened(browser, run / "report.html")
+    try:
+        page = opened.page
+        for index in (0, 1):
+            page.select_option("#world-select", str(index))
+            page.wait_for_selector(f"#world-view[data-shown='{index}']")
+            ticks = page.evaluate(
+                "() => ['xaxis', 'yaxis', 'zaxis'].map(a => "
+                "(document.getElementById('world-view')._fullLayout.scene[a].tickvals || []).length)"
+            )
+            assert all(1 <= n <= html_scene.MAX_TICKS for n in ticks), ticks
+            page.evaluate(
+                """() => { const v = document.getElementById('world-view');
+                const off = {showgrid: false, showline: false, zeroline: false, showbackground: false,
+                             showspikes: false, title: {text: ''}};
+                const axes = {};
+                ['xaxis', 'yaxis', 'zaxis'].forEach(a => {
+                  axes['scene.' + a] = Object.assign({}, v.layout.scene[a], off);
+                });
+                return Plotly.relayout(v, Object.assign(axes, {showlegend: false, 'title.text': ''}))
+                  .then(() => Plotly.restyle(v, {opacity: 0})); }"""
+            )
+            page.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+            shot = page.locator("#world-view").screenshot()
+            ink = np.asarray(Image.open(io.BytesIO(shot)).convert("L"), dtype=int)[2:-2, 2:-2] < 200
+            _, blobs = ndimage.label(ndimage.binary_dilation(ink, iterations=3))
+            assert blobs == sum(ticks), f"world {index}: {blobs} separate tick labels drawn for {sum(ticks)} ticks"
+            page.reload()
+            page.wait_for_selector("body[data-ready=true]", timeout=60_000)
     finally:
         opened.close()

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from spherebench.benchmarks.running.specs import WorldEntry
+from spherebench.benchmarks.running.specs import Config, WorldEntry, planner_params
 from spherebench.errors import ParameterError, UsageError, WorldError, did_you_mean
 from spherebench.planner import Problem, make_planner, planner_names
 from spherebench.world import load_world, resolve_world
@@ -57,7 +58,9 @@ def parse_planner_list(text: str, default: tuple[str, ...]) -> list[str]:
 def parse_param_overrides(items: list[str] | None) -> dict[str, dict[str, Any]]:
     """``--param PLANNER.NAME=VALUE`` items into {planner: {name: value}}.
 
-    VALUE is read as JSON when it parses (numbers, true/false), else as text.
+    VALUE is read as JSON when it parses (numbers, true/false), else as text.  The
+    same parameter given twice with different values is a UsageError: one run
+    cannot use both (a sweep or named configurations can).
     """
     overrides: dict[str, dict[str, Any]] = {}
     for item in items or []:
@@ -69,12 +72,20 @@ def parse_param_overrides(items: list[str] | None) -> dict[str, dict[str, Any]]:
             value = json.loads(raw)
         except ValueError:
             value = raw
-        overrides.setdefault(planner, {})[name] = value
+        given = overrides.setdefault(planner, {})
+        if name in given and given[name] != value:
+            raise UsageError(
+                f"--param {planner}.{name}: given twice ({given[name]!r} and {value!r}); to run both, "
+                f"sweep it (--sweep {planner}.{name}=V1,V2) or name configurations (--config NAME={planner}:{name}=V)"
+            )
+        given[name] = value
     return overrides
 
 
-def check_planner_params(worlds: list[WorldEntry], planners: list[str], overrides: dict[str, dict[str, Any]]) -> None:
-    """Refuse unknown planners or bad parameters (from files or options) before any run."""
+def check_planner_params(
+    worlds: list[WorldEntry], planners: Sequence[str | Config], overrides: dict[str, dict[str, Any]]
+) -> None:
+    """Refuse unknown planners or bad parameters (from files, options or configurations) before any run."""
     for name in overrides:
         if name not in planner_names():
             raise UsageError(
@@ -92,13 +103,18 @@ def check_planner_params(worlds: list[WorldEntry], planners: list[str], override
                     f"{entry.file}: planners: unknown planner {name!r}{did_you_mean(name, planner_names())}; "
                     f"known planners: {', '.join(planner_names())}"
                 )
-        for name in planners:
-            params = dict(entry.world.planners.get(name, {}))
-            params.update(overrides.get(name, {}))
+        for item in planners:
+            config = item if isinstance(item, Config) else Config(item, item)
+            params = planner_params(entry.world, config, overrides)
             try:
-                make_planner(name, **params).check_problem(Problem(entry.world))
+                make_planner(config.planner, **params).check_problem(Problem(entry.world))
             except ParameterError as error:
-                source = entry.file if name in entry.world.planners else "--param"
+                if config.params:
+                    source = f"--config {config.name}"
+                elif config.planner in overrides:
+                    source = "--param"
+                else:
+                    source = (entry.file or entry.world.name) if config.planner in entry.world.planners else "--param"
                 raise UsageError(f"{source}: {error}") from None
 
 
@@ -126,11 +142,17 @@ def load_worlds(paths: list[str]) -> list[WorldEntry]:
     for argument in world_arguments(paths):
         path = resolve_world(argument)
         entries.append(WorldEntry(load_world(path), argument if str(path) == argument else str(path)))
+    return unique_names(entries)
+
+
+def unique_names(entries: list[WorldEntry]) -> list[WorldEntry]:
+    """``entries`` if no two worlds share a name (UsageError otherwise): results are keyed by them."""
     seen: dict[str, str | None] = {}
     for entry in entries:
         if entry.world.name in seen:
             raise UsageError(
-                f"{entry.file}: world name {entry.world.name!r} is also the name of {seen[entry.world.name]}; "
+                f"{entry.file or entry.world.name}: world name {entry.world.name!r} is also the name of "
+                f"{seen[entry.world.name] or 'a generated world'}; "
                 'results are keyed by name, so give one of them another "name"'
             )
         seen[entry.world.name] = entry.file

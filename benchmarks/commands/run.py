@@ -1,11 +1,12 @@
-"""``bench run WORLD [WORLD...]``: every planner on every world, side by side."""
+"""``bench run WORLD [WORLD...]``: every planner (or named configuration) on every world, side by side."""
 
 from __future__ import annotations
 
 import argparse
 import sys
 import time
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -16,6 +17,8 @@ from spherebench.benchmarks.present.formats import columns, write_stdout
 from spherebench.benchmarks.present.progress import ProgressBar, wanted
 from spherebench.benchmarks.present.run_table import comparison_table, error_lines, unsolved_notes
 from spherebench.benchmarks.results.write import results_csv, results_document, results_json
+from spherebench.benchmarks.running import configs as named
+from spherebench.benchmarks.running import experiment as experiments
 from spherebench.benchmarks.running import journal
 from spherebench.benchmarks.running.cluster import connect as connect_cluster
 from spherebench.benchmarks.running.runner import run_benchmark
@@ -24,6 +27,7 @@ from spherebench.benchmarks.running.sensing.robot import SensingOptions
 from spherebench.benchmarks.running.simplify import SimplifyOptions
 from spherebench.benchmarks.running.specs import (
     DEFAULT_PLANNERS,
+    Config,
     WorldEntry,
     check_run_options,
     objective_spec,
@@ -47,12 +51,29 @@ def add_parser(subparsers) -> None:
         "worlds",
         nargs="+",
         metavar="WORLD",
-        help="world files (JSON, see docs/world-format.md), or bundled worlds' names (bench worlds)",
+        help="world files (JSON, see docs/world-format.md), folders of them, or bundled worlds' names "
+        "(bench worlds); or one experiment file (EXPERIMENT.toml, docs/experiments.md), or one results file "
+        "to run its recorded experiment again",
     )
     parser.add_argument(
         "--planners",
         default=None,
-        help=f"comma-separated planner names, or 'all' (default: {','.join(DEFAULT_PLANNERS)})",
+        help="comma-separated planner or configuration names, or 'all' (default: the --config and --sweep "
+        f"configurations, else {','.join(DEFAULT_PLANNERS)})",
+    )
+    parser.add_argument(
+        "--config",
+        action="append",
+        metavar="NAME=PLANNER[:KEY=VALUE,...]",
+        help="name a configuration: a planner with parameters of its own, e.g. fine=astar:step=0.25 "
+        "(repeatable; use the name in --planners)",
+    )
+    parser.add_argument(
+        "--sweep",
+        action="append",
+        metavar="PLANNER.KEY=V1,V2,...",
+        help="one configuration per value, named PLANNER[KEY=V], e.g. rrtstar.range=0.5,1,2 (repeatable; "
+        "in --planners, PLANNER stands for all of them)",
     )
     parser.add_argument("--runs", type=options.positive_int, default=10, help="runs per planner and world (default 10)")
     parser.add_argument(
@@ -139,6 +160,55 @@ def add_parser(subparsers) -> None:
         help='no version line, no progress bar (it is also off when stderr is not a terminal), no "wrote" lines',
     )
     parser.set_defaults(handler=main)
+    _DEFAULTS.update({dest: parser.get_default(dest) for dest in (*experiments.SETTINGS, *EXPERIMENT_OPTIONS)})
+
+
+# what an experiment sets that the command line must then leave alone; outputs may be given (they win)
+EXPERIMENT_OPTIONS = ("planners", "config", "sweep", "param")
+_OUTPUT_DESTS = {
+    "json": "--json",
+    "csv": "--csv",
+    "report": "--report",
+    "plot": "--plot",
+    "mesh": "--mesh",
+    "ompl_log": "--ompl-log",
+}
+_DEFAULTS: dict[str, Any] = {}
+
+
+def apply_experiment(args: argparse.Namespace) -> argparse.Namespace:
+    """``args`` for ``bench run EXPERIMENT.toml`` (or ``RESULTS.json``): the experiment's settings and worlds.
+
+    An option the experiment sets is refused on the command line (the file holds
+    the experiment); outputs given on the command line replace the file's.
+    """
+    if not experiments.is_experiment_argument(args.worlds):
+        return args
+    source = args.worlds[0]
+    for dest in (*experiments.SETTINGS, *EXPERIMENT_OPTIONS):
+        if dest in _DEFAULTS and getattr(args, dest, None) != _DEFAULTS[dest]:
+            flag = "--" + dest.replace("_", "-")
+            raise UsageError(f"{flag}: set it in {source} (an experiment holds every setting; outputs may be given)")
+    loaded = experiments.load(source, generated_worlds)
+    values = dict(vars(args))
+    values.update({k: v for k, v in loaded.values.items() if k not in _OUTPUT_DESTS})
+    for dest in _OUTPUT_DESTS:
+        if values.get(dest) is None:
+            values[dest] = loaded.values.get(dest)
+    values.update(worlds=loaded.worlds, experiment=loaded, experiment_source=loaded.source)
+    return argparse.Namespace(**values)
+
+
+def generated_worlds(name: str, count: int, seed: int, params: dict[str, Any]) -> list[WorldEntry]:
+    """An experiment's ``[[families]]`` table: ``count`` worlds of family ``name``, as ``bench generate`` makes them."""
+    # imported here: the families pull in the proof planners, which only a generating experiment needs
+    from spherebench.benchmarks.worlds.families import family, resolve_params
+    from spherebench.benchmarks.worlds.families.build import generate
+    from spherebench.world import world_from_dict
+
+    chosen = family(name)
+    resolved = resolve_params(chosen.name, [f"{k}={v}" for k, v in params.items()])
+    return [WorldEntry(world_from_dict(generate(chosen, resolved, seed, index).data)) for index in range(count)]
 
 
 def main(args: argparse.Namespace) -> int:
@@ -167,7 +237,7 @@ class RunRequest:
     """A validated ``bench run``: what to run, with which settings, and where the results go."""
 
     worlds: list[WorldEntry]
-    planners: list[str]
+    configs: list[Config]
     overrides: dict[str, dict[str, Any]]
     runs: int
     time_limit_s: float
@@ -185,6 +255,17 @@ class RunRequest:
     cluster: Any = None  # --scheduler: an open spherebench.benchmarks.running.cluster.client.ClusterSession
     sensing: SensingOptions | None = None  # --sensing R
     memory_limit_mb: int | None = None  # --memory-limit MB
+    experiment: dict[str, Any] | None = None  # the experiment as run (experiments.recorded), for the results file
+
+    @property
+    def planners(self) -> list[str]:
+        """The configurations' names, in order (a plain planner's is its own)."""
+        return [c.name for c in self.configs]
+
+    @property
+    def planner_kinds(self) -> list[str]:
+        """The registered planners the configurations use, each once, in first-use order."""
+        return list(dict.fromkeys(c.planner for c in self.configs))
 
     @property
     def settings(self) -> dict[str, Any]:
@@ -194,6 +275,7 @@ class RunRequest:
             "time_limit_s": self.time_limit_s,
             "seed": self.seed,
             "planners": self.planners,
+            "configs": named.configs_setting(self.configs),
             "jobs": self.jobs,
             "iterations": self.iterations,
             "overrides": self.overrides,
@@ -217,13 +299,24 @@ class RunOutcome:
 
 def build_request(args: argparse.Namespace) -> RunRequest:
     """Parse and check every option and world (one ``SpherebenchError`` for the first problem)."""
+    args = apply_experiment(args)
+    loaded = getattr(args, "experiment", None)
     worlds = options.load_worlds(args.worlds)
-    planners = options.parse_planner_list(args.planners, DEFAULT_PLANNERS)
-    overrides = options.parse_param_overrides(args.param)
+    if loaded is not None:
+        worlds = options.unique_names(worlds + loaded.entries)
+        defined, swept, overrides = loaded.defined, loaded.swept, loaded.overrides
+        configs = named.resolve_configs(
+            loaded.planners, defined, swept, DEFAULT_PLANNERS, source=f"{loaded.source}: planners"
+        )
+    else:
+        defined = [named.parse_config(item) for item in getattr(args, "config", None) or []]
+        swept = named.sweep_configs([named.parse_sweep(item) for item in getattr(args, "sweep", None) or []])
+        configs = named.resolve_configs(args.planners, defined, swept, DEFAULT_PLANNERS)
+        overrides = options.parse_param_overrides(args.param)
     memory_limit_mb = getattr(args, "memory_limit", None)
     if memory_limit_mb is not None:
-        overrides = with_memory_limit(planners, overrides, memory_limit_mb)
-    options.check_planner_params(worlds, planners, overrides)
+        overrides = with_memory_limit(list(dict.fromkeys(c.planner for c in configs)), overrides, memory_limit_mb)
+    options.check_planner_params(worlds, configs, overrides)
     if args.smooth and not args.simplify:
         raise UsageError("--smooth: only with --simplify")
     for flag, path in {"--json": args.json, "--csv": args.csv}.items():
@@ -257,9 +350,9 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         if args.jobs != 1:
             raise UsageError("--jobs: not with --scheduler (the cluster's worker threads decide how many runs at once)")
         cluster = connect_cluster(args.scheduler)  # last: every other refusal comes before connecting
-    return RunRequest(
+    request = RunRequest(
         worlds=worlds,
-        planners=planners,
+        configs=configs,
         overrides=overrides,
         runs=args.runs,
         time_limit_s=args.time_limit,
@@ -278,6 +371,18 @@ def build_request(args: argparse.Namespace) -> RunRequest:
         sensing=sensing,
         memory_limit_mb=memory_limit_mb,
     )
+    outputs = {key: getattr(args, key, None) for key in _OUTPUT_DESTS}
+    request_experiment = experiments.recorded(
+        request.settings,
+        configs,
+        overrides,
+        worlds,
+        outputs,
+        objective=args.objective,
+        scheduler=args.scheduler,
+        source=getattr(args, "experiment_source", None),
+    )
+    return replace(request, experiment=request_experiment)
 
 
 def with_memory_limit(
@@ -296,14 +401,14 @@ def notices(request: RunRequest) -> list[str]:
     """What the user should know before the runs start: warnings and notes, one line each."""
     lines = []
     if request.objective is not None:
-        lines += objective_notes(request.planners, request.objective)
-    threaded = [name for name in request.planners if make_planner(name).threaded]
+        lines += objective_notes(request.planner_kinds, request.objective)
+    threaded = [name for name in request.planner_kinds if make_planner(name).threaded]
     if request.iterations is not None and threaded:
         lines.append(
             f"--iterations: {', '.join(threaded)} grow their roadmap in a second thread and keep "
             "using the time limit; their paths are not reproducible"
         )
-    lines += safety_warnings(request.worlds, request.planners, request.overrides)
+    lines += safety_warnings(request.worlds, request.configs, request.overrides)
     if not request.quiet:
         lines.insert(0, f"spherebench {__version__} ({CORE_NAME})")
     if not COMPILED:
@@ -311,7 +416,7 @@ def notices(request: RunRequest) -> list[str]:
     if request.cluster is not None:
         lines += request.cluster.notices()
     if request.sensing is not None:
-        lines += sensing_mode.notices(request.planners, request.sensing, request.iterations, request.time_limit_s)
+        lines += sensing_mode.notices(request.planner_kinds, request.sensing, request.iterations, request.time_limit_s)
     return lines
 
 
@@ -329,8 +434,8 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
             previous,
         )
     order = [
-        (s.world.world.name, s.planner)
-        for s in plan_runs(request.worlds, request.planners, runs=request.runs, seed=request.seed)
+        (s.world.world.name, s.config_name)
+        for s in plan_runs(request.worlds, request.configs, runs=request.runs, seed=request.seed)
         if s.key not in skip
     ]
     saved = False
@@ -345,7 +450,7 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
 
             result = run_benchmark(
                 request.worlds,
-                request.planners,
+                request.configs,
                 runs=request.runs,
                 time_limit_s=request.time_limit_s,
                 seed=request.seed,
@@ -361,7 +466,12 @@ def execute(request: RunRequest, *, show_progress: bool) -> RunOutcome:
             )
         records = _in_plan_order(previous + result.records, request.worlds, request.planners)
         document = results_document(
-            records, request.worlds, settings, interrupted=result.interrupted, not_run=result.not_run
+            records,
+            request.worlds,
+            settings,
+            interrupted=result.interrupted,
+            not_run=result.not_run,
+            experiment=request.experiment,
         )
         if request.json_path:
             write_atomic(request.json_path, results_json(document))
@@ -424,26 +534,27 @@ def _in_plan_order(records: list[dict], worlds, planners: list[str]) -> list[dic
         records,
         key=lambda r: (
             world_rank.get(r["world"], len(world_rank)),
-            planner_rank.get(r["planner"], len(planner_rank)),
+            planner_rank.get(journal.config_of(r), len(planner_rank)),
             r["run"],
         ),
     )
 
 
-def safety_warnings(worlds: list[WorldEntry], planners: list[str], overrides=None) -> list[str]:
-    """One ``warning:`` line per world and message a planner has about its parameters there.
+def safety_warnings(worlds: list[WorldEntry], planners: Sequence[str | Config], overrides=None) -> list[str]:
+    """One ``warning:`` line per world and message a configuration's planner has about its parameters there.
 
     Each planner says what it finds wrong (``Planner.warnings``; the A*: obstacles
-    with radius + rim < step, the paper's condition); planners with the same
+    with radius + rim < step, the paper's condition); configurations with the same
     message share its line.
     """
     lines = []
     for entry in worlds:
         by_message: dict[str, list[str]] = {}
-        for name in planners:
-            planner = make_planner(name, **planner_params(entry.world, name, overrides))
+        for item in planners:
+            config = item if isinstance(item, Config) else Config(item, item)
+            planner = make_planner(config.planner, **planner_params(entry.world, config, overrides))
             for message in planner.warnings(Problem(entry.world)):
-                by_message.setdefault(message, []).append(name)
+                by_message.setdefault(message, []).append(config.name)
         where = entry.file or entry.world.name
         lines += [f"warning: {where}: {', '.join(names)}: {message}" for message, names in by_message.items()]
     return lines
@@ -476,7 +587,7 @@ def simplification_table(records: list[dict]) -> str:
     groups: dict[tuple[str, str], list[dict]] = {}
     for record in records:
         if record["solved"]:
-            groups.setdefault((record["world"], record["planner"]), []).append(record)
+            groups.setdefault((record["world"], journal.config_of(record)), []).append(record)
     lines = [
         (
             "world",
