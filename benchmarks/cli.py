@@ -13,6 +13,7 @@ import importlib
 import re
 import sys
 import warnings
+from collections.abc import Mapping
 
 from spherebench.errors import InfrastructureError, SpherebenchError, SpherebenchWarning, did_you_mean
 
@@ -41,6 +42,8 @@ COMMANDS = ("run", "planners", "worlds", "generate", "reference", "paper", "repo
 class _Parser(argparse.ArgumentParser):
     """argparse, but a usage error is one line (and exit status 2), not a usage block, and a mistyped
     subcommand, choice or option gets the closest valid names."""
+
+    commands: Mapping[str, argparse.ArgumentParser]  # each subcommand's parser, by name (set by build_parser)
 
     def error(self, message: str):  # type: ignore[override]
         self.exit(BAD_INPUT, f"{self.prog}: error: {self._with_suggestions(message)} (see {self.prog} --help)\n")
@@ -73,7 +76,7 @@ def version_line() -> str:
     return f"spherebench {__version__} ({CORE_NAME})"
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser() -> _Parser:
     parser = _Parser(
         prog="bench", description="Spherebench: the paper's modified A* against OMPL's planners in 3D sphere worlds."
     )
@@ -85,7 +88,7 @@ def build_parser() -> argparse.ArgumentParser:
     for name in COMMANDS:
         module = importlib.import_module(f"spherebench.benchmarks.commands.{name}")
         module.add_parser(subparsers)
-    parser.commands = subparsers.choices  # type: ignore[attr-defined]  # each subcommand's parser, by name
+    parser.commands = subparsers.choices
     return parser
 
 

@@ -13,7 +13,14 @@ from spherebench.benchmarks.cli import COMMANDS, EXIT_STATUSES, build_parser
 from spherebench.benchmarks.results.write import CSV_FIELDS
 from spherebench.benchmarks.worlds.families import FAMILIES
 from spherebench.planner import make_planner, planner_names
-from spherebench.world import BOUNDARY_KEYS, GENERATOR_KEYS, OBSTACLE_KEYS, REFERENCE_KEYS, TOP_LEVEL_KEYS
+from spherebench.world import (
+    BOUNDARY_KEYS,
+    GENERATOR_KEYS,
+    GENERATOR_OPTIONAL_KEYS,
+    OBSTACLE_KEYS,
+    REFERENCE_KEYS,
+    TOP_LEVEL_KEYS,
+)
 
 DOCS = REPO / "docs"
 # the page that documents each bench subcommand and its options
@@ -80,7 +87,8 @@ def quoted_lists(pattern: str):
 
 
 def test_key_and_planner_lists_in_messages_are_the_codes():
-    keys = [list(k) for k in (TOP_LEVEL_KEYS, BOUNDARY_KEYS, OBSTACLE_KEYS, GENERATOR_KEYS, REFERENCE_KEYS)]
+    generator = GENERATOR_KEYS + GENERATOR_OPTIONAL_KEYS  # the keys a generator record allows
+    keys = [list(k) for k in (TOP_LEVEL_KEYS, BOUNDARY_KEYS, OBSTACLE_KEYS, generator, REFERENCE_KEYS)]
     found = list(quoted_lists(r"allowed keys are ([\w, ]+)"))
     assert found
     for where, listed in found:
@@ -126,7 +134,7 @@ def test_every_world_key_is_in_the_key_table():
         list(TOP_LEVEL_KEYS)
         + [f"boundary.{k}" for k in BOUNDARY_KEYS]
         + [f"obstacles[k].{k}" for k in OBSTACLE_KEYS]
-        + [f"generator.{k}" for k in GENERATOR_KEYS]
+        + [f"generator.{k}" for k in GENERATOR_KEYS + GENERATOR_OPTIONAL_KEYS]
         + [f"reference.{k}" for k in REFERENCE_KEYS]
     )
     assert sorted(rows) == sorted(expected)

@@ -495,7 +495,7 @@ def benchmark_size(
         if planners and _upright(dpi, planners, _notes(planners, runs), chart_in):
             labels = [f"{p}  {n}" for p, n in zip(planners, _notes(planners, runs))]
             total += 2 * max(_text_widths_in(labels, TICK_FONT, dpi)) * dpi  # one column of names per chart row
-    entries = len(planner_colors(r["planner"] for r in records)) + 3
+    entries = len({r.get("config") or r["planner"] for r in records}) + 3
     legend_lines = -(-entries // 9)
     total += (legend_lines - 1) * 2 * LEGEND_FONT * dpi / 72
     return max(width, round((panel_in * VIEW_WIDTH + (2 + extra_columns) * chart_in) * dpi)), round(total)

@@ -34,27 +34,6 @@ def positive_int(text: str) -> int:
     return value
 
 
-def parse_planner_list(text: str, default: tuple[str, ...]) -> list[str]:
-    """``a,b,c`` or ``all`` into registered planner names (UsageError for unknown ones)."""
-    known = planner_names()
-    if text is None:
-        return list(default)
-    if text.strip() == "all":
-        return known
-    names = [n.strip() for n in text.split(",") if n.strip()]
-    if not names:
-        raise UsageError("--planners: no planner named")
-    for name in names:
-        if name not in known:
-            raise UsageError(
-                f"--planners: unknown planner {name!r}{did_you_mean(name, [*known, 'all'])}; "
-                f"known planners: {', '.join(known)}, or all"
-            )
-    if len(set(names)) != len(names):
-        raise UsageError(f"--planners: a planner is listed twice in {text!r}")
-    return names
-
-
 def parse_param_overrides(items: list[str] | None) -> dict[str, dict[str, Any]]:
     """``--param PLANNER.NAME=VALUE`` items into {planner: {name: value}}.
 

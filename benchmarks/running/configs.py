@@ -28,7 +28,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from spherebench.benchmarks.running.specs import Config
-from spherebench.errors import ParameterError, UsageError
+from spherebench.errors import ParameterError, UsageError, did_you_mean
 from spherebench.planner import make_planner, planner_names
 
 # a --config name: no commas (--planners separates with them), no brackets (sweep names use them)
@@ -80,7 +80,8 @@ def check_params(planner: str, params: dict[str, Any], source: str) -> dict[str,
     """``params`` if ``planner`` is registered and takes them; else UsageError naming ``source``."""
     known = planner_names()
     if planner not in known:
-        raise UsageError(f"{source}: unknown planner {planner!r}; known planners: {', '.join(known)}")
+        hint = did_you_mean(planner, known)
+        raise UsageError(f"{source}: unknown planner {planner!r}{hint}; known planners: {', '.join(known)}")
     try:
         make_planner(planner, **params).get_params()
     except ParameterError as error:
@@ -175,7 +176,10 @@ def resolve_configs(
             chosen.append(Config(name, name))
         else:
             also = f"; configurations: {', '.join(seen)}" if seen else ""
-            raise UsageError(f"{source}: unknown planner {name!r}; known planners: {', '.join(known)}, or all{also}")
+            hint = did_you_mean(name, [*seen, *known, "all"])
+            raise UsageError(
+                f"{source}: unknown planner {name!r}{hint}; known planners: {', '.join(known)}, or all{also}"
+            )
     counts: dict[str, int] = {}
     for config in chosen:
         counts[config.name] = counts.get(config.name, 0) + 1
