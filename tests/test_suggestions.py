@@ -118,6 +118,5 @@ def test_bench_report_suggests_a_reference_planner_it_has(tmp_path):
     assert done.returncode == 0, done.stderr
     report = bench("report", str(out), "--against", "ASTAR")
     assert report.returncode == 0
-    assert "no paired comparisons: no family has runs of the reference planner 'ASTAR' (did you mean 'astar'?)" in (
-        report.stdout
-    )
+    expected = "no comparisons: no family has runs of the reference configuration 'ASTAR' (did you mean 'astar'?)"
+    assert expected in report.stdout
