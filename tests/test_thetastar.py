@@ -181,11 +181,16 @@ def test_any_angle_paths_beat_the_cheapest_lattice_path(name):
     assert check_path(world, theta.path).valid
     assert length(theta.path) < 0.97 * length(lattice.path)
     assert len(theta.path) < len(lattice.path) / 3
-    # every vertex before the convergence tail is a lattice node: start + step * integers
+    # the vertices are lattice nodes (start + step * integers) up to the convergence tail, whose points
+    # (at most one per convergence step, some skipped by line of sight) end the path
     step = make_planner("thetastar").get_params()["step"]
-    nodes = theta.path[: len(theta.path) - theta.convergence_steps]
-    offsets = (nodes - np.asarray(world.start)) / step
-    assert np.allclose(offsets[:-1], np.round(offsets[:-1]), atol=1e-9) or len(nodes) < 2
+    offsets = (theta.path - np.asarray(world.start)) / step
+    on_lattice = np.all(np.abs(offsets - np.round(offsets)) <= 1e-9, axis=1)
+    tail = len(theta.path) - int(np.argmin(on_lattice)) if not on_lattice.all() else 0
+    assert (
+        on_lattice[0] and not on_lattice[len(theta.path) - tail :].any() and on_lattice[: len(theta.path) - tail].all()
+    )
+    assert 1 <= tail <= theta.convergence_steps
 
 
 def test_the_same_world_gives_the_same_path_and_counts():
