@@ -279,7 +279,7 @@ def test_a_runner_that_cannot_start_on_a_dask_worker_stops_the_benchmark(process
     wait_for_workers(address, 1)
     out = tmp_path / "out.json"
     status, stdout, stderr = bench_status(
-        "run", "crowded", "--planners", "astar", "--runs", "2", "--json", str(out), "--scheduler", address
+        "run", "crowded", "--planners", "astar", "--runs", "2", "--json", str(out), "--scheduler", address, "--quiet"
     )
     errors = [line for line in stderr.splitlines() if not line.startswith("note:")]
     assert status == 1 and len(errors) == 1, stderr
