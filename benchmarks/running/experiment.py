@@ -35,36 +35,6 @@ from spherebench.world import world_from_dict
 EXPERIMENT_FORMAT = "spherebench-experiment/1"
 # (family, count, seed, params) -> the generated worlds
 WorldMaker = Callable[[str, int, int, dict[str, Any]], list[WorldEntry]]
-TOP_KEYS = (
-    "worlds",
-    "families",
-    "planners",
-    "configs",
-    "sweep",
-    "params",
-    "runs",
-    "seed",
-    "time_limit",
-    "iterations",
-    "objective",
-    "jobs",
-    "scheduler",
-    "simplify",
-    "smooth",
-    "sensing",
-    "outputs",
-)
-FAMILY_KEYS = ("family", "count", "seed", "params")
-CONFIG_KEYS = ("planner", "params")
-# output key -> bench run's option
-OUTPUT_KEYS = {
-    "json": "--json",
-    "csv": "--csv",
-    "report": "--report",
-    "plot": "--plot",
-    "mesh": "--mesh",
-    "ompl_log": "--ompl-log",
-}
 # bench run's options an experiment sets (by argparse dest); the others (--quiet, --resume) stay on the command line
 SETTINGS = (
     "runs",
@@ -78,6 +48,18 @@ SETTINGS = (
     "smooth",
     "sensing",
 )
+TOP_KEYS = ("worlds", "families", "planners", "configs", "sweep", "params", *SETTINGS, "outputs")
+FAMILY_KEYS = ("family", "count", "seed", "params")
+CONFIG_KEYS = ("planner", "params")
+# output key -> bench run's option
+OUTPUT_KEYS = {
+    "json": "--json",
+    "csv": "--csv",
+    "report": "--report",
+    "plot": "--plot",
+    "mesh": "--mesh",
+    "ompl_log": "--ompl-log",
+}
 
 
 @dataclass
