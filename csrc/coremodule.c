@@ -25,7 +25,6 @@ typedef struct {
     sc_world world;
     int ready;
     int busy;                /* searches running on this checker's world */
-    double radius;           /* the boundary's radius: the lattice searches' ranges depend on it */
     long long points, motions, clearances;  /* the shared check counters */
 } CheckerObject;
 
@@ -176,18 +175,64 @@ static int read_obstacles(PyObject *obstacles, double rim, double **xyz_out, dou
     return 0;
 }
 
+/* Checker(obstacles, rim, center, radius, wall, margin): the paper's ball; Checker(obstacles, rim,
+ * margin=m, box=((min x, y, z), (max x, y, z))): an axis-aligned box, whose faces the core shrinks by
+ * the rim itself (rounded inward, see sc_init_box). */
 static int Checker_init(CheckerObject *self, PyObject *args, PyObject *kwargs)
 {
-    static char *keywords[] = {"obstacles", "rim", "center", "radius", "wall", "margin", NULL};
-    PyObject *obstacles;
-    double rim, center[3], radius, wall, margin;
-    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "Od(ddd)ddd", keywords, &obstacles, &rim,
-                                     &center[0], &center[1], &center[2], &radius, &wall, &margin))
+    static char *keywords[] = {"obstacles", "rim", "center", "radius", "wall", "margin", "box", NULL};
+    PyObject *obstacles, *center_obj = NULL, *radius_obj = NULL, *wall_obj = NULL, *box_obj = NULL;
+    double rim, center[3] = {0, 0, 0}, radius = 0, wall = 0, margin = -1, min[3], max[3];
+    if (!PyArg_ParseTupleAndKeywords(args, kwargs, "Od|OOOd$O", keywords, &obstacles, &rim, &center_obj,
+                                     &radius_obj, &wall_obj, &margin, &box_obj))
         return -1;
     if (refuse_if_busy(self->busy, "Checker") < 0)
         return -1;
-    if (!(isfinite(radius) && radius > 0) || !(isfinite(margin) && margin >= 0) || !(isfinite(rim) && rim >= 0)
-        || !(isfinite(wall) && wall <= radius) || !(isfinite(center[0]) && isfinite(center[1]) && isfinite(center[2]))) {
+    int box = box_obj != NULL && box_obj != Py_None;
+    if (box) {
+        if (center_obj || radius_obj || wall_obj) {
+            PyErr_SetString(PyExc_TypeError, "Checker: give center, radius and wall (a ball) or box, not both");
+            return -1;
+        }
+        PyObject *corners = PySequence_Fast(box_obj, "Checker: box must be (min, max)");
+        if (!corners)
+            return -1;
+        int bad = PySequence_Fast_GET_SIZE(corners) != 2;
+        if (bad)
+            PyErr_SetString(PyExc_TypeError, "Checker: box must be (min, max)");
+        bad = bad || read_state(PySequence_Fast_GET_ITEM(corners, 0), min) < 0
+              || read_state(PySequence_Fast_GET_ITEM(corners, 1), max) < 0;
+        Py_DECREF(corners);
+        if (bad)
+            return -1;
+        for (int axis = 0; axis < 3; axis++)
+            if (!(isfinite(min[axis]) && isfinite(max[axis]) && min[axis] < max[axis])
+                || !isfinite(max[axis] - min[axis])) {
+                PyErr_SetString(PyExc_ValueError, "Checker: box: min and max must be finite, min < max on every "
+                                                  "axis and max - min finite");
+                return -1;
+            }
+    } else {
+        if (!center_obj || !radius_obj || !wall_obj) {
+            PyErr_SetString(PyExc_TypeError, "Checker: needs center, radius and wall (a ball), or box");
+            return -1;
+        }
+        if (read_state(center_obj, center) < 0)
+            return -1;
+        radius = PyFloat_AsDouble(radius_obj);
+        if (radius == -1.0 && PyErr_Occurred())
+            return -1;
+        wall = PyFloat_AsDouble(wall_obj);
+        if (wall == -1.0 && PyErr_Occurred())
+            return -1;
+        if (!(isfinite(radius) && radius > 0) || !(isfinite(wall) && wall <= radius)
+            || !(isfinite(center[0]) && isfinite(center[1]) && isfinite(center[2]))) {
+            PyErr_SetString(PyExc_ValueError, "Checker: centre, radius, rim, wall and margin must be finite, "
+                                              "radius > 0, rim >= 0, margin >= 0 and wall <= radius");
+            return -1;
+        }
+    }
+    if (!(isfinite(margin) && margin >= 0) || !(isfinite(rim) && rim >= 0)) {
         PyErr_SetString(PyExc_ValueError, "Checker: centre, radius, rim, wall and margin must be finite, radius > 0, "
                                           "rim >= 0, margin >= 0 and wall <= radius");
         return -1;
@@ -205,15 +250,22 @@ static int Checker_init(CheckerObject *self, PyObject *args, PyObject *kwargs)
     if (self->ready)
         sc_free(&self->world);
     self->ready = 0;
-    int status = sc_init(&self->world, xyz, grown, (int)n, center, radius, wall, margin);
+    int status = box ? sc_init_box(&self->world, xyz, grown, (int)n, min, max, rim, margin)
+                     : sc_init(&self->world, xyz, grown, (int)n, center, radius, wall, margin);
     free(xyz);
     free(grown);
     if (status < 0) {
         PyErr_NoMemory();
         return -1;
     }
+    if (box)
+        for (int axis = 0; axis < 3; axis++)
+            if (!(self->world.lo[axis] <= self->world.hi[axis])) {
+                sc_free(&self->world);
+                PyErr_SetString(PyExc_ValueError, "Checker: box: the rim leaves no free space (2 rim >= max - min)");
+                return -1;
+            }
     self->ready = 1;
-    self->radius = radius;
     self->points = self->motions = self->clearances = 0;
     return 0;
 }
@@ -360,6 +412,22 @@ static PyObject *Checker_candidates(CheckerObject *self, PyObject *const *args, 
     return list;
 }
 
+static PyObject *Checker_wall_clearance(CheckerObject *self, PyObject *state)
+{
+    double p[3];
+    if (!ready(self) || read_state(state, p) < 0)
+        return NULL;
+    return PyFloat_FromDouble(sc_wall_clearance(&self->world, p));
+}
+
+static PyObject *Checker_get_shrunk_box(CheckerObject *self, void *closure)
+{
+    if (!self->ready || !self->world.arena.box)
+        Py_RETURN_NONE;
+    const double *lo = self->world.lo, *hi = self->world.hi;
+    return Py_BuildValue("((ddd)(ddd))", lo[0], lo[1], lo[2], hi[0], hi[1], hi[2]);
+}
+
 static PyObject *Checker_get_cells_per_axis(CheckerObject *self, void *closure)
 {
     return PyLong_FromLong(self->ready ? self->world.dims : 0);
@@ -399,6 +467,9 @@ static PyMethodDef Checker_methods[] = {
      "points_valid(points, out): out[i] = point rule for row i of points (n, 3); counts n point checks."},
     {"motions_valid_from", (PyCFunction)(void (*)(void))Checker_motions_valid_from, METH_FASTCALL,
      "motions_valid_from(origin, targets, out, count_points): out[i] = motion rule origin -> targets[i]."},
+    {"wall_clearance", (PyCFunction)Checker_wall_clearance, METH_O,
+     "wall_clearance(state) -> float: how far state[0..2] lies inside the wall shrunk by the rim (negative "
+     "outside); counts nothing."},
     {"candidates", (PyCFunction)(void (*)(void))Checker_candidates, METH_FASTCALL,
      "candidates(lox, loy, loz, hix, hiy, hiz) -> list: obstacles whose grown sphere may meet the box."},
     {NULL}
@@ -412,7 +483,8 @@ static PyMemberDef Checker_members[] = {
 };
 
 static PyGetSetDef Checker_getset[] = {
-    {"cells_per_axis", (getter)Checker_get_cells_per_axis, NULL, "grid resolution of the broad phase", NULL},
+    {"cells_per_axis", (getter)Checker_get_cells_per_axis, NULL, "grid resolution of the broad phase (cells along the longest axis)", NULL},
+    {"shrunk_box", (getter)Checker_get_shrunk_box, NULL, "a box arena: ((lo x, y, z), (hi x, y, z)), its faces shrunk by the rim and rounded inward; None for a ball", NULL},
     {NULL}
 };
 
@@ -421,7 +493,7 @@ static PyTypeObject CheckerType = {
     .tp_name = "spherebench._core.Checker",
     .tp_basicsize = sizeof(CheckerObject),
     .tp_flags = Py_TPFLAGS_DEFAULT,
-    .tp_doc = "Checker(obstacles, rim, center, radius, wall, margin): the contract's validity rule in C; obstacles: objects with .center (3) and .radius.",
+    .tp_doc = "Checker(obstacles, rim, center, radius, wall, margin) for a ball arena, or Checker(obstacles, rim, margin=m, box=(min, max)) for a box: the contract's validity rule in C; obstacles: objects with .center (3) and .radius.",
     .tp_new = PyType_GenericNew,
     .tp_init = (initproc)Checker_init,
     .tp_dealloc = (destructor)Checker_dealloc,
@@ -516,7 +588,7 @@ static PyObject *run_lattice_search(lattice_search searcher, const char *name, P
         || read_vector(goal, params.goal, 3, "goal") < 0
         || read_vector(edge_costs, params.edge_cost, 26, "edge_costs") < 0)
         return NULL;
-    if (refuse_if(la_params_error(&params, checker->world.center, checker->radius), name) < 0
+    if (refuse_if(la_params_error(&params, &checker->world.arena), name) < 0
         || hold_checker(checker) < 0)
         return NULL;
     la_result result;
@@ -615,7 +687,7 @@ static PyObject *DStarLite_replan(DStarLiteObject *self, PyObject *args)
         if (!ready(delta))
             return NULL;
     }
-    if (!ready(checker) || refuse_if(dl_arena_error(self->search, checker->world.center, checker->radius), "replan") < 0)
+    if (!ready(checker) || refuse_if(dl_arena_error(self->search, &checker->world.arena), "replan") < 0)
         return NULL;
     for (int axis = 0; axis < 3; axis++)
         if (start[axis] <= -(1LL << 20) + 1 || start[axis] >= (1LL << 20) - 1) {

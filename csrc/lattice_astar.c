@@ -502,12 +502,12 @@ static double distance3(const double a[3], const double b[3])
 }
 
 /* NULL when a lattice anchored at `anchor` with this step keeps every index it can touch within
- * LA_INDEX_SPAN: the nodes inside the boundary (centre, radius) and the box round the goal's
- * convergence ball; else what is wrong */
+ * LA_INDEX_SPAN: the nodes inside the arena (as far as sc_arena_reach: |anchor - C| + R for the ball,
+ * the farthest corner of a box) and the box round the goal's convergence ball; else what is wrong */
 static const char *span_error(const double anchor[3], const double goal[3], double step, double convergence_radius,
-                              const double center[3], double radius)
+                              const sc_arena *arena)
 {
-    double inside = distance3(anchor, center) + radius, near_goal = distance3(goal, anchor) + convergence_radius;
+    double inside = sc_arena_reach(arena, anchor), near_goal = distance3(goal, anchor) + convergence_radius;
     double extent = inside > near_goal ? inside : near_goal;
     if (!(extent / step <= (double)LA_INDEX_SPAN))
         return "step is too small for this arena: the lattice would leave the 21-bit key range";
@@ -532,24 +532,26 @@ static const char *lattice_error(double step, double tolerance, double convergen
     return NULL;
 }
 
-/* the ranges that depend on the arena: step, tolerance and convergence radius at most its diameter */
-static const char *arena_error(double step, double tolerance, double convergence_radius, double radius)
+/* the ranges that depend on the arena: step, tolerance and convergence radius at most its diameter
+ * (2 R for the ball, the diagonal of a box) */
+static const char *arena_error(double step, double tolerance, double convergence_radius, const sc_arena *arena)
 {
-    if (!(step <= 2 * radius))
+    double diameter = sc_arena_diameter(arena);
+    if (!(step <= diameter))
         return "step must be at most the arena's diameter";
-    if (!(tolerance <= 2 * radius) || !(convergence_radius <= 2 * radius))
+    if (!(tolerance <= diameter) || !(convergence_radius <= diameter))
         return "tolerance and convergence_radius must be at most the arena's diameter";
     return NULL;
 }
 
-const char *la_params_error(const la_params *p, const double center[3], double radius)
+const char *la_params_error(const la_params *p, const sc_arena *arena)
 {
     const char *error;
     if (!finite3(p->start) || !finite3(p->goal))
         return "start and goal must be finite";
     if ((error = lattice_error(p->step, p->tolerance, p->convergence_radius, p->edge_cost, p->memory_limit_bytes)))
         return error;
-    if ((error = arena_error(p->step, p->tolerance, p->convergence_radius, radius)))
+    if ((error = arena_error(p->step, p->tolerance, p->convergence_radius, arena)))
         return error;
     if (!(isfinite(p->weight) && p->weight >= 1 && p->weight <= LA_WEIGHT_MAX))
         return "weight must be between 1 and 100";
@@ -557,7 +559,7 @@ const char *la_params_error(const la_params *p, const double center[3], double r
         return "h_start must be finite and >= 0";
     if (isnan(p->time_left_s))
         return "time_left_s must be a number";
-    return span_error(p->start, p->goal, p->step, p->convergence_radius, center, radius);
+    return span_error(p->start, p->goal, p->step, p->convergence_radius, arena);
 }
 
 /* Lazy Theta*'s own steps (lattice_thetastar.c, which includes this file: one translation unit) */

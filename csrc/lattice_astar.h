@@ -50,12 +50,14 @@ typedef struct {
     long long peak_bytes;    /* the most the search held at once (growths counted old + new) */
 } la_result;
 
-/* NULL when params are in range for a world whose boundary has this centre and radius, else what is
- * wrong (a static string).  The ranges: start, goal finite; 0 < step <= 2 radius; 1 <= weight <= 100;
- * 0 < tolerance, convergence_radius <= 2 radius; h_start finite >= 0; edge costs finite > 0;
- * time_left_s not NaN; memory cap 1 MiB to 1 TiB; every lattice index the search can touch,
- * max(|start - centre| + radius, |goal - start| + convergence_radius) / step, within LA_INDEX_SPAN. */
-const char *la_params_error(const la_params *params, const double center[3], double radius);
+/* NULL when params are in range for a world with this arena (a ball or a box), else what is
+ * wrong (a static string).  The ranges, with D the arena's diameter (2 radius; a box's diagonal):
+ * start, goal finite; 0 < step <= D; 1 <= weight <= 100; 0 < tolerance, convergence_radius <= D;
+ * h_start finite >= 0; edge costs finite > 0; time_left_s not NaN; memory cap 1 MiB to 1 TiB; every
+ * lattice index the search can touch, max(reach, |goal - start| + convergence_radius) / step, within
+ * LA_INDEX_SPAN, where reach is |start - centre| + radius (a box: the distance from the start to its
+ * farthest corner). */
+const char *la_params_error(const la_params *params, const sc_arena *arena);
 
 /* Run one search.  poll(poll_arg) is called whenever the clock is read; a
  * nonzero answer stops the search with LA_INTERRUPTED (for Ctrl-C). */

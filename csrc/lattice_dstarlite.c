@@ -583,11 +583,10 @@ const char *dl_params_error(const dl_params *p)
     return lattice_error(p->step, p->tolerance, p->convergence_radius, p->edge_cost, p->memory_limit_bytes);
 }
 
-const char *dl_arena_error(const dl_search *s, const double center[3], double radius)
+const char *dl_arena_error(const dl_search *s, const sc_arena *arena)
 {
-    const char *error = arena_error(s->p.step, s->p.tolerance, s->p.convergence_radius, radius);
-    return error ? error
-                 : span_error(s->p.anchor, s->p.goal, s->p.step, s->p.convergence_radius, center, radius);
+    const char *error = arena_error(s->p.step, s->p.tolerance, s->p.convergence_radius, arena);
+    return error ? error : span_error(s->p.anchor, s->p.goal, s->p.step, s->p.convergence_radius, arena);
 }
 
 dl_search *dl_new(const dl_params *params)

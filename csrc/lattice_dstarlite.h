@@ -51,7 +51,7 @@ typedef struct dl_search dl_search;
  * wrong; dl_arena_error: the ranges that depend on the arena (boundary centre and radius), checked by
  * every dl_replan caller before the call. */
 const char *dl_params_error(const dl_params *params);
-const char *dl_arena_error(const dl_search *search, const double center[3], double radius);
+const char *dl_arena_error(const dl_search *search, const sc_arena *arena);
 
 /* A new search (NULL when out of memory); dl_free releases it. */
 dl_search *dl_new(const dl_params *params);

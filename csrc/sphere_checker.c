@@ -17,8 +17,8 @@ static int cell_of(const sc_world *w, double v, int axis)
     double f = (v - w->origin[axis]) * w->inv_cell;
     if (!(f >= 0.0))
         return 0;
-    if (f >= (double)w->dims)
-        return w->dims - 1;
+    if (f >= (double)w->axis_dims[axis])
+        return w->axis_dims[axis] - 1;
     return (int)f;
 }
 
@@ -42,13 +42,30 @@ static void obstacle_cells(const sc_world *w, int k, int a[3], int b[3])
     cell_range(w, lo, hi, a, b);
 }
 
-/* Can obstacle k matter at all?  Only points within the wall ball are ever tested against it. */
+/* Can obstacle k matter at all?  Only points within the wall (the shrunk ball or box) are ever
+ * tested against it. */
 static int obstacle_reachable(const sc_world *w, int k)
 {
     const double *c = w->xyz + 3 * k;
+    double reach = w->grown[k] + w->margin;
+    if (w->arena.box) {
+        /* the distance from c to the shrunk box, squared */
+        double gap2 = 0.0;
+        for (int axis = 0; axis < 3; axis++) {
+            double gap = c[axis] < w->lo[axis] ? w->lo[axis] - c[axis] : (c[axis] > w->hi[axis] ? c[axis] - w->hi[axis] : 0.0);
+            gap2 += gap * gap;
+        }
+        return gap2 <= reach * reach * (1.0 + 1e-9);
+    }
     double dx = c[0] - w->center[0], dy = c[1] - w->center[1], dz = c[2] - w->center[2];
-    double reach = w->wall + w->grown[k] + w->margin;
+    reach += w->wall;
     return (dx * dx + dy * dy) + dz * dz <= reach * reach * (1.0 + 1e-9);
+}
+
+/* the index of cell (i, j, l) in the compressed rows */
+static inline size_t cell_index(const sc_world *w, int i, int j, int l)
+{
+    return ((size_t)i * w->axis_dims[1] + j) * w->axis_dims[2] + l;
 }
 
 /* Every reachable obstacle in every cell its grown box touches: fill NULL counts them into
@@ -56,7 +73,6 @@ static int obstacle_reachable(const sc_world *w, int k)
  * else each is written to items[fill[cell]++] (ascending obstacle index within a cell).  0 when done. */
 static int list_obstacles(sc_world *w, int32_t *fill, size_t most, size_t *total)
 {
-    int dims = w->dims;
     size_t listed = 0;
     for (int k = 0; k < w->n; k++) {
         if (!obstacle_reachable(w, k))
@@ -66,7 +82,7 @@ static int list_obstacles(sc_world *w, int32_t *fill, size_t most, size_t *total
         for (int i = a[0]; i <= b[0]; i++)
             for (int j = a[1]; j <= b[1]; j++)
                 for (int l = a[2]; l <= b[2]; l++) {
-                    size_t cell = ((size_t)i * dims + j) * dims + l;
+                    size_t cell = cell_index(w, i, j, l);
                     if (fill)
                         w->items[fill[cell]++] = k;
                     else
@@ -80,13 +96,34 @@ static int list_obstacles(sc_world *w, int32_t *fill, size_t most, size_t *total
     return 0;
 }
 
-static int build_grid(sc_world *w, double radius, int dims)
+/* The arena's longest side: the side of the grid's cubic cells times the cells along it. */
+static double grid_span(const sc_world *w)
 {
-    size_t cells = (size_t)dims * dims * dims;
-    w->dims = dims;
+    if (!w->arena.box)
+        return 2.0 * w->arena.radius;
+    double span = 0.0;
     for (int axis = 0; axis < 3; axis++)
-        w->origin[axis] = w->center[axis] - radius;
-    w->inv_cell = (double)dims / (2.0 * radius);
+        if (w->arena.max[axis] - w->arena.min[axis] > span)
+            span = w->arena.max[axis] - w->arena.min[axis];
+    return span;
+}
+
+static int build_grid(sc_world *w, int dims)
+{
+    double span = grid_span(w);
+    w->dims = dims;
+    w->inv_cell = (double)dims / span;
+    for (int axis = 0; axis < 3; axis++) {
+        w->origin[axis] = w->arena.box ? w->arena.min[axis] : w->center[axis] - w->arena.radius;
+        int along = dims;
+        if (w->arena.box) {
+            /* cubic cells: a shorter side gets fewer of them (at least one) */
+            double wanted = ceil((w->arena.max[axis] - w->arena.min[axis]) * w->inv_cell);
+            along = wanted < 1.0 ? 1 : (wanted > (double)dims ? dims : (int)wanted);
+        }
+        w->axis_dims[axis] = along;
+    }
+    size_t cells = (size_t)w->axis_dims[0] * w->axis_dims[1] * w->axis_dims[2];
     free(w->cell_start);
     free(w->items);
     w->items = NULL;
@@ -112,13 +149,9 @@ static int build_grid(sc_world *w, double radius, int dims)
     return 0;
 }
 
-int sc_init(sc_world *w, const double *xyz, const double *grown, int n,
-            const double center[3], double radius, double wall, double margin)
+/* The obstacles' copies and the grid, for an arena already set in w. */
+static int init_common(sc_world *w, const double *xyz, const double *grown, int n, double margin)
 {
-    memset(w, 0, sizeof(*w));
-    for (int axis = 0; axis < 3; axis++)
-        w->center[axis] = center[axis];
-    w->wall = wall;
     w->margin = margin;
     w->n = n;
     size_t count = n > 0 ? (size_t)n : 1;
@@ -142,7 +175,7 @@ int sc_init(sc_world *w, const double *xyz, const double *grown, int n,
         for (int k = 0; k < n; k++)
             sum += w->grown[k];
         double diameter = 2.0 * sum / n;
-        double wanted = diameter > 0 ? ceil(2.0 * radius / diameter) : 1.0;
+        double wanted = diameter > 0 ? ceil(grid_span(w) / diameter) : 1.0;
         double cap = floor(cbrt(CELLS_PER_OBSTACLE * n));
         if (cap < 1)
             cap = 1;
@@ -153,7 +186,7 @@ int sc_init(sc_world *w, const double *xyz, const double *grown, int n,
         dims = wanted < 1 ? 1 : (int)wanted;
     }
     for (;;) {
-        int status = build_grid(w, radius, dims);
+        int status = build_grid(w, dims);
         if (status == 0)
             return 0;
         if (status < 0 || dims == 1) {
@@ -162,6 +195,75 @@ int sc_init(sc_world *w, const double *xyz, const double *grown, int n,
         }
         dims = dims / 2 > 0 ? dims / 2 : 1;
     }
+}
+
+int sc_init(sc_world *w, const double *xyz, const double *grown, int n,
+            const double center[3], double radius, double wall, double margin)
+{
+    memset(w, 0, sizeof(*w));
+    for (int axis = 0; axis < 3; axis++) {
+        w->center[axis] = center[axis];
+        w->arena.center[axis] = center[axis];
+        w->arena.min[axis] = center[axis] - radius;
+        w->arena.max[axis] = center[axis] + radius;
+    }
+    w->arena.radius = radius;
+    w->wall = wall;
+    return init_common(w, xyz, grown, n, margin);
+}
+
+/* a + b rounded to the nearest double on the side `direction` (+1: >= the exact sum, -1: <=).
+ * Knuth's two-sum gives the rounding error exactly (no overflow here: |a + b| is below the box's
+ * largest coordinate), so a double p is >= (<=) the result iff it is >= (<=) the exact a + b. */
+static double sum_rounded(double a, double b, int direction)
+{
+    double s = a + b;
+    double bb = s - a;
+    double error = (a - (s - bb)) + (b - bb);  /* exact: a + b = s + error */
+    if (direction > 0 && error > 0)
+        return nextafter(s, INFINITY);
+    if (direction < 0 && error < 0)
+        return nextafter(s, -INFINITY);
+    return s;
+}
+
+int sc_init_box(sc_world *w, const double *xyz, const double *grown, int n,
+                const double min[3], const double max[3], double rim, double margin)
+{
+    memset(w, 0, sizeof(*w));
+    w->arena.box = 1;
+    for (int axis = 0; axis < 3; axis++) {
+        w->arena.min[axis] = min[axis];
+        w->arena.max[axis] = max[axis];
+        w->arena.center[axis] = w->center[axis] = min[axis] / 2 + max[axis] / 2;
+        w->lo[axis] = sum_rounded(min[axis], rim, +1);
+        w->hi[axis] = sum_rounded(max[axis], -rim, -1);
+    }
+    return init_common(w, xyz, grown, n, margin);
+}
+
+double sc_arena_diameter(const sc_arena *arena)
+{
+    if (!arena->box)
+        return 2 * arena->radius;
+    double d[3];
+    for (int axis = 0; axis < 3; axis++)
+        d[axis] = arena->max[axis] - arena->min[axis];
+    return sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]);
+}
+
+double sc_arena_reach(const sc_arena *arena, const double p[3])
+{
+    if (!arena->box) {
+        double dx = p[0] - arena->center[0], dy = p[1] - arena->center[1], dz = p[2] - arena->center[2];
+        return sqrt((dx * dx + dy * dy) + dz * dz) + arena->radius;
+    }
+    double d[3];
+    for (int axis = 0; axis < 3; axis++) {
+        double below = fabs(p[axis] - arena->min[axis]), above = fabs(arena->max[axis] - p[axis]);
+        d[axis] = below > above ? below : above;
+    }
+    return sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]);
 }
 
 void sc_free(sc_world *w)
@@ -180,10 +282,9 @@ void sc_free(sc_world *w)
 static int near_list(sc_world *w, const double lo[3], const double hi[3], const int32_t **list)
 {
     int a[3], b[3];
-    int dims = w->dims;
     cell_range(w, lo, hi, a, b);
     if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) {
-        size_t cell = ((size_t)a[0] * dims + a[1]) * dims + a[2];
+        size_t cell = cell_index(w, a[0], a[1], a[2]);
         *list = w->items + w->cell_start[cell];
         return w->cell_start[cell + 1] - w->cell_start[cell];
     }
@@ -196,7 +297,7 @@ static int near_list(sc_world *w, const double lo[3], const double hi[3], const 
     for (int i = a[0]; i <= b[0]; i++)
         for (int j = a[1]; j <= b[1]; j++)
             for (int l = a[2]; l <= b[2]; l++) {
-                size_t cell = ((size_t)i * dims + j) * dims + l;
+                size_t cell = cell_index(w, i, j, l);
                 for (int32_t s = w->cell_start[cell]; s < w->cell_start[cell + 1]; s++) {
                     int32_t k = w->items[s];
                     if (w->stamp[k] != epoch) {
@@ -242,8 +343,28 @@ static inline int clear_of_segment(const double *c, double g, const double p[3],
 
 int sc_inside_wall(const sc_world *w, const double p[3])
 {
+    if (w->arena.box)  /* false for NaN too */
+        return p[0] >= w->lo[0] && p[0] <= w->hi[0] && p[1] >= w->lo[1] && p[1] <= w->hi[1]
+               && p[2] >= w->lo[2] && p[2] <= w->hi[2];
     double dx = p[0] - w->center[0], dy = p[1] - w->center[1], dz = p[2] - w->center[2];
     return sqrt((dx * dx + dy * dy) + dz * dz) <= w->wall;
+}
+
+double sc_wall_clearance(const sc_world *w, const double p[3])
+{
+    if (w->arena.box) {
+        double least = INFINITY;
+        for (int axis = 0; axis < 3; axis++) {
+            double below = p[axis] - w->lo[axis], above = w->hi[axis] - p[axis];
+            if (below < least)
+                least = below;
+            if (above < least)
+                least = above;
+        }
+        return least;
+    }
+    double dx = p[0] - w->center[0], dy = p[1] - w->center[1], dz = p[2] - w->center[2];
+    return w->wall - sqrt((dx * dx + dy * dy) + dz * dz);
 }
 
 int sc_point_valid(sc_world *w, const double p[3])
@@ -263,7 +384,7 @@ int sc_point_valid(sc_world *w, const double p[3])
 int sc_motion_valid(sc_world *w, const double p[3], const double q[3])
 {
     if (!sc_inside_wall(w, p) || !sc_inside_wall(w, q))
-        return 0;  /* the ball is convex: the whole segment is inside too */
+        return 0;  /* the ball and the box are convex: the whole segment is inside too */
     double lo[3], hi[3], d[3];
     for (int axis = 0; axis < 3; axis++) {
         lo[axis] = p[axis] < q[axis] ? p[axis] : q[axis];

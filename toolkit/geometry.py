@@ -6,23 +6,28 @@ other, and every path a planner returns is re-proven here before it is
 recorded.  Its arithmetic is the checker's, operation for operation (see
 ``norms``), so they agree to the last bit.
 
-With boundary centre C, radius R, rim rho and obstacles (c_k, r_k):
+With boundary centre C, radius R (or, for a box arena, corners min and max),
+rim rho and obstacles (c_k, r_k):
 
-* a point p is valid iff |p - C| <= R - rho and |p - c_k| > r_k + rho for all k;
+* a point p is valid iff |p - C| <= R - rho (for a box: min + rho <= p <= max - rho
+  on every axis, decided in exact rational arithmetic) and |p - c_k| > r_k + rho
+  for all k;
 * a motion p->q is valid iff p and q are valid and the exact distance from the
-  segment to every c_k is > r_k + rho (the ball is convex, so both endpoints
-  inside the shrunk boundary means the whole segment is);
+  segment to every c_k is > r_k + rho (the ball and the box are convex, so both
+  endpoints inside the shrunk boundary means the whole segment is);
 * a path is valid iff it starts exactly at the start, ends within the goal
   tolerance of the goal, and every segment is a valid motion.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from fractions import Fraction
 
 import numpy as np
 
-from spherebench.world import World
+from spherebench.world import Box, World
 
 
 def norms(vectors) -> np.ndarray:
@@ -58,10 +63,23 @@ def segment_point_distances(p, q, centers) -> np.ndarray:
     return norms(centers - closest)
 
 
+def inside_box(box: Box, rim: float, p) -> bool:
+    """min + rim <= p <= max - rim on every axis, exactly (the floats as the rationals they are)."""
+    rho = Fraction(rim)
+    for v, lo, hi in zip(p, box.min, box.max):
+        v = float(v)
+        if not math.isfinite(v) or not Fraction(lo) + rho <= Fraction(v) <= Fraction(hi) - rho:
+            return False
+    return True
+
+
 def point_valid(world: World, p) -> bool:
     """The contract's point rule, evaluated directly over every obstacle."""
     p = np.asarray(p, dtype=float).reshape(3)
-    if not norms(p - np.asarray(world.boundary.center, dtype=float))[0] <= world.boundary.radius - world.safety_rim:
+    if isinstance(world.boundary, Box):
+        if not inside_box(world.boundary, world.safety_rim, p.tolist()):
+            return False
+    elif not norms(p - np.asarray(world.boundary.center, dtype=float))[0] <= world.boundary.radius - world.safety_rim:
         return False
     if not world.obstacles:
         return True

@@ -3,7 +3,8 @@
 * length: the sum of segment lengths;
 * clearance: the exact minimum, over every point of the polyline, of the
   distance to the nearest obstacle surface (|x - c_k| - r_k) or to the
-  boundary wall (R - |x - C|).  The rim is not subtracted, so a valid path has
+  boundary wall (R - |x - C| for a ball; for a box the nearest face,
+  min over the axes of x - min and max - x).  The rim is not subtracted, so a valid path has
   clearance >= rim.
 """
 
@@ -12,7 +13,20 @@ from __future__ import annotations
 import numpy as np
 
 from spherebench.geometry import segment_point_distances
-from spherebench.world import World
+from spherebench.world import Box, World
+
+
+def wall_distances(world: World, points: np.ndarray) -> np.ndarray:
+    """Each point's distance to the boundary wall (n,): R - |x - C|, or the nearest face of a box.
+
+    Negative outside the arena; the rim is not subtracted.
+    """
+    if isinstance(world.boundary, Box):
+        low = points - np.asarray(world.boundary.min, dtype=float)
+        high = np.asarray(world.boundary.max, dtype=float) - points
+        return np.minimum(low, high).min(axis=1)
+    centre = np.asarray(world.boundary.center, dtype=float)
+    return world.boundary.radius - np.linalg.norm(points - centre, axis=1)
 
 
 def path_length(path) -> float:
@@ -27,11 +41,11 @@ def path_clearance(world: World, path) -> float:
     """Exact minimum clearance of the polyline ``path`` (n, 3) in ``world``.
 
     The wall term is smallest at a segment's endpoint (|x - C| is convex along
-    a segment), the obstacle term at the segment's closest point to each centre.
+    a segment; a box's face distance is a minimum of linear functions, so
+    concave), the obstacle term at the segment's closest point to each centre.
     """
     points = np.asarray(path, dtype=float).reshape(-1, 3)
-    centre = np.asarray(world.boundary.center, dtype=float)
-    best = float(world.boundary.radius - np.linalg.norm(points - centre, axis=1).max())
+    best = float(wall_distances(world, points).min())
     if world.obstacles:
         centers, radii = world.obstacle_centers, world.obstacle_radii
         if len(points) == 1:
@@ -51,8 +65,7 @@ def mean_state_clearance(world: World, path) -> float:
     OMPL.  Not a bound on the path: ``path_clearance`` is the exact minimum.
     """
     points = np.asarray(path, dtype=float).reshape(-1, 3)
-    centre = np.asarray(world.boundary.center, dtype=float)
-    each = world.boundary.radius - np.linalg.norm(points - centre, axis=1)
+    each = wall_distances(world, points)
     if world.obstacles:
         gaps = np.linalg.norm(points[:, None, :] - world.obstacle_centers[None, :, :], axis=2) - world.obstacle_radii
         each = np.minimum(each, gaps.min(axis=1))

@@ -13,7 +13,10 @@ cells a query touches are then decided in closed form, with the contract's
 strict inequalities, in the same order of floating-point operations as
 ``spherebench.geometry`` (no sampling resolution, no tolerance).  For obstacles
 spread through the arena a query looks at O(1) obstacles whatever their
-number.  Clearance (a nearest-surface distance, rarely asked) uses FCL's
+number.  The wall test is |p - C| <= R - rim for a ball; for a box arena it
+is min + rim <= p <= max - rim on every axis, exactly: the shrunk faces are
+rounded inward once (``shrunk_box``), so comparing a float with them is the
+rational rule.  Clearance (a nearest-surface distance, rarely asked) uses FCL's
 dynamic AABB tree, built on the first such question.
 
 Fast entry points for per-call callers (OMPL's callbacks): ``point_valid_xyz(x,
@@ -31,13 +34,15 @@ Python functions: everything works, slower.
 
 from __future__ import annotations
 
+import math
 import os
+from fractions import Fraction
 from typing import Any
 
 import fcl
 import numpy as np
 
-from spherebench.world import World
+from spherebench.world import Box, World, arena_radius
 
 
 def _compiled_core() -> Any:
@@ -116,6 +121,24 @@ class CheckCounts:
         return (self.points, self.motions, self.clearances) == (other.points, other.motions, other.clearances)
 
 
+def shrunk_box(box: Box, rim: float) -> tuple[np.ndarray, np.ndarray]:
+    """The box's faces moved in by ``rim``, rounded inward: (lo, hi), each (3,) float.
+
+    lo is the least float >= min + rim exactly, hi the greatest <= max - rim, so for a float p
+    ``lo <= p <= hi`` is the exact rule min + rim <= p <= max - rim.  The compiled core rounds
+    the same way (two-sum in ``csrc/sphere_checker.c``); this is written apart from it.
+    """
+    lo, hi = [], []
+    for low, high in zip(box.min, box.max):
+        exact = Fraction(low) + Fraction(rim)
+        value = low + rim
+        lo.append(value if Fraction(value) >= exact else math.nextafter(value, math.inf))
+        exact = Fraction(high) - Fraction(rim)
+        value = high - rim
+        hi.append(value if Fraction(value) <= exact else math.nextafter(value, -math.inf))
+    return np.array(lo, dtype=float), np.array(hi, dtype=float)
+
+
 def _norms(vectors: np.ndarray) -> np.ndarray:
     """Each row's length (n, 3) -> (n,), summed as the compiled checker sums: sqrt((x*x + y*y) + z*z).
 
@@ -154,11 +177,23 @@ class ValidityChecker:
             raise ValueError("broad_phase 'grid' needs the compiled core (spherebench._core), which is not installed")
         self.world = world
         self.broad_phase = broad_phase
-        self._wall = world.boundary.radius - world.safety_rim
-        self._margin = 1e-6 * max(1.0, world.boundary.radius)
-        centre = world.boundary.center
-        if COMPILED:
+        self.box = isinstance(world.boundary, Box)
+        self._margin = 1e-6 * max(1.0, arena_radius(world.boundary))
+        if isinstance(world.boundary, Box):
+            self._lo, self._hi = shrunk_box(world.boundary, world.safety_rim)
+        else:
+            self._wall = world.boundary.radius - world.safety_rim
+        if COMPILED and isinstance(world.boundary, Box):
+            low, high = world.boundary.min, world.boundary.max
             self._core: Any = CORE.Checker(
+                world.obstacles,
+                float(world.safety_rim),
+                margin=self._margin,
+                box=(tuple(float(v) for v in low), tuple(float(v) for v in high)),
+            )
+        elif COMPILED:
+            centre = world.boundary.center
+            self._core = CORE.Checker(
                 world.obstacles,
                 float(world.safety_rim),
                 (float(centre[0]), float(centre[1]), float(centre[2])),
@@ -231,11 +266,17 @@ class ValidityChecker:
         }
         return np.array(sorted(k for k in found if k is not None), dtype=np.intp)
 
+    def _inside_wall(self, points: np.ndarray) -> np.ndarray:
+        """The wall half of the point rule for each row of ``points`` (n, 3), as the compiled checker decides it."""
+        if self.box:
+            return np.all((points >= self._lo) & (points <= self._hi), axis=1)
+        return _norms(points - self._centre) <= self._wall
+
     def _fcl_motions_valid_from(self, p: np.ndarray, targets: np.ndarray) -> np.ndarray:
         # The compiled checker's tests, term for term (``_norms``: its order of sums): both
         # endpoints inside the wall and clear of every candidate, and the exact segment clear.
-        ok = _norms(targets - self._centre) <= self._wall
-        ok &= _norms(p - self._centre)[0] <= self._wall
+        ok = self._inside_wall(targets)
+        ok &= bool(self._inside_wall(p.reshape(1, 3))[0])
         if not len(targets) or not self.world.obstacles:
             return ok
         near = self.fcl_candidates(np.minimum(targets.min(axis=0), p), np.maximum(targets.max(axis=0), p))
@@ -256,7 +297,7 @@ class ValidityChecker:
         return ok
 
     def _fcl_points_valid(self, points: np.ndarray) -> np.ndarray:
-        inside = _norms(points - self._centre) <= self._wall
+        inside = self._inside_wall(points)
         if not len(points) or not self.world.obstacles:
             return inside
         near = self.fcl_candidates(points.min(axis=0), points.max(axis=0))
@@ -327,14 +368,33 @@ class ValidityChecker:
         return out
 
     # ------------------------------------------------------------------ clearance
+    def wall_clearance(self, p) -> float:
+        """How far ``p`` lies inside the wall shrunk by the rim (negative outside); counts nothing.
+
+        R - rim - |p - C| for a ball; for a box, the least of p - (min + rim) and
+        (max - rim) - p over the axes (the core's ``sc_wall_clearance``).
+        """
+        p = np.asarray(p, dtype=float).reshape(3)
+        if COMPILED:
+            return float(self._core.wall_clearance(_triple(p)))
+        if self.box:
+            return float(min((p - self._lo).min(), (self._hi - p).min()))
+        return float(self._wall - _norms(p - np.asarray(self.world.boundary.center, dtype=float))[0])
+
     def clearance(self, p) -> float:
         """Distance from ``p`` to the nearest obstacle surface or the wall (rim not subtracted).
 
-        Negative inside an obstacle or outside the boundary.
+        The wall is R - |p - C| for a ball, the nearest face for a box.  Negative inside an
+        obstacle or outside the boundary.
         """
         p = np.asarray(p, dtype=float).reshape(3)
         self._core.clearances += 1
-        best = float(self.world.boundary.radius - np.linalg.norm(p - np.asarray(self.world.boundary.center)))
+        boundary = self.world.boundary
+        if isinstance(boundary, Box):
+            low, high = np.asarray(boundary.min, dtype=float), np.asarray(boundary.max, dtype=float)
+            best = float(min((p - low).min(), (high - p).min()))
+        else:
+            best = float(boundary.radius - np.linalg.norm(p - np.asarray(boundary.center)))
         if not self.world.obstacles:
             return best
         if self._manager is None:

@@ -1,8 +1,8 @@
 """Sphere worlds: the data model, loading from JSON, and validation.
 
-A world is a ball-shaped configuration space (the *boundary*) holding ball
-obstacles, a start, a goal, a goal tolerance and a safety rim, as
-``docs/world-format.md`` defines it.
+A world is a configuration space (the *boundary*: the paper's ball, or an
+axis-aligned box) holding ball obstacles, a start, a goal, a goal tolerance and
+a safety rim, as ``docs/world-format.md`` defines it.
 
 Two ways in:
 
@@ -26,6 +26,7 @@ import unicodedata
 import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from fractions import Fraction
 from functools import cached_property
 from pathlib import Path
 from typing import Any
@@ -54,7 +55,10 @@ TOP_LEVEL_KEYS = (
     "generator",
     "reference",
 )
-BOUNDARY_KEYS = ("center", "radius")
+# a boundary is a ball (center, radius) or an axis-aligned box (min, max): exactly one of the two
+BALL_KEYS = ("center", "radius")
+BOX_KEYS = ("min", "max")
+BOUNDARY_KEYS = BALL_KEYS + BOX_KEYS
 OBSTACLE_KEYS = ("center", "radius", "name")
 # what ``bench generate`` records about how a world was made (docs/families.md)
 GENERATOR_KEYS = ("family", "params", "seed", "index", "solvable")
@@ -73,10 +77,88 @@ class Sphere:
     name: str | None = None
 
 
+@dataclass(frozen=True)
+class Box:
+    """An axis-aligned box arena: ``min`` and ``max`` corners (3,) float, min < max on every axis.
+
+    It has no ``radius`` on purpose: code written for the ball fails loudly on a box
+    instead of deciding validity by the wrong rule.
+    """
+
+    min: tuple[float, float, float]
+    max: tuple[float, float, float]
+
+    @property
+    def center(self) -> tuple[float, float, float]:
+        """The box's midpoint (for views and cameras; no rule uses it)."""
+        return tuple((lo + hi) / 2 for lo, hi in zip(self.min, self.max))  # type: ignore[return-value]
+
+
+Boundary = Sphere | Box
+"""A world's arena: the paper's ball, or an axis-aligned box."""
+
+
+def is_box(boundary: Boundary) -> bool:
+    """Whether the arena is a box (else it is the paper's ball)."""
+    return isinstance(boundary, Box)
+
+
+def arena_bounds(boundary: Boundary) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+    """The arena's bounding box (lo, hi): the box itself, or the cube round the ball.
+
+    >>> arena_bounds(Sphere((1.0, 0.0, 0.0), 2.0))
+    ((-1.0, -2.0, -2.0), (3.0, 2.0, 2.0))
+    >>> arena_bounds(Box((0.0, 0.0, 0.0), (4.0, 2.0, 1.0)))
+    ((0.0, 0.0, 0.0), (4.0, 2.0, 1.0))
+    """
+    if isinstance(boundary, Box):
+        return tuple(boundary.min), tuple(boundary.max)  # type: ignore[return-value]
+    c, r = boundary.center, boundary.radius
+    return (c[0] - r, c[1] - r, c[2] - r), (c[0] + r, c[1] + r, c[2] + r)
+
+
+def arena_radius(boundary: Boundary) -> float:
+    """The radius of the smallest ball holding the arena: R for a ball, half the diagonal for a box.
+
+    The arena's length scale (tolerances, margins and drawing sizes are relative to it);
+    for a ball it is exactly the radius, so nothing about a ball world changes.
+
+    >>> arena_radius(Box((0.0, 0.0, 0.0), (6.0, 2.0, 3.0)))
+    3.5
+    """
+    if isinstance(boundary, Box):
+        d = [hi - lo for lo, hi in zip(boundary.min, boundary.max)]
+        return math.sqrt((d[0] * d[0] + d[1] * d[1]) + d[2] * d[2]) / 2
+    return boundary.radius
+
+
+def shrunk_box_problem(box: Box, rim: float, point) -> str:
+    """Why ``point`` lies outside ``box`` shrunk by ``rim`` (min + rim <= p <= max - rim, exactly), or "".
+
+    Decided in exact rational arithmetic (every float is a rational), so a point exactly on a
+    shrunk face is inside whatever the rounding of min + rim would be.
+    """
+    exact_rim = Fraction(rim)
+    for axis, (v, lo, hi) in enumerate(zip(point, box.min, box.max)):
+        x = Fraction(float(v)) if math.isfinite(float(v)) else None
+        if x is None or x < Fraction(lo) + exact_rim:
+            return (
+                f"{list(point)} is outside the boundary box: {'xyz'[axis]} = {float(v):.6g} is less than "
+                f"min[{axis}] {lo:g} + safety_rim {rim:g}"
+            )
+        if x > Fraction(hi) - exact_rim:
+            return (
+                f"{list(point)} is outside the boundary box: {'xyz'[axis]} = {float(v):.6g} is more than "
+                f"max[{axis}] {hi:g} - safety_rim {rim:g}"
+            )
+    return ""
+
+
 @dataclass(frozen=True, eq=False)
 class World:
     """A sphere world, immutable.  Lengths are in the world's own units.
 
+    ``boundary`` is a ``Sphere`` (the paper's ball) or a ``Box``.
     ``obstacles`` are the real spheres; the safety rim is added when validity
     is decided (see ``spherebench.geometry``), never stored in the radii.
     ``generator`` is how ``bench generate`` made the world (family, params,
@@ -85,7 +167,7 @@ class World:
     (with the planner, its time limit and the date), or None.
     """
 
-    boundary: Sphere
+    boundary: Boundary
     obstacles: tuple[Sphere, ...]
     start: tuple[float, float, float]
     goal: tuple[float, float, float]
@@ -118,7 +200,7 @@ class World:
         data: dict[str, Any] = {
             "name": self.name,
             "description": self.description,
-            "boundary": {"center": list(self.boundary.center), "radius": self.boundary.radius},
+            "boundary": _boundary_dict(self.boundary),
             "safety_rim": self.safety_rim,
             "start": list(self.start),
             "goal": list(self.goal),
@@ -139,6 +221,12 @@ class World:
 
     def __setstate__(self, state):
         object.__setattr__(self, "__dict__", dict(state))
+
+
+def _boundary_dict(boundary: Boundary) -> dict[str, Any]:
+    if isinstance(boundary, Box):
+        return {"min": list(boundary.min), "max": list(boundary.max)}
+    return {"center": list(boundary.center), "radius": boundary.radius}
 
 
 # --------------------------------------------------------------------------- loading
@@ -218,19 +306,19 @@ def world_from_dict(
         raise where.error("", f"the top level must be a JSON object, got {_kind(data)}")
     _refuse_unknown_keys(data, TOP_LEVEL_KEYS, where, "")
 
-    boundary_data = _required(data, "boundary", where)
-    if not isinstance(boundary_data, dict):
-        raise where.error("boundary", f"must be an object with {', '.join(BOUNDARY_KEYS)}, got {_kind(boundary_data)}")
-    _refuse_unknown_keys(boundary_data, BOUNDARY_KEYS, where, "boundary.")
-    boundary = Sphere(
-        _point(_required(boundary_data, "center", where, "boundary."), where, "boundary.center"),
-        _positive(_required(boundary_data, "radius", where, "boundary."), where, "boundary.radius"),
-    )
-
+    boundary = _boundary(_required(data, "boundary", where), where)
     rim = _number(data.get("safety_rim", DEFAULT_SAFETY_RIM), where, "safety_rim")
     if rim < 0:
         raise where.error("safety_rim", f"must be >= 0, got {rim!r}")
-    if rim >= boundary.radius:
+    if isinstance(boundary, Box):
+        for axis, (lo, hi) in enumerate(zip(boundary.min, boundary.max)):
+            if not Fraction(lo) + Fraction(rim) < Fraction(hi) - Fraction(rim):
+                raise where.error(
+                    "safety_rim",
+                    f"{rim!r} leaves no free space inside the box: its {'xyz'[axis]} side is {hi - lo:g} long "
+                    "(the rim must be less than half of every side)",
+                )
+    elif rim >= boundary.radius:
         raise where.error("safety_rim", f"{rim!r} leaves no free space inside boundary.radius {boundary.radius!r}")
     tolerance = _number(data.get("goal_tolerance", DEFAULT_GOAL_TOLERANCE), where, "goal_tolerance")
     if tolerance <= 0:
@@ -285,14 +373,19 @@ def point_problem(world: World, point) -> str:
     Uses the contract's rule (boundary shrunk by the rim, obstacles grown by it).
     """
     p = np.asarray(point, dtype=float)
-    centre = np.asarray(world.boundary.center, dtype=float)
     rim = world.safety_rim
-    reach = float(np.linalg.norm(p - centre))
-    if not reach <= world.boundary.radius - rim:
-        return (
-            f"{list(point)} is outside the boundary: distance {reach:.6g} from its centre, "
-            f"more than radius {world.boundary.radius:g} - safety_rim {rim:g}"
-        )
+    if isinstance(world.boundary, Box):
+        problem = shrunk_box_problem(world.boundary, rim, p.tolist())
+        if problem:
+            return problem
+    else:
+        centre = np.asarray(world.boundary.center, dtype=float)
+        reach = float(np.linalg.norm(p - centre))
+        if not reach <= world.boundary.radius - rim:
+            return (
+                f"{list(point)} is outside the boundary: distance {reach:.6g} from its centre, "
+                f"more than radius {world.boundary.radius:g} - safety_rim {rim:g}"
+            )
     if world.obstacles:
         gaps = np.linalg.norm(world.obstacle_centers - p, axis=1) - (world.obstacle_radii + rim)
         inside = np.flatnonzero(~(gaps > 0))
@@ -392,6 +485,38 @@ def _point(value: Any, where: _Where, field_name: str) -> tuple[float, float, fl
     if not isinstance(value, list) or len(value) != 3:
         raise where.error(field_name, f"must be a list of 3 numbers [x, y, z], got {_kind(value)}")
     return tuple(_number(v, where, f"{field_name}[{i}]") for i, v in enumerate(value))  # type: ignore[return-value]
+
+
+def _boundary(value: Any, where: _Where) -> Boundary:
+    """The ``boundary``: a ball (center, radius) or an axis-aligned box (min, max), never both."""
+    if not isinstance(value, dict):
+        raise where.error(
+            "boundary",
+            f"must be an object with center, radius (a ball) or min, max (a box), got {_kind(value)}",
+        )
+    _refuse_unknown_keys(value, BOUNDARY_KEYS, where, "boundary.")
+    ball = [k for k in BALL_KEYS if k in value]
+    box = [k for k in BOX_KEYS if k in value]
+    if ball and box:
+        raise where.error(
+            "boundary",
+            f"has {', '.join(ball)} (a ball) and {', '.join(box)} (a box): give center and radius, "
+            "or min and max, not both",
+        )
+    if box:
+        low = _point(_required(value, "min", where, "boundary."), where, "boundary.min")
+        high = _point(_required(value, "max", where, "boundary."), where, "boundary.max")
+        for axis in range(3):
+            if not low[axis] < high[axis]:
+                raise where.error(
+                    f"boundary.min[{axis}]",
+                    f"must be less than boundary.max[{axis}] {high[axis]!r}, got {low[axis]!r}",
+                )
+        return Box(low, high)
+    return Sphere(
+        _point(_required(value, "center", where, "boundary."), where, "boundary.center"),
+        _positive(_required(value, "radius", where, "boundary."), where, "boundary.radius"),
+    )
 
 
 def _whole(value: Any, where: _Where, field_name: str) -> int:

@@ -16,7 +16,7 @@ What the search does, in the paper's terms (section 4):
 * Close list: the set of expanded lattice nodes only; obstacles live apart, in
   the world's arrays and the shared checker.
 * Expand-list checks for each successor: border (inside the boundary shrunk by
-  the rim), obstacles (outside every obstacle grown by the rim), close list;
+  the rim: the paper's ball, or a box arena), obstacles (outside every obstacle grown by the rim), close list;
   and, beyond the paper, an exact segment check for the edge, so no returned
   segment can cut through a grown obstacle between two valid lattice points.
 * Accurate convergence: when an expanded node is within ``threshold`` of the
@@ -54,7 +54,7 @@ from spherebench.planners.lattice.constants import unpack as unpack
 from spherebench.planners.lattice.shortcut import shortcut_within
 from spherebench.planners.spec.astar import ReferenceSearch
 from spherebench.validity import COMPILED, CORE, ValidityChecker
-from spherebench.world import obstacle_label
+from spherebench.world import Box, arena_radius, obstacle_label
 
 # The most lattice steps from the start a search may need (the key range, with room for the
 # neighbours of the outermost nodes and for rounding; the compiled core allows one more).
@@ -122,17 +122,28 @@ def safety_condition_warning(world, step: float, shown: int = SHOWN_OBSTACLES) -
     ]
 
 
+def arena_reach(boundary, point) -> float:
+    """The farthest any point of the arena lies from ``point``: |point - C| + R for a ball, the farthest corner of a box."""
+    p = np.asarray(point, dtype=float)
+    if isinstance(boundary, Box):
+        far = np.maximum(np.abs(p - np.asarray(boundary.min, dtype=float)), np.abs(np.asarray(boundary.max) - p))
+        return math.sqrt((far[0] ** 2 + far[1] ** 2) + far[2] ** 2)
+    offset = p - np.asarray(boundary.center, dtype=float)
+    return math.sqrt((offset[0] ** 2 + offset[1] ** 2) + offset[2] ** 2) + boundary.radius
+
+
 def check_lattice_ranges(name: str, problem: Problem, params: dict[str, Any]) -> None:
     """ParameterError unless ``params`` keep a lattice search on ``problem`` inside its ranges.
 
-    ``step`` and ``threshold`` at most the arena's diameter; and the lattice, anchored at the
-    start, must reach the far side of the arena and the goal's convergence ball within
-    ``INDEX_SPAN`` steps: ``(|start - centre| + radius + convergence radius) / step <= INDEX_SPAN``
-    (the convergence radius is ``max(threshold, step)``, or the tolerance without convergence).
-    The compiled core enforces the same ranges itself (a ValueError).
+    ``step`` and ``threshold`` at most the arena's diameter (2 R; a box's diagonal); and the
+    lattice, anchored at the start, must reach the far side of the arena and the goal's
+    convergence ball within ``INDEX_SPAN`` steps: ``(reach + convergence radius) / step <= INDEX_SPAN``,
+    where reach is ``|start - centre| + radius`` (a box: the distance from the start to its farthest
+    corner) and the convergence radius is ``max(threshold, step)``, or the tolerance without
+    convergence.  The compiled core enforces the same ranges itself (a ValueError).
     """
     boundary = problem.world.boundary
-    diameter = 2 * boundary.radius
+    diameter = 2 * arena_radius(boundary)
     step = params["step"]
     for key in ("step", "threshold"):
         if params[key] > diameter:
@@ -140,8 +151,7 @@ def check_lattice_ranges(name: str, problem: Problem, params: dict[str, Any]) ->
                 f"{name}: parameter {key} must be <= the arena's diameter {diameter:g}, got {params[key]:g}"
             )
     convergence_radius = max(params["threshold"], step) if params["accurate_convergence"] else params["tolerance"]
-    offset = problem.start - np.asarray(boundary.center, dtype=float)
-    extent = math.sqrt((offset[0] ** 2 + offset[1] ** 2) + offset[2] ** 2) + boundary.radius + convergence_radius
+    extent = arena_reach(boundary, problem.start) + convergence_radius
     if extent / step > INDEX_SPAN:
         raise ParameterError(
             f"{name}: step {step:g} is too small for this arena: the lattice would need "

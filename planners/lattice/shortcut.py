@@ -14,7 +14,7 @@ for bit.  Three steps (details and constants: ``planners/spec/shortcut.py``):
    the neighbours to the blocking ball meet), as far as the exact check allows
    (bisection), keeping a move only if both new segments pass and get shorter,
    and merging two neighbouring vertices into one apex when that is valid and
-   shorter; until no vertex moves by more than 1e-9 times the boundary
+   shorter; until no vertex moves by more than 1e-9 times the arena
    radius, a sweep gains less than 1e-7 of the length, or 20 sweeps.
 3. **Refinement**: up to 6 passes that cut every corner as deep as the exact
    check allows (two points instead of one, so that the polyline can follow an
@@ -46,7 +46,7 @@ import numpy as np
 
 from spherebench.planners.spec import shortcut as spec
 from spherebench.validity import COMPILED, CORE, ValidityChecker
-from spherebench.world import World
+from spherebench.world import World, arena_radius
 
 
 def shortcut_path(world: World, checker: ValidityChecker, path: np.ndarray) -> np.ndarray:
@@ -70,7 +70,7 @@ def shortcut_within(
     shortened = CORE.shortcut(
         checker.core,
         points,
-        spec.MOVE_TOLERANCE * world.boundary.radius,
+        spec.MOVE_TOLERANCE * arena_radius(world.boundary),
         spec.RELAX_RESOLUTION,
         spec.MAX_SWEEPS,
         spec.PASS_SWEEPS,

@@ -25,7 +25,7 @@ run's checker about every new segment:
    and is kept only if both new segments pass and the two get shorter.  After
    each vertex, it and the next one are replaced by one apex when that is valid
    and shorter (``merge``).  Sweeps stop when no vertex moves by more than the
-   tolerance (``MOVE_TOLERANCE`` times the boundary radius), when a sweep
+   tolerance (``MOVE_TOLERANCE`` times the arena radius, ``arena_radius``), when a sweep
    shortens the path by less than ``MIN_SWEEP_GAIN`` of its length, or after
    ``MAX_SWEEPS``.  Then ``pull`` again.
 3. Refinement passes, at most ``MAX_PASSES``: ``cut_corners`` replaces each
@@ -54,10 +54,10 @@ import numpy as np
 
 from spherebench.geometry import segment_point_distances
 from spherebench.planners.spec.queries import Checker
-from spherebench.world import World
+from spherebench.world import World, arena_radius
 
 MOVE_TOLERANCE = 1e-9
-"""Relaxation moves are resolved to this times the boundary radius; shorter ones count as none."""
+"""Relaxation moves are resolved to this times the arena radius (R; a box: half its diagonal); shorter ones count as none."""
 RELAX_RESOLUTION = 2.0**-12
 """A relaxation move's bisection also stops at this fraction of the move."""
 MAX_SWEEPS = 20
@@ -118,7 +118,7 @@ class Shortcut:
     def __init__(self, world: World, checker: Checker):
         self.checker = checker
         self.motion = checker.motion_valid_xyz
-        self.tolerance = MOVE_TOLERANCE * world.boundary.radius
+        self.tolerance = MOVE_TOLERANCE * arena_radius(world.boundary)
         self.centres = world.obstacle_centers
         self.grown = world.obstacle_radii + world.safety_rim
 
