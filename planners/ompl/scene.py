@@ -1,8 +1,9 @@
 """The OMPL objects of one run: how they are built from ``ompl.base``, and how they are read back.
 
 ``build_scene`` makes what every run shares, in the order ``PHASES`` times it:
-the state space (the boundary's bounding cube; the checker rejects what lies
-outside the ball), its ``SpaceInformation`` with the validity callbacks, and
+the state space (the arena's bounding box: the cube round the ball, or a box
+arena itself; the checker rejects what lies outside the wall shrunk by the
+rim), its ``SpaceInformation`` with the validity callbacks, and
 the problem definition (the goal is the ball of radius ``goal_tolerance``
 around the goal state) with its objective.
 
@@ -46,7 +47,7 @@ from spherebench.metrics import path_clearance
 from spherebench.planner import Problem, Status
 from spherebench.planners.ompl.table import OBJECTIVES
 from spherebench.validity import ValidityChecker
-from spherebench.world import World
+from spherebench.world import World, arena_bounds
 
 # The phases of one run, in order, as ``spherebench.planners.ompl.adapter.solve_here(phases=...)`` reports them.
 # The first eight end when the first solution exists (their sum is ``first_solution_s``),
@@ -113,9 +114,10 @@ def build_scene(
     world = problem.world
     space = ob.RealVectorStateSpace(3)
     bounds = ob.RealVectorBounds(3)
+    low, high = arena_bounds(world.boundary)
     for axis in range(3):
-        bounds.setLow(axis, world.boundary.center[axis] - world.boundary.radius)
-        bounds.setHigh(axis, world.boundary.center[axis] + world.boundary.radius)
+        bounds.setLow(axis, low[axis])
+        bounds.setHigh(axis, high[axis])
     space.setBounds(bounds)
     si = ob.SpaceInformation(space)
     clock.mark("state space and SpaceInformation")

@@ -1,4 +1,5 @@
-"""World families for ``bench generate``: random, clutter, narrow, trap and shell (docs/families.md).
+"""World families for ``bench generate``: random, clutter, narrow, trap, shell, and random-box and
+clutter-box in a box arena (docs/families.md).
 
 Each family draws worlds from a seeded random stream, with documented
 parameters and defaults; ``build.generate`` keeps a draw only once a path
@@ -6,7 +7,7 @@ through it is proven (or marks it unsolvable when asked to keep every draw).
 
 >>> from spherebench.benchmarks.worlds.families import FAMILIES, resolve_params
 >>> list(FAMILIES)
-['random', 'clutter', 'narrow', 'trap', 'shell']
+['random', 'clutter', 'narrow', 'trap', 'shell', 'random-box', 'clutter-box']
 >>> resolve_params("narrow", ["clearance=0.25"])
 {'clearance': 0.25, 'holes': 1, 'sphere_radius': 0.6, 'rim': 0.3}
 """
@@ -18,11 +19,11 @@ from typing import Any
 from spherebench.benchmarks.worlds.families.base import Family
 from spherebench.benchmarks.worlds.families.cups import SHELL, TRAP
 from spherebench.benchmarks.worlds.families.params import resolve
-from spherebench.benchmarks.worlds.families.scatter import CLUTTER, RANDOM
+from spherebench.benchmarks.worlds.families.scatter import CLUTTER, CLUTTER_BOX, RANDOM, RANDOM_BOX
 from spherebench.benchmarks.worlds.families.wall import NARROW
 from spherebench.errors import UsageError, did_you_mean
 
-FAMILIES: dict[str, Family] = {f.name: f for f in (RANDOM, CLUTTER, NARROW, TRAP, SHELL)}
+FAMILIES: dict[str, Family] = {f.name: f for f in (RANDOM, CLUTTER, NARROW, TRAP, SHELL, RANDOM_BOX, CLUTTER_BOX)}
 
 
 def family(name: str) -> Family:

@@ -32,6 +32,8 @@ class Draw:
     radii : (k,) float, obstacle radii (> 0).
     start, goal : (3,) float, valid points.
     arena : boundary radius (centre at the origin); rim : safety rim.
+    box : for a box arena, its side lengths (3,) (centred at the origin: min = -box / 2,
+        max = box / 2), and ``arena`` is unused; None for the paper's ball.
     witness : (n, 3) float or None, a path the construction promises is valid
         (it is proven with the exact check like any planner's path).
     description : one line for the world's ``description``.
@@ -45,6 +47,7 @@ class Draw:
     rim: float
     description: str
     witness: np.ndarray | None = None
+    box: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)

@@ -27,11 +27,12 @@ import numpy as np
 from spherebench.benchmarks.worlds.families.base import GOAL_TOLERANCE, Draw, DrawFailed, Family
 from spherebench.errors import SpherebenchError, WorldError
 from spherebench.geometry import check_path
-from spherebench.world import World, world_from_dict
+from spherebench.world import World, arena_radius, world_from_dict
 
 MAX_DRAWS = 20
-# the proving A*'s step as a fraction of the arena radius: 0.1 in the paper's arena of radius 10, five times
-# finer than the default step of every lattice planner, so no benchmarked configuration proves its own worlds
+# the proving A*'s step as a fraction of the arena radius (a box's: half its diagonal): 0.1 in the paper's arena
+# of radius 10, five times finer than the default step of every lattice planner, so no benchmarked configuration
+# proves its own worlds
 PROOF_STEP = 0.01
 PROOF_PLANNER = "astar-w1"
 # then RRT-Connect, seeded: a sampling planner's proof for what a lattice that fine still misses
@@ -99,7 +100,7 @@ def world_data(draw: Draw, name: str, family: Family, params: dict[str, Any], se
     return {
         "name": name,
         "description": draw.description,
-        "boundary": {"center": [0.0, 0.0, 0.0], "radius": draw.arena},
+        "boundary": _boundary(draw),
         "safety_rim": draw.rim,
         "start": [float(v) for v in draw.start],
         "goal": [float(v) for v in draw.goal],
@@ -107,6 +108,13 @@ def world_data(draw: Draw, name: str, family: Family, params: dict[str, Any], se
         "generator": {"family": family.name, "params": dict(params), "seed": seed, "index": index, "solvable": False},
         "obstacles": [{"center": [float(v) for v in c], "radius": float(r)} for c, r in spheres],
     }
+
+
+def _boundary(draw: Draw) -> dict[str, Any]:
+    if draw.box is None:
+        return {"center": [0.0, 0.0, 0.0], "radius": draw.arena}
+    half = [round(side / 2, 6) for side in draw.box]
+    return {"min": [-h for h in half], "max": half}
 
 
 def _unique(centers: np.ndarray, radii: np.ndarray) -> list[tuple[tuple, float]]:
@@ -132,7 +140,7 @@ def prove(world: World, witness: np.ndarray | None, family: Family) -> tuple[np.
     import spherebench.planners  # noqa: F401  (registers the planners)
     from spherebench.planner import Budget, Problem, Status, make_planner
 
-    step = round(PROOF_STEP * world.boundary.radius, 6)
+    step = round(PROOF_STEP * arena_radius(world.boundary), 6)
     result = make_planner(PROOF_PLANNER, step=step).plan(Problem(world), Budget(PROOF_TIME_LIMIT_S))
     if result.status is Status.TIMEOUT:
         raise GenerationError(

@@ -1,4 +1,8 @@
-"""``random`` and ``clutter``: spheres scattered through the arena, by count or by filled volume."""
+"""``random`` and ``clutter``: spheres scattered through the arena, by count or by filled volume.
+
+``random-box`` and ``clutter-box`` are the same in an axis-aligned box arena (a room), the start
+and the goal near its two ends along x.
+"""
 
 from __future__ import annotations
 
@@ -34,10 +38,10 @@ def _arena() -> Param:
     )
 
 
-def _radii(low: float, high: float, share: int) -> tuple[Param, Param]:
+def _radii(low: float, high: float, share: int, limit: str = "arena") -> tuple[Param, Param]:
     return (
         Param("radius_min", low, "smallest sphere radius", low=0.01, length=True),
-        Param("radius_max", high, f"largest sphere radius (at most arena / {share})", low=0.01, length=True),
+        Param("radius_max", high, f"largest sphere radius (at most {limit} / {share})", low=0.01, length=True),
     )
 
 
@@ -63,6 +67,50 @@ def _radius(rng: np.random.Generator, low: float, high: float) -> float:
 
 def _clear_of(point: np.ndarray, center: np.ndarray, radius: float, rim: float) -> bool:
     return float(norms(center - point)[0]) > radius + rim + ENDPOINT_CLEARANCE
+
+
+# --------------------------------------------------------------------------- box arenas
+
+# a room: longer than wide, wider than high (the box's side lengths along x, y and z)
+BOX_SIDES = (24.0, 16.0, 8.0)
+
+
+def _box_sides() -> tuple[Param, Param, Param]:
+    return tuple(  # type: ignore[return-value]
+        Param(name, side, f"side of the box arena along {axis} (centred at the origin)", low=4.0, high=200.0, length=True)
+        for name, side, axis in zip(("length", "width", "height"), BOX_SIDES, "xyz")
+    )
+
+
+def _sides(p: dict[str, Any]) -> tuple[float, float, float]:
+    return float(p["length"]), float(p["width"]), float(p["height"])
+
+
+def _check_box_radii(family: str, p: dict[str, Any], share: int) -> None:
+    """As ``_check_radii``, with the box's shortest side in place of the arena radius."""
+    if p["radius_min"] > p["radius_max"]:
+        raise UsageError(f"{family}: radius_min {p['radius_min']:g} is larger than radius_max {p['radius_max']:g}")
+    shortest = min(_sides(p))
+    if p["radius_max"] > shortest / share:
+        raise UsageError(
+            f"{family}: radius_max {p['radius_max']:g} is more than the shortest side / {share} = {shortest / share:g}"
+        )
+
+
+def box_endpoints(rng: np.random.Generator, sides, rim: float) -> tuple[np.ndarray, np.ndarray]:
+    """Start and goal (3,) near the box's two ends along x: x = -/+ 0.8 of the shrunk half length, y and z random
+    within 0.8 of the shrunk half sides."""
+    reach = [ENDPOINT_REACH * (side / 2 - rim) for side in sides]
+    ends = []
+    for sign in (-1.0, 1.0):
+        y, z = (rng.random(2) * 2.0 - 1.0).tolist()
+        ends.append(rounded([sign * reach[0], y * reach[1], z * reach[2]]))
+    return ends[0], ends[1]
+
+
+def in_box(rng: np.random.Generator, half) -> np.ndarray:
+    """A point drawn uniformly from the box [-half, half] (3,)."""
+    return (rng.random(3) * 2.0 - 1.0) * np.asarray(half, dtype=float)
 
 
 # --------------------------------------------------------------------------- random
@@ -98,6 +146,37 @@ def draw_random(rng: np.random.Generator, p: dict[str, Any]) -> Draw:
     return Draw(_stack(centers), np.array(radii, dtype=float), start, goal, arena, rim, description)
 
 
+def check_random_box(p: dict[str, Any]) -> None:
+    _check_box_radii("random-box", p, RANDOM_RADIUS_SHARE)
+
+
+def draw_random_box(rng: np.random.Generator, p: dict[str, Any]) -> Draw:
+    """``spheres`` spheres, centres uniform in the box, radii uniform in the range; they may overlap."""
+    sides, rim = _sides(p), p["rim"]
+    start, goal = box_endpoints(rng, sides, rim)
+    half = [side / 2 for side in sides]
+    centers: list[np.ndarray] = []
+    radii: list[float] = []
+    seen: set[tuple] = set()
+    for _ in range(p["spheres"]):
+        for _ in range(PLACEMENT_TRIES):
+            radius = _radius(rng, p["radius_min"], p["radius_max"])
+            center = rounded(in_box(rng, half))
+            key = (*center.tolist(), radius)
+            if key not in seen and _clear_of(start, center, radius, rim) and _clear_of(goal, center, radius, rim):
+                break
+        else:
+            raise DrawFailed(f"no room for sphere {len(radii)} clear of the start and goal")
+        seen.add(key)
+        centers.append(center)
+        radii.append(radius)
+    description = (
+        f"random-box: {p['spheres']} spheres of radius {p['radius_min']:g} to {p['radius_max']:g}, "
+        f"placed uniformly in a box arena of {sides[0]:g} x {sides[1]:g} x {sides[2]:g}"
+    )
+    return Draw(_stack(centers), np.array(radii, dtype=float), start, goal, 0.0, rim, description, box=sides)
+
+
 RANDOM = Family(
     name="random",
     summary="uniformly placed spheres (they may overlap); start and goal on opposite sides",
@@ -109,6 +188,20 @@ RANDOM = Family(
     ),
     check=check_random,
     draw=draw_random,
+)
+
+
+RANDOM_BOX = Family(
+    name="random-box",
+    summary="random in a box arena (a room): uniformly placed spheres; start and goal near its two ends",
+    params=(
+        Param("spheres", 40, "number of spheres", kind=int, low=0, high=MAX_OBSTACLES),
+        *_radii(0.5, 1.5, RANDOM_RADIUS_SHARE, "the shortest side"),
+        *_box_sides(),
+        rim_param(),
+    ),
+    check=check_random_box,
+    draw=draw_random_box,
 )
 
 
@@ -198,10 +291,23 @@ def draw_clutter(rng: np.random.Generator, p: dict[str, Any]) -> Draw:
     return Draw(_stack(grid.centers), np.array(grid.radii, dtype=float), start, goal, arena, rim, description)
 
 
+def _box_cubes(p: dict[str, Any]) -> float:
+    """The box's volume over 4/3 pi: the sum of radius cubes that fills it (4/3 pi cancels as in the ball)."""
+    length, width, height = _sides(p)
+    return (length * width * height) / (4.0 * math.pi / 3.0)
+
+
 def _clutter_radii(rng: np.random.Generator, p: dict[str, Any]) -> list[float]:
-    """Radii whose cubes sum to ``fraction * arena**3``, short of it by less than (radius_min + 0.001) ** 3."""
-    low, high, arena = p["radius_min"], p["radius_max"], p["arena"]
-    target = p["fraction"] * (arena * arena * arena)
+    """Radii whose cubes sum to ``fraction * arena**3``, short of it by less than (radius_min + 0.001) ** 3.
+
+    In a box, ``fraction`` of the box's volume over 4/3 pi.
+    """
+    low, high = p["radius_min"], p["radius_max"]
+    if "arena" in p:
+        arena = p["arena"]
+        target = p["fraction"] * (arena * arena * arena)
+    else:
+        target = p["fraction"] * _box_cubes(p)
     radii: list[float] = []
     filled = 0.0
     while True:
@@ -228,6 +334,47 @@ def _free_spot(rng, grid: _Grid, radius: float, start, goal, arena: float, rim: 
     raise DrawFailed(f"no room for sphere {len(grid.radii)} (radius {radius:g}) in {PLACEMENT_TRIES} tries")
 
 
+def check_clutter_box(p: dict[str, Any]) -> None:
+    _check_box_radii("clutter-box", p, CLUTTER_RADIUS_SHARE)
+    low, high = p["radius_min"], p["radius_max"]
+    mean_cube = low**3 if high == low else (high**4 - low**4) / (4 * (high - low))
+    spheres = p["fraction"] * _box_cubes(p) / mean_cube
+    if spheres > MAX_OBSTACLES:
+        raise UsageError(
+            f"clutter-box: fraction {p['fraction']:g} with radii {p['radius_min']:g} to {p['radius_max']:g} needs "
+            f"about {spheres:.0f} spheres; a world holds at most {MAX_OBSTACLES}"
+        )
+
+
+def draw_clutter_box(rng: np.random.Generator, p: dict[str, Any]) -> Draw:
+    """As ``draw_clutter``, in the box: each sphere wholly inside it, clear of the others and of start and goal."""
+    sides, rim = _sides(p), p["rim"]
+    start, goal = box_endpoints(rng, sides, rim)
+    radii = sorted(_clutter_radii(rng, p), reverse=True)
+    grid = _Grid(2 * p["radius_max"])
+    for radius in radii:
+        room = [side / 2 - radius for side in sides]
+        for _ in range(PLACEMENT_TRIES):
+            center = rounded(in_box(rng, room))
+            if (
+                bool(np.all(np.abs(center) + radius <= np.asarray(sides) / 2))
+                and _clear_of(start, center, radius, rim)
+                and _clear_of(goal, center, radius, rim)
+                and grid.clear(center, radius)
+            ):
+                break
+        else:
+            raise DrawFailed(f"no room for sphere {len(grid.radii)} (radius {radius:g}) in {PLACEMENT_TRIES} tries")
+        grid.add(center, radius)
+    description = (
+        f"clutter-box: {len(radii)} non-overlapping spheres of radius {p['radius_min']:g} to {p['radius_max']:g} "
+        f"filling {p['fraction']:g} of a box arena of {sides[0]:g} x {sides[1]:g} x {sides[2]:g}"
+    )
+    return Draw(
+        _stack(grid.centers), np.array(grid.radii, dtype=float), start, goal, 0.0, rim, description, box=sides
+    )
+
+
 CLUTTER = Family(
     name="clutter",
     summary="non-overlapping spheres filling a given fraction of the arena's volume",
@@ -250,3 +397,23 @@ CLUTTER = Family(
 
 def _stack(centers: list[np.ndarray]) -> np.ndarray:
     return np.array(centers, dtype=float).reshape(-1, 3)
+
+
+CLUTTER_BOX = Family(
+    name="clutter-box",
+    summary="clutter in a box arena (a room): non-overlapping spheres filling a fraction of its volume",
+    params=(
+        Param(
+            "fraction",
+            0.1,
+            f"fraction of the box's volume inside spheres (rim not counted; at most {MAX_FRACTION:g})",
+            low=0.0,
+            high=MAX_FRACTION,
+        ),
+        *_radii(0.5, 1.0, CLUTTER_RADIUS_SHARE, "the shortest side"),
+        *_box_sides(),
+        rim_param(),
+    ),
+    check=check_clutter_box,
+    draw=draw_clutter_box,
+)
