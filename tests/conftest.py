@@ -68,6 +68,42 @@ def make_world(
     return world_from_dict(data, check_points=check_points)
 
 
+def make_box_world(
+    obstacles=(),
+    *,
+    low=(0.0, 0.0, 0.0),
+    high=(20.0, 12.0, 6.0),
+    rim=0.0,
+    start=(2.0, 2.0, 2.0),
+    goal=(18.0, 10.0, 4.0),
+    tolerance=0.02,
+    check_points=True,
+    name="box",
+):
+    """A world in the box arena [low, high] from plain values; obstacles are (center, radius) pairs."""
+    data = {
+        "name": name,
+        "boundary": {"min": list(low), "max": list(high)},
+        "safety_rim": rim,
+        "start": list(start),
+        "goal": list(goal),
+        "goal_tolerance": tolerance,
+        "obstacles": [{"center": list(c), "radius": r} for c, r in obstacles],
+    }
+    return world_from_dict(data, check_points=check_points)
+
+
+def box_world_with_a_wall(rim: float = 0.3):
+    """A 20 x 12 x 6 box split at x = 10 by a wall of spheres with one opening (a planner must find it)."""
+    obstacles = [
+        ((10.0, y, z), 0.8)
+        for y in np.arange(0.5, 12.0, 1.0).tolist()
+        for z in np.arange(0.5, 6.0, 1.0).tolist()
+        if not (7.0 <= y <= 10.0 and 2.0 <= z <= 4.0)  # the opening, round (10, 8.5, 3)
+    ]
+    return make_box_world(obstacles, rim=rim, start=(2.0, 2.0, 1.0), goal=(18.0, 3.0, 5.0), name="box-wall")
+
+
 def sphere_points(count: int) -> np.ndarray:
     """``count`` nearly even directions (a Fibonacci lattice): (count, 3) unit vectors."""
     k = np.arange(count) + 0.5

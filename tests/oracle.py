@@ -5,11 +5,15 @@ squared distances from a segment to a point are then computed exactly (no roundi
 the final square roots round.  The validity rule, the length and the clearance are written here from the
 contract's definitions, not taken from ``spherebench.geometry`` or ``spherebench.metrics``:
 
-* a point is valid iff |p - C| <= R - rim and |p - c_k| > r_k + rim for every obstacle;
+* a point is valid iff |p - C| <= R - rim (for a box arena: min + rim <= p <= max - rim on every
+  axis) and |p - c_k| > r_k + rim for every obstacle;
 * a segment is valid iff its ends are and its exact distance to every c_k is > r_k + rim;
 * the length is the sum of the segments' lengths;
 * the clearance is the minimum over the polyline of the distance to the nearest obstacle surface
-  (|x - c_k| - r_k) or to the wall (R - |x - C|), the rim not subtracted.
+  (|x - c_k| - r_k) or to the wall (R - |x - C|; a box's nearest face, min over the axes of
+  x - min and max - x), the rim not subtracted.
+
+A box arena is recognised by its ``min`` and ``max`` attributes (duck typing: nothing is imported).
 
 Decisions that are exactly on a boundary (a squared distance equal to a squared radius) are decided
 exactly too, so where the product's floats and these rationals disagree the oracle is the truth.
@@ -51,12 +55,61 @@ def segment_distance_squared(p: Point, q: Point, c: Point) -> Fraction:
     return _dot(offset, offset)
 
 
-def _world_parts(world: Any) -> tuple[Point, Fraction, Fraction, list[tuple[Point, Fraction]]]:
-    center = _exact(world.boundary.center)
-    radius = Fraction(float(world.boundary.radius))
+def _box(world: Any) -> tuple[Point, Point] | None:
+    """A box arena's exact corners (min, max), or None for the ball."""
+    boundary = world.boundary
+    if hasattr(boundary, "min") and hasattr(boundary, "max"):
+        return _exact(boundary.min), _exact(boundary.max)
+    return None
+
+
+def inside_wall(world: Any, p: Point) -> bool:
+    """p inside the boundary shrunk by the rim, exactly."""
     rim = Fraction(float(world.safety_rim))
-    obstacles = [(_exact(o.center), Fraction(float(o.radius))) for o in world.obstacles]
-    return center, radius, rim, obstacles
+    box = _box(world)
+    if box is not None:
+        low, high = box
+        return all(low[a] + rim <= p[a] <= high[a] - rim for a in range(3))
+    center, radius = _exact(world.boundary.center), Fraction(float(world.boundary.radius))
+    inner = radius - rim
+    offset = _minus(p, center)
+    return inner >= 0 and _dot(offset, offset) <= inner * inner
+
+
+def point_valid(world: Any, point: Any) -> bool:
+    """The point rule, exactly."""
+    p = _exact(point)
+    rim = Fraction(float(world.safety_rim))
+    if not inside_wall(world, p):
+        return False
+    for o in world.obstacles:
+        grown = Fraction(float(o.radius)) + rim
+        offset = _minus(p, _exact(o.center))
+        if _dot(offset, offset) <= grown * grown:
+            return False
+    return True
+
+
+def motion_valid(world: Any, a: Any, b: Any) -> bool:
+    """The motion rule, exactly: both ends valid and the segment clear of every grown obstacle."""
+    if not (point_valid(world, a) and point_valid(world, b)):
+        return False
+    p, q = _exact(a), _exact(b)
+    rim = Fraction(float(world.safety_rim))
+    for o in world.obstacles:
+        grown = Fraction(float(o.radius)) + rim
+        if segment_distance_squared(p, q, _exact(o.center)) <= grown * grown:
+            return False
+    return True
+
+
+def _wall_distance(world: Any, p: Point) -> float:
+    box = _box(world)
+    if box is not None:
+        low, high = box
+        return float(min(min(p[a] - low[a], high[a] - p[a]) for a in range(3)))
+    center = _exact(world.boundary.center)
+    return float(world.boundary.radius) - math.sqrt(_dot(_minus(p, center), _minus(p, center)))
 
 
 def path_violation(world: Any, path: Any) -> str | None:
@@ -71,11 +124,10 @@ def path_violation(world: Any, path: Any) -> str | None:
     tolerance = Fraction(float(world.goal_tolerance))
     if _dot(miss, miss) > tolerance * tolerance:
         return "ends farther than the goal tolerance from the goal"
-    center, radius, rim, obstacles = _world_parts(world)
-    inner = radius - rim
+    rim = Fraction(float(world.safety_rim))
+    obstacles = [(_exact(o.center), Fraction(float(o.radius))) for o in world.obstacles]
     for i, p in enumerate(points):
-        offset = _minus(p, center)
-        if inner < 0 or _dot(offset, offset) > inner * inner:
+        if not inside_wall(world, p):
             return f"waypoint {i} is outside the boundary shrunk by the rim"
     for i in range(len(points) - 1):
         for k, (c, r) in enumerate(obstacles):
@@ -97,10 +149,11 @@ def path_length(path: Any) -> float:
 def path_clearance(world: Any, path: Any) -> float:
     """The minimum over the polyline of the distance to the nearest obstacle surface or to the wall."""
     points = [_exact(p) for p in path]
-    center, radius, _, obstacles = _world_parts(world)
+    obstacles = [(_exact(o.center), Fraction(float(o.radius))) for o in world.obstacles]
     segments = [(points[i], points[i + 1]) for i in range(len(points) - 1)] or [(points[0], points[0])]
-    # the farthest point of a segment from the boundary's centre is one of its ends (distance is convex)
-    wall = min(float(radius) - math.sqrt(_dot(_minus(p, center), _minus(p, center))) for p in points)
+    # the farthest point of a segment from the boundary's centre is one of its ends (distance is convex);
+    # a box's face distance is a minimum of linear functions along a segment, so least at an end too
+    wall = min(_wall_distance(world, p) for p in points)
     nearest_obstacle = min(
         (math.sqrt(segment_distance_squared(p, q, c)) - float(r) for p, q in segments for c, r in obstacles),
         default=math.inf,
@@ -110,10 +163,10 @@ def path_clearance(world: Any, path: Any) -> float:
 
 def mean_state_clearance(world: Any, path: Any) -> float:
     """The mean over the waypoints of each one's distance to the nearest obstacle surface or the wall."""
-    center, radius, _, obstacles = _world_parts(world)
+    obstacles = [(_exact(o.center), Fraction(float(o.radius))) for o in world.obstacles]
     each = []
     for p in (_exact(point) for point in path):
-        wall = float(radius) - math.sqrt(_dot(_minus(p, center), _minus(p, center)))
+        wall = _wall_distance(world, p)
         gaps = [math.sqrt(_dot(_minus(p, c), _minus(p, c))) - float(r) for c, r in obstacles]
         each.append(min([wall, *gaps]))
     return math.fsum(each) / len(each)

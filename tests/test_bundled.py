@@ -11,11 +11,13 @@ from spherebench.errors import WorldError
 from spherebench.world import bundled_worlds, resolve_world
 
 PAPER_WORLDS = ["crowded", "cup", "multi", "pocket", "single", "wall"]
+# the paper's six and the box arena that shows the second kind of boundary
+BUNDLED_WORLDS = sorted([*PAPER_WORLDS, "warehouse"])
 
 
 def test_every_world_of_the_repository_is_bundled_and_identical():
     bundled = bundled_worlds()
-    assert list(bundled) == PAPER_WORLDS == sorted(p.stem for p in WORLDS.glob("*.json"))
+    assert list(bundled) == BUNDLED_WORLDS == sorted(p.stem for p in WORLDS.glob("*.json"))
     for name, path in bundled.items():
         assert path.read_bytes() == (WORLDS / f"{name}.json").read_bytes()
 
@@ -50,7 +52,7 @@ def test_bench_run_with_an_unknown_world_is_one_line_and_exit_2(tmp_path):
     assert done.returncode == 2
     assert done.stderr.splitlines() == [
         "WorldError: nosuchworld: no such file, and no bundled world of that name "
-        "(bundled: crowded, cup, multi, pocket, single, wall)"
+        "(bundled: crowded, cup, multi, pocket, single, wall, warehouse)"
     ]
     assert not (tmp_path / "r.json").exists()
 
@@ -58,9 +60,17 @@ def test_bench_run_with_an_unknown_world_is_one_line_and_exit_2(tmp_path):
 def test_bench_worlds_lists_every_bundled_world(tmp_path):
     done = bench("worlds", cwd=tmp_path)
     assert done.returncode == 0, done.stderr
-    names = [line.split()[0] for line in done.stdout.splitlines()[2:8]]
-    assert names == PAPER_WORLDS
-    assert "crowded  Paper Fig. 1(c)" in done.stdout
+    names = [line.split()[0] for line in done.stdout.splitlines()[2:9]]
+    assert names == BUNDLED_WORLDS
+    assert "crowded    Paper Fig. 1(c)" in done.stdout
+    assert "warehouse  A box arena" in done.stdout
+
+
+def test_the_bundled_box_world_loads_as_a_box_and_every_paper_world_as_the_ball():
+    from spherebench.world import Box, Sphere, load_world
+
+    assert isinstance(load_world("warehouse").boundary, Box)
+    assert all(type(load_world(name).boundary) is Sphere for name in PAPER_WORLDS)
 
 
 def test_bench_paper_finds_its_worlds_from_any_directory(tmp_path):

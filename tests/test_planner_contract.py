@@ -10,8 +10,9 @@ from __future__ import annotations
 import time
 
 import numpy as np
+import oracle
 import pytest
-from conftest import WORLDS, make_world, sealed_world
+from conftest import WORLDS, make_box_world, make_world, sealed_world
 
 from spherebench.geometry import check_path
 from spherebench.isolation import hard_limit_s
@@ -71,6 +72,46 @@ def test_solves_single_with_a_valid_path(name):
     world = load_world(WORLDS / "single.json")
     planner = make_planner(name)
     assert_valid(world, planner.plan(Problem(world), budget_for(planner), seed=2))
+
+
+def box_single():
+    """A box arena (20 x 12 x 6, rim 0.3) with one sphere across the straight line, which also blocks the middle
+    of the box's height, so the path goes round it close to the walls."""
+    return make_box_world([((10.0, 6.0, 3.0), 2.5)], rim=0.3, start=(2.0, 6.0, 3.0), goal=(18.0, 6.5, 2.5))
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_solves_a_box_world_with_a_valid_path(name):
+    world = box_single()
+    planner = make_planner(name)
+    result = planner.plan(Problem(world), budget_for(planner), seed=2)
+    assert_valid(world, result)
+    assert oracle.path_violation(world, result.path) is None  # and exactly, in rationals
+    low, high = np.array(world.boundary.min) + 0.3, np.array(world.boundary.max) - 0.3
+    assert np.all(result.path >= low) and np.all(result.path <= high)
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_reports_invalid_start_and_goal_in_a_box(name):
+    planner = make_planner(name)
+    outside = make_box_world(start=(0.1, 2.0, 2.0), rim=0.3, check_points=False)  # in the box, not the shrunk one
+    result = planner.plan(Problem(outside), Budget(0.5), seed=1)
+    assert result.status is Status.INVALID_START and result.path is None
+    beyond = make_box_world(goal=(18.0, 10.0, 6.5), check_points=False)
+    result = planner.plan(Problem(beyond), Budget(0.5), seed=1)
+    assert result.status is Status.INVALID_GOAL and result.path is None
+
+
+@pytest.mark.parametrize("name", ALL)
+def test_every_returned_path_is_valid_in_the_warehouse(name):
+    world = load_world("warehouse")
+    planner = make_planner(name)
+    for seed in (1, 2):
+        result = planner.plan(Problem(world), Budget(0.3), seed=seed)
+        if result.path is not None:
+            assert check_path(world, result.path).valid
+            assert oracle.path_violation(world, result.path) is None
+        assert result.status in (Status.EXACT, Status.TIMEOUT, Status.APPROXIMATE)
 
 
 @pytest.mark.parametrize("name", ALL)

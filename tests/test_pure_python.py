@@ -32,6 +32,8 @@ CASES = [
     # every other deterministic planner: the lattice planners, and OMPL's that stop at their first solution
     ("crowded", "astar-sc,thetastar,thetastar-sc,dstarlite", 1),
     ("crowded", "rrt,fmt,bfmt,bkpiece1,lbkpiece1", 1),
+    # a box arena: the fallback's shrunk faces and the core's are the same floats
+    ("warehouse", "astar,astar-sc,thetastar,dstarlite,rrtconnect,kpiece1", 1),
 ]
 FIELDS = ("world", "planner", "run", "status", "path", "expanded", "graph_states", "collision_checks", "params")
 

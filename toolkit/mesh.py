@@ -2,7 +2,8 @@
 
 This is the only module that imports ``trimesh``.  The scene holds:
 
-* the boundary sphere, translucent and double-sided (you look through it);
+* the boundary, a sphere or a box arena's box, translucent and double-sided
+  (you look through it);
 * each obstacle, and optionally its rim shell (the obstacle grown by the
   safety rim, translucent): the surface a valid path may not cross;
 * start and goal markers (green and vermillion balls);
@@ -59,9 +60,9 @@ from spherebench.palette import (
     config_colors,
     never_sensed,
 )
-from spherebench.world import World
+from spherebench.world import Box, Sphere, World, arena_radius
 
-# Sizes relative to the boundary radius R, so every world looks alike.
+# Sizes relative to the arena radius R (a box's: half its diagonal), so every world looks alike.
 TUBE_RADIUS_FRACTION = 0.01  # 0.1 in a world of radius 10: thinner than the usual 0.3 rim
 MARKER_RADIUS_FRACTION = 0.03
 TUBE_SIDES = 12
@@ -74,6 +75,14 @@ Z_UP_TO_Y_UP = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0], [0.0, -1.0,
 
 
 # --------------------------------------------------------------------------- geometry
+
+
+def boundary_mesh(boundary: Sphere | Box) -> trimesh.Trimesh:
+    """The arena's surface: an icosphere for the ball, the box itself (12 triangles) for a box."""
+    if isinstance(boundary, Box):
+        low, high = np.asarray(boundary.min, dtype=float), np.asarray(boundary.max, dtype=float)
+        return trimesh.creation.box(bounds=np.stack([low, high]))
+    return sphere_mesh(boundary.center, boundary.radius, 4)
 
 
 def sphere_mesh(center, radius: float, subdivisions: int = 3) -> trimesh.Trimesh:
@@ -217,20 +226,12 @@ def scene_parts(
     records : contract run records (``world``, ``planner``, ``run``, ``path``);
     those of other worlds and unsolved ones (``path`` null) are left out.
     """
-    scale = world.boundary.radius
+    scale = arena_radius(world.boundary)
     radius = TUBE_RADIUS_FRACTION * scale if tube_radius is None else float(tube_radius)
     if not (radius > 0 and np.isfinite(radius)):
         raise UsageError(f"tube radius must be a finite number > 0, got {tube_radius!r}")
     root = root_node(world.name)
-    parts = [
-        ScenePart(
-            "boundary",
-            sphere_mesh(world.boundary.center, world.boundary.radius, 4),
-            BOUNDARY_COLOR,
-            root,
-            double_sided=True,
-        )
-    ]
+    parts = [ScenePart("boundary", boundary_mesh(world.boundary), BOUNDARY_COLOR, root, double_sided=True)]
     records = list(records)
     faint = never_sensed(world.name, len(world.obstacles), records)  # unknown to every sensing run
     for k, obstacle in enumerate(world.obstacles):

@@ -8,7 +8,7 @@ headless (no display, no GUI toolkit) and does not disturb a notebook that
 uses pyplot itself.
 
 * ``world_figure``: the world in 3D (obstacles as spheres, the boundary as a
-  faint wire ball, start and goal marked, equal axis scaling) with each
+  faint wire ball or the twelve edges of a box arena, start and goal marked, equal axis scaling) with each
   solved run's path, one colour per planner (``spherebench.palette``).
 * ``benchmark_figure``: per world, that 3D view beside box plots of time,
   path length and clearance per configuration (as Planner Arena draws them) and,
@@ -59,7 +59,7 @@ from spherebench.palette import (
     config_styles,
     never_sensed,
 )
-from spherebench.world import World
+from spherebench.world import Box, World
 
 # extension -> matplotlib format name
 FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf"}
@@ -147,14 +147,19 @@ def draw_world(
             shade=True,
         )
     boundary = world.boundary
-    axes.plot_wireframe(
-        *_sphere_grid(boundary.center, boundary.radius),
-        color=BOUNDARY_COLOR[:3],
-        alpha=0.5,
-        linewidth=0.4,
-        rstride=3,
-        cstride=3,
-    )
+    if isinstance(boundary, Box):
+        corners = boundary.corners()
+        for i, j in boundary.edges():
+            axes.plot(*zip(corners[i], corners[j]), color=BOUNDARY_COLOR[:3], alpha=0.5, linewidth=0.6)
+    else:
+        axes.plot_wireframe(
+            *_sphere_grid(boundary.center, boundary.radius),
+            color=BOUNDARY_COLOR[:3],
+            alpha=0.5,
+            linewidth=0.4,
+            rstride=3,
+            cstride=3,
+        )
     records = [r for r in records if r.get("world", world.name) == world.name]
     # colours from every run, solved or not, as in the mesh and the benchmark charts
     colors = colors or config_colors(records)
@@ -189,14 +194,22 @@ def draw_world(
             edgecolors="black",
             linewidths=0.5,
         )
-    centre, radius = np.asarray(boundary.center, dtype=float), boundary.radius
-    axes.set_xlim(centre[0] - radius, centre[0] + radius)
-    axes.set_ylim(centre[1] - radius, centre[1] + radius)
-    axes.set_zlim(centre[2] - radius, centre[2] + radius)
-    axes.set_box_aspect((1, 1, 1))  # equal scaling: a sphere looks like a sphere
-    # three ticks per axis (the ends and the centre): with more, the labels of two axes meet at a corner
-    for setter, c in zip((axes.set_xticks, axes.set_yticks, axes.set_zticks), centre):
-        setter([c - radius, c, c + radius])
+    if isinstance(boundary, Box):
+        low, high = boundary.min, boundary.max
+        for setter, a, b in zip((axes.set_xlim, axes.set_ylim, axes.set_zlim), low, high):
+            setter(a, b)
+        axes.set_box_aspect(tuple(b - a for a, b in zip(low, high)))  # equal scaling, the box's proportions
+        for setter, a, b in zip((axes.set_xticks, axes.set_yticks, axes.set_zticks), low, high):
+            setter([a, (a + b) / 2, b])
+    else:
+        centre, radius = np.asarray(boundary.center, dtype=float), boundary.radius
+        axes.set_xlim(centre[0] - radius, centre[0] + radius)
+        axes.set_ylim(centre[1] - radius, centre[1] + radius)
+        axes.set_zlim(centre[2] - radius, centre[2] + radius)
+        axes.set_box_aspect((1, 1, 1))  # equal scaling: a sphere looks like a sphere
+        # three ticks per axis (the ends and the centre): with more, the labels of two axes meet at a corner
+        for setter, c in zip((axes.set_xticks, axes.set_yticks, axes.set_zticks), centre):
+            setter([c - radius, c, c + radius])
     axes.set_xlabel("x", fontsize=LABEL_FONT)
     axes.set_ylabel("y", fontsize=LABEL_FONT)
     axes.set_zlabel("z", fontsize=LABEL_FONT)

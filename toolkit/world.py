@@ -93,6 +93,21 @@ class Box:
         """The box's midpoint (for views and cameras; no rule uses it)."""
         return tuple((lo + hi) / 2 for lo, hi in zip(self.min, self.max))  # type: ignore[return-value]
 
+    def corners(self) -> list[tuple[float, float, float]]:
+        """The 8 corners, corner i taking max on axis a where bit a of i is set.
+
+        >>> Box((0.0, 0.0, 0.0), (1.0, 2.0, 3.0)).corners()[5]
+        (1.0, 0.0, 3.0)
+        """
+        return [
+            tuple(self.max[a] if i >> a & 1 else self.min[a] for a in range(3))  # type: ignore[misc]
+            for i in range(8)
+        ]
+
+    def edges(self) -> list[tuple[int, int]]:
+        """The 12 edges as pairs of indices into ``corners()`` (corners differing on one axis)."""
+        return [(i, i | 1 << a) for i in range(8) for a in range(3) if not i >> a & 1]
+
 
 Boundary = Sphere | Box
 """A world's arena: the paper's ball, or an axis-aligned box."""

@@ -59,7 +59,7 @@ def add_parser(subparsers) -> None:
         type=options.positive_float,
         default=None,
         metavar="LENGTH",
-        help="meshes: radius of the path tubes (default 1%% of the boundary radius)",
+        help="meshes: radius of the path tubes (default 1%% of the arena radius: a box's is half its diagonal)",
     )
     parser.set_defaults(handler=main)
 

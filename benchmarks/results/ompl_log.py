@@ -170,6 +170,9 @@ def benchmark_log(
     properties = [
         ("obstacles", "INTEGER", len(data.get("obstacles", []))),
         ("boundary_radius", "REAL", data.get("boundary", {}).get("radius")),
+        # a box arena's corners instead of a radius (a ball world's log has neither)
+        ("boundary_min", "TEXT", data.get("boundary", {}).get("min")),
+        ("boundary_max", "TEXT", data.get("boundary", {}).get("max")),
         ("safety_rim", "REAL", data.get("safety_rim")),
         ("goal_tolerance", "REAL", data.get("goal_tolerance")),
         ("start", "TEXT", data.get("start")),

@@ -319,7 +319,7 @@ world: each world's mean over its runs first, then the mean and interval over th
 <section id="view-section">
 <h2>Worlds and paths</h2>
 <p class="note">Drag to rotate, scroll to zoom, click a legend entry to hide it. Obstacles are drawn as coarse
-polyhedra inside their spheres; the boundary is the faint ball.</p>
+polyhedra inside their spheres; the boundary is the faint ball, or the faint box of a box arena.</p>
 <p><label for="world-select">World</label><select id="world-select">{options}</select></p>
 <p class="note" id="world-about"></p>
 <div id="world-view"></div>

@@ -15,7 +15,7 @@ import plotly.graph_objects as go
 
 from spherebench.benchmarks.present.html.common import hex_color, plotly_text
 from spherebench.palette import BOUNDARY_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR
-from spherebench.world import World
+from spherebench.world import Box, World
 
 # longitudes x latitude bands of a drawn sphere: coarse, so a crowded world stays small
 OBSTACLE_MESH = (12, 7)
@@ -56,6 +56,24 @@ def sphere_mesh(center: Sequence[float], radius: float, longitudes: int, bands: 
             faces += [(a, c, b), (b, c, d)]
         last = 1 + (len(theta) - 1) * longitudes
         faces.append((last + j, south, last + k))
+    return vertices, np.asarray(faces)
+
+
+def box_mesh(box: Box) -> tuple[np.ndarray, np.ndarray]:
+    """Vertices (8 x 3, ``Box.corners`` order) and triangles (12 x 3) of a box arena's surface.
+
+    >>> vertices, faces = box_mesh(Box((0.0, 0.0, 0.0), (3.0, 2.0, 1.0)))
+    >>> vertices.shape, faces.shape, sorted(set(faces.ravel().tolist())) == list(range(8))
+    ((8, 3), (12, 3), True)
+    """
+    vertices = np.asarray(box.corners(), dtype=float)
+    faces = []
+    for axis in range(3):
+        u, v = [a for a in range(3) if a != axis]
+        for side in (0, 1):
+            # the four corners on this side, in order round the face
+            a, b, c, d = (side << axis | i << u | j << v for i, j in ((0, 0), (1, 0), (1, 1), (0, 1)))
+            faces += [(a, b, c), (a, c, d)]
     return vertices, np.asarray(faces)
 
 
@@ -140,13 +158,21 @@ def world_figure(
     The boundary's and the obstacles' mesh traces come without vertices: the
     second value lists their spheres (``{"trace", "mesh", "centers", "radii"}``),
     from which the page's script builds each mesh out of a ``unit_meshes``
-    sphere; a crowded world's file stays small that way.
+    sphere; a crowded world's file stays small that way.  A box arena's
+    boundary trace holds its 8 corners and 12 triangles itself.
     """
     boundary = world.boundary
     figure = go.Figure()
     empty: dict[str, list[float]] = {axis: [] for axis in ("x", "y", "z", "i", "j", "k")}
-    figure.add_mesh3d(**empty, color=hex_color(BOUNDARY_COLOR), opacity=0.12, name="boundary", hoverinfo="skip")
-    spheres = [_sphere_spec(0, "boundary", [(boundary.center, boundary.radius)])]
+    spheres = []
+    if isinstance(boundary, Box):
+        vertices, faces = box_mesh(boundary)
+        mesh = {axis: vertices[:, n].tolist() for n, axis in enumerate("xyz")}
+        mesh.update({axis: faces[:, n].tolist() for n, axis in enumerate("ijk")})
+        figure.add_mesh3d(**mesh, color=hex_color(BOUNDARY_COLOR), opacity=0.12, name="boundary", hoverinfo="skip")
+    else:
+        figure.add_mesh3d(**empty, color=hex_color(BOUNDARY_COLOR), opacity=0.12, name="boundary", hoverinfo="skip")
+        spheres.append(_sphere_spec(0, "boundary", [(boundary.center, boundary.radius)]))
     if world.obstacles:
         figure.add_mesh3d(
             **empty,
@@ -191,7 +217,10 @@ def world_figure(
             name=name,
             hovertemplate=f"{name} (%{{x:.3g}}, %{{y:.3g}}, %{{z:.3g}})<extra></extra>",
         )
-    low, high = np.asarray(boundary.center) - boundary.radius, np.asarray(boundary.center) + boundary.radius
+    if isinstance(boundary, Box):
+        low, high = np.asarray(boundary.min, dtype=float), np.asarray(boundary.max, dtype=float)
+    else:
+        low, high = np.asarray(boundary.center) - boundary.radius, np.asarray(boundary.center) + boundary.radius
     title = plotly_text(world.name) + ("" if family == world.name else f" (family {plotly_text(family)})")
     figure.update_layout(
         title={"text": title, "x": 0.02},
@@ -199,7 +228,7 @@ def world_figure(
         margin={"l": 0, "r": 0, "t": 50, "b": 0},
         legend={"title": {"text": "click to hide"}},
         scene={
-            "aspectmode": "cube",
+            "aspectmode": "data" if isinstance(boundary, Box) else "cube",  # a box keeps its proportions
             "camera": {"eye": side_view(world.start, world.goal)},
             "xaxis": _axis(float(low[0]), float(high[0]), "x"),
             "yaxis": _axis(float(low[1]), float(high[1]), "y"),
