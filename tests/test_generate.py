@@ -402,6 +402,13 @@ BAD = [
     (["shell", "--out", "{out}", "--param", "opening=5"], "opening 5 is wider than the shell allows; at most"),
     (["shell", "--out", "{out}", "--param", "shell_radius=1"], "leaves no room for the goal"),
     (["shell", "--out", "{out}", "--param", "shell_radius=8"], "leaves a way round it"),
+    (["random-box", "--out", "{out}", "--param", "radius_max=2.5"], "radius_max 2.5 is more than the shortest side / 4 = 2"),
+    (["random-box", "--out", "{out}", "--param", "height=3"], "random-box: parameter height must be >= 4"),
+    (["clutter-box", "--out", "{out}", "--param", "radius_max=1.5"], "is more than the shortest side / 8 = 1"),
+    (
+        ["clutter-box", "--out", "{out}", "--param", "radius_min=0.01", "--param", "radius_max=0.02"],
+        "clutter-box: fraction 0.1 with radii 0.01 to 0.02 needs about",
+    ),
     (["random", "--count", "-1", "--out", "{out}"], "argument --count: must be >= 0"),
     (["random", "--seed", "one", "--out", "{out}"], "argument --seed: expected a whole number"),
     (["random"], "--out DIR is required"),
@@ -483,3 +490,77 @@ def test_bad_generator_values_are_refused_naming_the_field(tmp_path, generator, 
     with pytest.raises(WorldError) as error:
         load_world(path)
     assert str(error.value).startswith(f"{path}: {expected}")
+
+
+# --------------------------------------------------------------------------- the box-arena families
+
+BOX_CASES = {"random-box": ["spheres=30", "length=20"], "clutter-box": ["fraction=0.12", "height=6", "radius_max=0.75"]}
+
+
+@pytest.fixture(scope="module")
+def generated_boxes(tmp_path_factory) -> dict[str, list]:
+    worlds = {}
+    for family, items in BOX_CASES.items():
+        folder = tmp_path_factory.mktemp(family)
+        status, out, err = bench_here(
+            family, "--count", str(COUNT), "--seed", str(SEED), "--out", str(folder), *with_params(items)
+        )
+        assert status == 0, err
+        worlds[family] = [load_world(folder / f"{family}-{SEED}-{i:03d}.json") for i in range(COUNT)]
+    return worlds
+
+
+@pytest.mark.parametrize("family", BOX_CASES)
+def test_the_box_families_write_box_arenas_centred_at_the_origin(generated_boxes, family):
+    from spherebench.world import Box, arena_radius
+
+    params = resolve_params(family, BOX_CASES[family])
+    half = (params["length"] / 2, params["width"] / 2, params["height"] / 2)
+    for index, world in enumerate(generated_boxes[family]):
+        assert world.boundary == Box(tuple(-h for h in half), half)
+        assert world.safety_rim == 0.3 and world.obstacles
+        assert point_valid(world, world.start) and point_valid(world, world.goal)
+        assert world.start[0] == -world.goal[0] == -round(0.8 * (half[0] - 0.3), 3)  # the two ends along x
+        proof = world.generator["proof"]
+        assert world.generator == {
+            "family": family,
+            "params": params,
+            "seed": SEED,
+            "index": index,
+            "solvable": True,
+            "proof": proof,
+        }
+        assert proof in ({"method": "astar-w1", "step": round(0.01 * arena_radius(world.boundary), 6)},) or (
+            proof["method"] == "rrtconnect"
+        ), proof
+        for value in [*world.start, *world.goal, *world.obstacle_centers.ravel(), *world.obstacle_radii]:
+            assert round(value, 3) == value
+        path = proven_path(world)
+        assert path is not None and check_path(world, path).valid
+
+
+def test_random_box_places_its_spheres_in_the_box(generated_boxes):
+    for world in generated_boxes["random-box"]:
+        assert len(world.obstacles) == 30
+        assert np.all((world.obstacle_radii >= 0.5) & (world.obstacle_radii <= 1.5))
+        assert np.all(np.abs(world.obstacle_centers) <= np.array(world.boundary.max) + 0.0005)
+
+
+def test_clutter_box_fills_the_asked_fraction_of_the_box_without_overlaps(generated_boxes):
+    for world in generated_boxes["clutter-box"]:
+        centers, radii = world.obstacle_centers, world.obstacle_radii
+        volume = float(np.prod(np.array(world.boundary.max) - np.array(world.boundary.min)))
+        filled = 4 / 3 * math.pi * float(np.sum(radii**3)) / volume
+        assert 0.12 - 4 / 3 * math.pi * (0.5 + 0.001) ** 3 / volume < filled <= 0.12 + 1e-12
+        apart = np.linalg.norm(centers[:, None] - centers[None], axis=2) - radii[:, None] - radii[None]
+        np.fill_diagonal(apart, np.inf)
+        assert apart.min() > 0
+        assert np.all(np.abs(centers) + radii[:, None] <= np.array(world.boundary.max))  # wholly inside
+
+
+@pytest.mark.parametrize("family", BOX_CASES)
+def test_a_box_family_gives_the_same_bytes_for_the_same_seed(family):
+    params = resolve_params(family, BOX_CASES[family])
+    first, again = (generate(FAMILIES[family], params, SEED, 0).text for _ in range(2))
+    assert first == again and generate(FAMILIES[family], params, SEED + 1, 0).text != first
+    assert '"boundary": {"min": [' in first

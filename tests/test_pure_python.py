@@ -75,7 +75,7 @@ def test_the_fallback_gives_the_same_paths_and_counts_as_the_compiled_core():
     assert done.returncode == 0, done.stderr
     fallback = json.loads(done.stdout)
     compiled = compiled_records()
-    assert len(fallback) == len(compiled) == 6 + 2 + 12 + 4 + 5
+    assert len(fallback) == len(compiled) == 6 + 2 + 12 + 4 + 5 + 6
     assert all(r["status"] == "exact" for r in compiled)
     for ours, theirs in zip(fallback, compiled):
         assert ours == theirs, (ours["world"], ours["planner"], ours["run"])  # paths bit for bit (JSON floats)
