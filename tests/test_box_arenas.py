@@ -26,8 +26,10 @@ from spherebench.world import Box, arena_bounds, arena_radius, load_world, world
 BROAD_PHASES = ["grid", "fcl"] if COMPILED else ["fcl"]
 needs_core = pytest.mark.skipif(not COMPILED, reason="needs the compiled core (spherebench._core)")
 
-# faces whose shrunk position min + rim (max - rim) is not a float: 0.1 + 0.2 rounds up, 0.7 - 0.1 down
-AWKWARD = {"low": (0.1, -3.3, 1e-3), "high": (0.7, 2.9, 5.0), "rim": 0.2}
+# faces whose shrunk position min + rim (max - rim) is not a float: 0.1 + 0.2 rounds up (inward already),
+# 0.7 + 0.2 and 1.1 + 0.2 round down (outward: the rule must move them up a float), 1.3 - 0.2 rounds up
+# (outward), 2.9 - 0.2 and 3.1 - 0.2 down
+AWKWARD = {"low": (0.1, 0.7, 1.1), "high": (1.3, 2.9, 3.1), "rim": 0.2}
 
 
 def awkward_world(obstacles=()):
@@ -36,8 +38,8 @@ def awkward_world(obstacles=()):
         low=AWKWARD["low"],
         high=AWKWARD["high"],
         rim=AWKWARD["rim"],
-        start=(0.4, 0.0, 2.0),
-        goal=(0.45, 1.0, 3.0),
+        start=(0.5, 1.5, 2.0),
+        goal=(0.9, 2.0, 2.5),
     )
 
 
@@ -156,7 +158,10 @@ def test_the_shrunk_faces_are_rounded_inward_to_the_exact_rule():
         exact_hi = Fraction(AWKWARD["high"][axis]) - Fraction(AWKWARD["rim"])
         assert Fraction(lo[axis]) >= exact_lo > Fraction(math.nextafter(lo[axis], -math.inf))
         assert Fraction(hi[axis]) <= exact_hi < Fraction(math.nextafter(hi[axis], math.inf))
-    assert any(Fraction(v) != Fraction(AWKWARD["low"][a]) + Fraction(AWKWARD["rim"]) for a, v in enumerate(lo))
+    # some face of each side had to be moved a float inward from the rounded sum
+    rim = AWKWARD["rim"]
+    assert any(v != low + rim for v, low in zip(lo.tolist(), AWKWARD["low"]))
+    assert any(v != high - rim for v, high in zip(hi.tolist(), AWKWARD["high"]))
 
 
 @needs_core

@@ -550,3 +550,55 @@ def test_the_3d_view_tick_labels_do_not_overlap(browser, run):
             page.wait_for_selector("body[data-ready=true]", timeout=60_000)
     finally:
         opened.close()
+
+
+@pytest.fixture(scope="module")
+def box_run(tmp_path_factory):
+    """A report over a ball world and the bundled box world (warehouse)."""
+    out = tmp_path_factory.mktemp("html-box")
+    done = bench(
+        "run", str(WORLDS / "single.json"), str(WORLDS / "warehouse.json"), "--planners", "astar,rrtconnect",
+        "--runs", "1", "--time-limit", "1", "--json", str(out / "r.json"), "--report", str(out / "report.html"),
+        "--quiet",
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    return out
+
+
+def test_the_3d_view_draws_a_box_arena_as_a_box(browser, box_run):
+    data = data_block((box_run / "report.html").read_text(encoding="utf-8"))
+    opened = Opened(browser, box_run / "report.html")
+    try:
+        page = opened.page
+        assert page.locator("#world-select option").all_inner_texts() == ["single", "warehouse"]
+        ball = opened.view_pixels()
+        page.select_option("#world-select", "1")
+        page.wait_for_selector("#world-view[data-shown='1']")
+        assert page.text_content("#world-view .gtitle") == "warehouse"
+        # the boundary trace is the box itself: 8 corners, 12 triangles, at the box's corners
+        boundary = page.evaluate(
+            "(() => { const t = document.getElementById('world-view').data[0];"
+            " return {name: t.name, x: Array.from(t.x), y: Array.from(t.y), z: Array.from(t.z), i: t.i.length}; })()"
+        )
+        assert boundary["name"] == "boundary" and boundary["i"] == 12
+        corners = sorted(zip(boundary["x"], boundary["y"], boundary["z"]))
+        assert corners == sorted(load_results(box_run / "r.json").worlds[1].boundary.corners())
+        layout = page.evaluate(
+            "(() => { const s = document.getElementById('world-view')._fullLayout.scene;"
+            " return {mode: s.aspectmode, x: s.xaxis.range, z: s.zaxis.range}; })()"
+        )
+        assert layout == {"mode": "data", "x": [0, 30], "z": [0, 8]}
+        box = opened.view_pixels()
+        drawn = (np.abs(box - _background(box)).max(axis=2) > 16).mean()
+        assert drawn > 0.05, f"the box world's view is nearly blank ({drawn:.1%} drawn)"
+        assert (np.abs(box - ball).max(axis=2) > 16).mean() > 0.01
+        # the warehouse's paths, each in its configuration's colour (rrtconnect's range, a fifth of the
+        # state space's diagonal, differs from the ball world's, so the report names it with its range)
+        traces = data["worlds"][1]["figure"]["data"]
+        configs = {t["name"] for t in traces if t.get("mode") == "lines"}
+        assert len(configs) == 2 and "rrtconnect (range=7.386474125047755)" in configs
+        for config in configs:
+            assert _near(box, data["colors"][config]) >= 20, config
+        assert opened.errors() == [] and opened.blocked == []
+    finally:
+        opened.close()
