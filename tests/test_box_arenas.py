@@ -122,7 +122,10 @@ def world_file(tmp_path, **changes):
 @pytest.mark.parametrize(
     "changes, message",
     [
-        ({"start": [0.4, 1, 1]}, "start: [0.4, 1.0, 1.0] is outside the boundary box: x = 0.4 is less than min[0] 0 + "),
+        (
+            {"start": [0.4, 1, 1]},
+            "start: [0.4, 1.0, 1.0] is outside the boundary box: x = 0.4 is less than min[0] 0 + ",
+        ),
         ({"goal": [9, 5.6, 3]}, "goal: [9.0, 5.6, 3.0] is outside the boundary box: y = 5.6 is more than max[1] 6 - "),
         ({"safety_rim": 2.0}, "safety_rim: 2.0 leaves no free space inside the box: its z side is 4 long"),
         ({"boundary": {"min": [0, 0, 0], "max": [10, 6, -4]}}, "boundary.min[2]: must be less than boundary.max[2]"),
@@ -196,7 +199,9 @@ def test_points_on_and_beside_the_shrunk_faces_agree_with_the_oracle(broad_phase
 @pytest.mark.parametrize("broad_phase", BROAD_PHASES)
 def test_motions_in_a_box_agree_with_the_oracle(broad_phase):
     rng = np.random.default_rng(25)
-    obstacles = [(tuple(rng.uniform([0, 0, 0], [20, 12, 6]).round(3)), round(float(rng.uniform(0.3, 1.5)), 3)) for _ in range(25)]
+    obstacles = [
+        (tuple(rng.uniform([0, 0, 0], [20, 12, 6]).round(3)), round(float(rng.uniform(0.3, 1.5)), 3)) for _ in range(25)
+    ]
     world = make_box_world(obstacles, rim=0.3, check_points=False)
     checker = ValidityChecker(world, broad_phase=broad_phase)
     low, high = np.array(world.boundary.min) - 0.5, np.array(world.boundary.max) + 0.5
@@ -242,7 +247,9 @@ def test_the_grid_covers_a_long_flat_box_and_finds_every_obstacle_that_matters()
     rng = np.random.default_rng(3)
     centres = rng.uniform([0, 0, 0], [200, 10, 2], (400, 3)).round(3)
     obstacles = [(tuple(c), 0.3) for c in centres]
-    world = make_box_world(obstacles, high=(200.0, 10.0, 2.0), rim=0.1, start=(1, 1, 1), goal=(2, 2, 1), check_points=False)
+    world = make_box_world(
+        obstacles, high=(200.0, 10.0, 2.0), rim=0.1, start=(1, 1, 1), goal=(2, 2, 1), check_points=False
+    )
     grid, fcl_checker = ValidityChecker(world), ValidityChecker(world, broad_phase="fcl")
     assert grid.core.cells_per_axis > 1
     points = rng.uniform([-1, -1, -1], [201, 11, 3], (3000, 3))
@@ -308,7 +315,9 @@ def test_the_core_enforces_the_box_ranges_itself():
     with pytest.raises(ValueError, match="21-bit key range"):
         CORE.lattice_astar(checker.core, world.start, world.goal, far / (BIAS - 2), convergence_radius=1.0, **args)
     inside = far / (BIAS - 400)  # in range by the corner; a step on the ball's formula would not matter here
-    CORE.lattice_astar(checker.core, world.start, world.goal, inside, convergence_radius=1.0, **{**args, "time_left_s": 0.01})
+    CORE.lattice_astar(
+        checker.core, world.start, world.goal, inside, convergence_radius=1.0, **{**args, "time_left_s": 0.01}
+    )
 
 
 def deterministic(name: str) -> bool:

@@ -402,7 +402,10 @@ BAD = [
     (["shell", "--out", "{out}", "--param", "opening=5"], "opening 5 is wider than the shell allows; at most"),
     (["shell", "--out", "{out}", "--param", "shell_radius=1"], "leaves no room for the goal"),
     (["shell", "--out", "{out}", "--param", "shell_radius=8"], "leaves a way round it"),
-    (["random-box", "--out", "{out}", "--param", "radius_max=2.5"], "radius_max 2.5 is more than the shortest side / 4 = 2"),
+    (
+        ["random-box", "--out", "{out}", "--param", "radius_max=2.5"],
+        "radius_max 2.5 is more than the shortest side / 4 = 2",
+    ),
     (["random-box", "--out", "{out}", "--param", "height=3"], "random-box: parameter height must be >= 4"),
     (["clutter-box", "--out", "{out}", "--param", "radius_max=1.5"], "is more than the shortest side / 8 = 1"),
     (

@@ -123,7 +123,7 @@ def safety_condition_warning(world, step: float, shown: int = SHOWN_OBSTACLES) -
 
 
 def arena_reach(boundary, point) -> float:
-    """The farthest any point of the arena lies from ``point``: |point - C| + R for a ball, the farthest corner of a box."""
+    """The farthest any point of the arena lies from ``point``: |point - C| + R, or a box's farthest corner."""
     p = np.asarray(point, dtype=float)
     if isinstance(boundary, Box):
         far = np.maximum(np.abs(p - np.asarray(boundary.min, dtype=float)), np.abs(np.asarray(boundary.max) - p))

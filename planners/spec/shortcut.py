@@ -57,7 +57,7 @@ from spherebench.planners.spec.queries import Checker
 from spherebench.world import World, arena_radius
 
 MOVE_TOLERANCE = 1e-9
-"""Relaxation moves are resolved to this times the arena radius (R; a box: half its diagonal); shorter ones count as none."""
+"""Relaxation moves are resolved to this times the arena radius (a box: half its diagonal); shorter ones are none."""
 RELAX_RESOLUTION = 2.0**-12
 """A relaxation move's bisection also stops at this fraction of the move."""
 MAX_SWEEPS = 20

@@ -77,7 +77,9 @@ BOX_SIDES = (24.0, 16.0, 8.0)
 
 def _box_sides() -> tuple[Param, Param, Param]:
     return tuple(  # type: ignore[return-value]
-        Param(name, side, f"side of the box arena along {axis} (centred at the origin)", low=4.0, high=200.0, length=True)
+        Param(
+            name, side, f"side of the box arena along {axis} (centred at the origin)", low=4.0, high=200.0, length=True
+        )
         for name, side, axis in zip(("length", "width", "height"), BOX_SIDES, "xyz")
     )
 
@@ -370,9 +372,7 @@ def draw_clutter_box(rng: np.random.Generator, p: dict[str, Any]) -> Draw:
         f"clutter-box: {len(radii)} non-overlapping spheres of radius {p['radius_min']:g} to {p['radius_max']:g} "
         f"filling {p['fraction']:g} of a box arena of {sides[0]:g} x {sides[1]:g} x {sides[2]:g}"
     )
-    return Draw(
-        _stack(grid.centers), np.array(grid.radii, dtype=float), start, goal, 0.0, rim, description, box=sides
-    )
+    return Draw(_stack(grid.centers), np.array(grid.radii, dtype=float), start, goal, 0.0, rim, description, box=sides)
 
 
 CLUTTER = Family(
