@@ -42,7 +42,7 @@ from typing import Any
 import fcl
 import numpy as np
 
-from spherebench.world import Box, World, arena_radius
+from spherebench.world import Box, Sphere, World, arena_radius
 
 
 def _compiled_core() -> Any:
@@ -191,7 +191,7 @@ class ValidityChecker:
                 margin=self._margin,
                 box=(tuple(float(v) for v in low), tuple(float(v) for v in high)),
             )
-        elif COMPILED:
+        elif COMPILED and isinstance(world.boundary, Sphere):
             centre = world.boundary.center
             self._core = CORE.Checker(
                 world.obstacles,
