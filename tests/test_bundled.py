@@ -33,7 +33,7 @@ def test_an_unknown_name_lists_the_bundled_ones():
     with pytest.raises(
         WorldError,
         match=r"^nosuchworld: no such file, and no bundled world of that name "
-        r"\(bundled: crowded, cup, multi, pocket, single, wall\)$",
+        r"\(bundled: crowded, cup, multi, pocket, single, wall, warehouse\)$",
     ):
         resolve_world("nosuchworld")
 

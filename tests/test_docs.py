@@ -122,7 +122,7 @@ def test_bundled_and_family_lists_in_messages_are_the_codes():
     assert found
     for where, listed in found:
         assert listed == list(bundled_worlds()), where
-    for where, listed in quoted_lists(r"the families are ([\w, ]+)"):
+    for where, listed in quoted_lists(r"the families are ([\w, -]+)"):
         assert listed == list(FAMILIES), where
 
 

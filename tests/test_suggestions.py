@@ -92,7 +92,7 @@ def test_bundled_worlds_and_file_formats():
         (["rnu", "single"], "invalid choice: 'rnu' (did you mean 'run'?)"),
         (["run", "singel"], "no bundled world of that name (did you mean 'single'?)"),
         (["planners", "RRTstar"], "(did you mean 'rrtstar'"),
-        (["generate", "radnom", "--out", "x"], "unknown family 'radnom' (did you mean 'random'?)"),
+        (["generate", "radnom", "--out", "x"], "unknown family 'radnom' (did you mean 'random' or 'random-box'?)"),
         (["export", "single", "--out", "w.glbb"], "(did you mean '.glb'"),
         (["paper", "--figures", "1a"], "(did you mean '1-a'"),
     ],

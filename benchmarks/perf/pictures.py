@@ -38,6 +38,8 @@ FAMILY_COMMANDS = {
     "narrow": ["--seed", "21", "--param", "clearance=1.5", "--param", "holes=2"],
     "trap": ["--seed", "21"],
     "shell": ["--seed", "21", "--param", "opening=3"],
+    "random-box": ["--seed", "21"],
+    "clutter-box": ["--seed", "21"],
 }
 CHROMIUM = "/usr/bin/chromium"
 
