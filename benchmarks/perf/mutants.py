@@ -279,8 +279,8 @@ MUTANTS: tuple[Mutant, ...] = (
     Mutant(
         "metrics: clearance of the wall from the nearest point",
         "toolkit/metrics.py",
-        "np.linalg.norm(points - centre, axis=1).max())",
-        "np.linalg.norm(points - centre, axis=1).min())",
+        "best = float(wall_distances(world, points).min())",
+        "best = float(wall_distances(world, points).max())",
         METRIC_TESTS,
     ),
     Mutant(
