@@ -40,6 +40,7 @@ import contextlib
 import multiprocessing
 import multiprocessing.forkserver
 import os
+import pickle
 import signal
 import sys
 import time
@@ -170,6 +171,9 @@ class Worker:
     process: multiprocessing.process.BaseProcess
     connection: Connection
     runs: int = 0
+    # what it ran last (``setup_key``): a planner keeps its set-up for the same world and
+    # configuration, so such a run goes to this worker first
+    key: object = None
 
     @classmethod
     def start(cls) -> Worker:
@@ -229,7 +233,24 @@ class Worker:
         self.connection.close()
 
 
-def _take_worker() -> Worker:
+def setup_key(planner: Planner, problem: Problem) -> tuple:
+    """What a worker's kept set-up belongs to: the planner with its parameters, and the world (this object).
+
+    Only a preference for choosing a worker: the worker itself compares the world's contents
+    before it reuses a set-up, so a world object made anew costs a set-up, never a wrong one.
+    """
+    return (pickle.dumps(planner, protocol=pickle.HIGHEST_PROTOCOL), id(problem.world))
+
+
+def _take_worker(key: object = None) -> Worker:
+    """An idle worker, the one that ran ``key`` last if any (it keeps that set-up), or a new one."""
+    for i in range(len(_idle) - 1, -1, -1):
+        if _idle[i].key == key and key is not None:
+            worker = _idle.pop(i)
+            if worker.process.is_alive():
+                return worker
+            worker.kill()
+            break
     while _idle:
         worker = _idle.pop()
         if worker.process.is_alive():
@@ -312,7 +333,8 @@ class RunningPlan:
 def start_isolated(planner: Planner, problem: Problem, budget: Budget, seed: int | None) -> RunningPlan:
     """Start ``planner.plan(problem, budget, seed=seed)`` in a worker."""
     check_sendable(planner, "worker processes do not import it: define the class in a module and import it")
-    worker = _take_worker()
+    key = setup_key(planner, problem)
+    worker = _take_worker(key)
     worker.runs += 1
     try:
         worker.connection.send((planner, problem, budget, seed))
@@ -321,6 +343,7 @@ def start_isolated(planner: Planner, problem: Problem, budget: Budget, seed: int
         worker = Worker.start()
         worker.runs = 1
         worker.connection.send((planner, problem, budget, seed))
+    worker.key = key
     return RunningPlan(worker, time.monotonic(), hard_limit_s(budget))
 
 

@@ -133,8 +133,13 @@ class PlanResult:
 
     path : (n, 3) float or None.  Present only for ``exact`` results; the first
         point is exactly the start, the last is within the goal tolerance.
-    time_s : wall-clock seconds of the planner's own work (checker and set-up
-        included).
+    time_s : wall-clock seconds of the planner's own work for this run.  The
+        lattice planners include building their checker; the OMPL planners
+        exclude the set-up that depends only on the world and the
+        configuration (the checker and the OMPL objects), which a process
+        builds once and keeps between runs (``setup_s``).
+    setup_s : seconds of that set-up, on the run that built it (None on the
+        runs that reused it, and for planners without one).
     solve_time_s : seconds inside the search alone, OMPL's definition of a
         planner's time (the sum of its ``solve()`` calls; the A*'s search
         without building the checker), or None.
@@ -158,6 +163,7 @@ class PlanResult:
     status: Status
     path: np.ndarray | None = None
     time_s: float = 0.0
+    setup_s: float | None = None
     solve_time_s: float | None = None
     first_solution_s: float | None = None
     expanded: int | None = None

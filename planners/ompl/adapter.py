@@ -59,8 +59,11 @@ child process, and what each required:
 
 from __future__ import annotations
 
+import hashlib
 import math
+import pickle
 import time
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -177,14 +180,16 @@ def solve_here(
     phases: dict[str, float] | None = None,
     validators: Validators | None = None,
     uninterrupted: bool = False,
+    fresh: bool = False,
 ) -> PlanResult:
     """Plan in this process, on the code path a worker runs for ``planner.plan()``.
 
     The speed suite's way to observe the adapter itself (benchmarks/perf):
 
-    phases : a dict that receives the seconds each phase of the run took,
-        keyed by the names of ``PHASES``, in that order (a run that ends
-        early, e.g. at an invalid start, reports the phases it reached).
+    phases : a dict that receives the seconds each phase took, keyed by the
+        names of ``PHASES``, in that order: the set-up's phases when this call
+        builds the set-up, then the run's (a run that ends early, e.g. at an
+        invalid start, reports the phases it reached).
         Timing costs one clock read per phase, taken whether or not a dict
         is given.
     validators : ``(ob, si, checker) -> (state checker, motion validator)``
@@ -197,6 +202,10 @@ def solve_here(
         the first solution, no cost history, ``first_solution_s`` None); under
         an iteration budget the first solution, then all the iterations in one
         more ``solve()``.
+
+    fresh : build a new set-up even if this process holds one for the same
+        world and configuration (the set-up is otherwise kept between calls,
+        as in a worker; the result's ``setup_s`` says whether this call built it).
 
     Every OMPL object of the run is kept to the end of the process (some
     cannot be destroyed): call it in a process that ends with ``os._exit``,
@@ -211,6 +220,7 @@ def solve_here(
         phases=phases,
         validators=validators,
         uninterrupted=uninterrupted,
+        fresh=fresh,
     )
 
 
@@ -244,6 +254,117 @@ def _build_scene(problem: Problem, checker: ValidityChecker, objective_name: str
     return build_scene(ob, problem, checker, objective_name, **options)
 
 
+# What every set-up is built under: a set-up draws random numbers (the state space's default
+# projection, KPIECE's, and the random generators a planner makes when it is built), and a fresh
+# set-up must give each run what a kept one gives it, whatever the run's seed.
+SETUP_SEED = 1
+
+
+@dataclass(eq=False)
+class _Setup:
+    """The OMPL objects of one (world, configuration) in this process, built once and kept between runs."""
+
+    info: OmplPlannerInfo
+    params: dict[str, Any]
+    key: tuple
+    world: World
+    fingerprint: bytes
+    checker: ValidityChecker
+    scene: Scene | None  # None: the start or the goal is invalid, every run answers so without planning
+    planner: Any = None  # the planner object (kept, or the last run's for a planner made per run)
+    used: dict[str, Any] | None = None  # the parameters as the planner reports them after set-up
+    seconds: float = 0.0
+    reported: bool = False  # setup_s goes with the first run on it only
+    start: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    goal: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    def make_planner(self) -> Any:
+        """A new planner object on the scene, its parameters set, ``setup()`` done (reads ``used`` once)."""
+        from ompl import geometric as og
+
+        assert self.scene is not None
+        info, params = self.info, self.params
+        planner = getattr(og, info.class_name)(self.scene.si)
+        _ALIVE.append(planner)  # AORRTC crashes if destroyed before setup(): never let it go
+        defaults = {spec.name: spec.default for spec in info.params}
+        for key, value in params.items():  # table order: the options others depend on come first
+            setter = info.setters.get(key)
+            # Only what differs from OMPL's default is set: a setter can switch other options
+            # too (setFocusSearch flips four), and None / a range of 0 mean OMPL's own choice.
+            if setter is not None and value != defaults[key]:
+                getattr(planner, "set" + setter)(value)
+        planner.setProblemDefinition(self.scene.pdef)
+        planner.setup()
+        if self.used is None:
+            self.used = {
+                key: (getattr(planner, "get" + info.setters[key])() if key in info.setters else value)
+                for key, value in params.items()
+            }
+        return planner
+
+    def planner_for_run(self) -> Any:
+        """The planner of the next run, in the state a fresh set-up would hand it (the RNG already reseeded)."""
+        assert self.scene is not None
+        if self.info.cleared_between_runs:
+            self.planner.clear()  # its graph or roadmap, sampler and query: gone
+            self.scene.pdef.clearSolutionPaths()
+            return self.planner
+        if self.planner is not None:
+            self.planner.clear()  # frees the last run's tree; the object is kept (never destroyed)
+        self.scene.pdef.clearSolutionPaths()
+        self.planner = self.make_planner()
+        return self.planner
+
+
+# this process's set-up: one (world, configuration) at a time (a worker's runs come grouped by it)
+_SETUP: _Setup | None = None
+
+
+def _world_fingerprint(world: World) -> bytes:
+    """What tells two worlds apart in a worker, where each run brings its own copy of the world."""
+    return hashlib.sha256(pickle.dumps(world, protocol=pickle.HIGHEST_PROTOCOL)).digest()
+
+
+def _setup_for(
+    info: OmplPlannerInfo,
+    params: dict[str, Any],
+    problem: Problem,
+    validators: Validators | None,
+    phases: dict[str, float] | None,
+    fresh: bool,
+) -> _Setup:
+    """The kept set-up of (world, configuration), or a new one (``fresh``: always new)."""
+    global _SETUP
+    key = (info.name, repr(sorted(params.items())), validators)
+    kept = _SETUP
+    if not fresh and kept is not None and kept.key == key:
+        if kept.world is problem.world or kept.fingerprint == _world_fingerprint(problem.world):
+            kept.world = problem.world  # the next run of a worker brings this copy again: no hashing then
+            return kept
+    from ompl import util as ou
+
+    if kept is not None and kept.planner is not None:
+        kept.planner.clear()  # its memory back; the object itself is kept (never destroyed)
+    ou.RNG.setSeed(SETUP_SEED)
+    clock = PhaseClock(phases)
+    began = clock.last
+    checker = ValidityChecker(problem.world)
+    setup = _Setup(info, params, key, problem.world, _world_fingerprint(problem.world), checker, None)
+    setup.start = tuple(float(v) for v in problem.start)  # type: ignore[assignment]
+    setup.goal = tuple(float(v) for v in problem.goal)  # type: ignore[assignment]
+    clock.mark("checker")
+    if invalid_endpoint(checker.point_valid, problem) is None:
+        objective_name = params.get("objective", "length")  # planners that do not optimize: length
+        setup.scene = _build_scene(problem, checker, objective_name, validators=validators, clock=clock)
+        if info.cleared_between_runs:
+            setup.planner = setup.make_planner()
+        clock.mark("planner and its setup")
+    setup.seconds = time.perf_counter() - began
+    _ALIVE.append(setup)  # never destroyed (see _solve_here)
+    _SETUP = setup
+    return setup
+
+
 def _solve_here(
     info: OmplPlannerInfo,
     params: dict[str, Any],
@@ -254,94 +375,99 @@ def _solve_here(
     phases: dict[str, float] | None = None,
     validators: Validators | None = None,
     uninterrupted: bool = False,
+    fresh: bool = False,
 ) -> PlanResult:
-    from ompl import geometric as og
     from ompl import util as ou
 
     ou.setLogLevel(ou.LOG_NONE)
-    if seed is not None:
-        ou.RNG.setSeed(ompl_seed(seed))
-    clock = PhaseClock(phases)
-    clock_start = clock.last
-    deadline = clock_start + budget.time_limit_s
-    checker = ValidityChecker(problem.world)
-    clock.mark("checker")
-    invalid = invalid_endpoint(checker.point_valid, problem)
-    clock.mark("start and goal checks")
-    if invalid is not None:
-        return _unsolved(invalid[0], clock_start, checker, params, invalid[1])
+    setup = _setup_for(info, params, problem, validators, phases, fresh)
+    setup_s = None if setup.reported else setup.seconds
+    setup.reported = True
 
+    # what the run needs that is not the planner's work, made before its clock starts
+    checker = setup.checker
+    counts = checker.counts
     objective_name = params.get("objective", "length")  # planners that do not optimize: length
-    scene = _build_scene(problem, checker, objective_name, validators=validators, clock=clock)
-    ob, pdef, objective = scene.ob, scene.pdef, scene.objective
     cost = _cost_function(problem.world, objective_name)
     # thresholds every path meets (return at the first solution) and none meets (optimise to the limit)
     first_threshold, never_threshold = (math.inf, 0.0) if objective_name == "length" else (-math.inf, math.inf)
     # A planner that ignores thresholds gets the unreachable one at once: its solutions are then
     # all "not optimized" and the problem keeps the cheapest first.
     stop_at_first = info.honours_threshold and not (uninterrupted and budget.iterations is None)
-    objective.setCostThreshold(ob.Cost(first_threshold if stop_at_first else never_threshold))
+    whole_budget = uninterrupted and budget.iterations is None  # one solve() for the whole budget
+    scene = setup.scene
 
-    planner = getattr(og, info.class_name)(scene.si)
-    _ALIVE.append(planner)  # AORRTC crashes if destroyed before setup(): never let it go
-    defaults = {spec.name: spec.default for spec in info.params}
-    for key, value in params.items():  # table order: the options others depend on come first
-        setter = info.setters.get(key)
-        # Only what differs from OMPL's default is set: a setter can switch other options
-        # too (setFocusSearch flips four), and None / a range of 0 mean OMPL's own choice.
-        if setter is not None and value != defaults[key]:
-            getattr(planner, "set" + setter)(value)
-    planner.setProblemDefinition(pdef)
-    planner.setup()
-    used = {
-        key: (getattr(planner, "get" + info.setters[key])() if key in info.setters else value)
-        for key, value in params.items()
-    }
-    clock.mark("planner and its setup")
+    # ---- the run: its clock starts here
+    clock = PhaseClock(phases)
+    clock_start = clock.last
+    if seed is not None:
+        ou.RNG.setSeed(ompl_seed(seed))
+    deadline = clock_start + budget.time_limit_s
+    counts.points = counts.motions = counts.clearances = 0  # this run's checks only
+    # the two checks every planner makes before it plans (counted), on the set-up's floats
+    endpoints_valid = checker.point_valid_xyz(*setup.start) and checker.point_valid_xyz(*setup.goal)
+    clock.mark("start and goal checks")
+    if not endpoints_valid or scene is None:
+        status, message = invalid_endpoint(lambda p: bool(checker.point_valid_xyz(*map(float, p))), problem) or (
+            Status.ERROR,
+            "internal error: valid endpoints, but no scene was built for them",
+        )
+        result = _unsolved(status, clock_start, checker, params, message)
+        result.setup_s = setup_s
+        return result
+
+    ob, pdef, objective = scene.ob, scene.pdef, scene.objective
+    planner = setup.planner_for_run()
+    objective.setCostThreshold(ob.Cost(first_threshold if stop_at_first else never_threshold))
+    clock.mark("planner cleared or made")
 
     # Stop at the first exact solution: the threshold does it for most planners; AORRTC
     # ignores thresholds, so the condition also ends when the problem holds an exact solution.
-    until_first = ob.plannerOrTerminationCondition(
-        ob.timedPlannerTerminationCondition(max(0.0, deadline - time.perf_counter())),
-        ob.exactSolnPlannerTerminationCondition(pdef),
-    )
-    if uninterrupted and budget.iterations is None:
+    if whole_budget:
         until_first = ob.timedPlannerTerminationCondition(max(0.0, deadline - time.perf_counter()))
+    else:
+        until_first = ob.plannerOrTerminationCondition(
+            ob.timedPlannerTerminationCondition(max(0.0, deadline - time.perf_counter())),
+            ob.exactSolnPlannerTerminationCondition(pdef),
+        )
     solving = SolveClock()
     status = status_of(ob, solving.solve(planner, until_first))
     solved = status is Status.EXACT and pdef.hasExactSolution()
     solve_end = clock.mark("solve")
-    first_solution_s = None
+    first_solution_s = None if whole_budget or not solved else solve_end - clock_start
     first_cost = None
     path = None
     history = None
     stopped_by = "time"
     counted = budget.iterations is not None and not info.threaded
-    if solved:
-        whole_budget = uninterrupted and budget.iterations is None  # the one solve() is over
-        first_solution_s = None if whole_budget else solve_end - clock_start
+    if solved and info.anytime and not whole_budget:
         path = path_array(pdef.getSolutionPath())
         first_cost = cost(path)
-        if info.anytime and not whole_budget:
-            objective.setCostThreshold(ob.Cost(never_threshold))  # optimise to the limit (AORRTC's already is)
-            slices = schedule(
-                budget.iterations,
-                threaded=info.threaded,
-                resumable=info.resumable and not uninterrupted,
-                clock_start=clock_start,
-                deadline=deadline,
-                first_solution_s=solve_end - clock_start,
-                first_cost=first_cost,
-            )
-            better = (lambda a, b: a < b) if objective_name == "length" else (lambda a, b: a > b)
-            path, history, stopped_by = improve(
-                slices,
-                resumer(planner, scene, cost, solving, clear_between=info.honours_threshold),
-                path,
-                first_cost,
-                better,
-            )
-    elif status is Status.EXACT:
+        objective.setCostThreshold(ob.Cost(never_threshold))  # optimise to the limit (AORRTC's already is)
+        slices = schedule(
+            budget.iterations,
+            threaded=info.threaded,
+            resumable=info.resumable and not uninterrupted,
+            clock_start=clock_start,
+            deadline=deadline,
+            first_solution_s=solve_end - clock_start,
+            first_cost=first_cost,
+        )
+        better = (lambda a, b: a < b) if objective_name == "length" else (lambda a, b: a > b)
+        path, history, stopped_by = improve(
+            slices,
+            resumer(planner, scene, cost, solving, clear_between=info.honours_threshold),
+            path,
+            first_cost,
+            better,
+        )
+    # the planner's work ends here; the rest (reading the path and the status) is bookkeeping
+    elapsed = clock.mark("improvement") - clock_start
+    used = dict(setup.used or params)  # read back from the planner once, at its first set-up
+    if solved and path is None:
+        path = path_array(pdef.getSolutionPath())
+        first_cost = cost(path)
+    if status is Status.EXACT and not solved:
         status = Status.ERROR  # said "exact" but holds no exact solution: trust neither
     message = ""
     if status is Status.APPROXIMATE:
@@ -356,8 +482,6 @@ def _solve_here(
     if status is Status.INVALID_GOAL:
         # the checker accepted the goal above, so this is the planner's failure (AORRTC does this)
         status, message = Status.ERROR, f"{info.class_name} answered 'invalid goal' for a goal the checker accepts"
-    # the planner's work ends here; the rest is bookkeeping
-    elapsed = clock.mark("improvement") - clock_start
     planner_data = ob.PlannerData(scene.si)
     planner.getPlannerData(planner_data)
     graph_states = int(planner_data.numVertices()) if info.reports_graph else None
@@ -385,9 +509,11 @@ def _solve_here(
             else None
         )
         result.stopped_by = stopped_by if first_solution_s is not None else "time"
-    # Never destroyed: FMT and BFMT crash in their destructor with a Python objective, and
-    # the run's process exits without tearing anything down (see spherebench.isolation).
-    _ALIVE.extend((planner, planner_data, scene))
+    result.setup_s = setup_s
+    # Never destroyed (the planner and the scene are kept with the set-up): FMT and BFMT crash in
+    # their destructor with a Python objective, and the run's process exits without tearing
+    # anything down (see spherebench.isolation).
+    _ALIVE.append(planner_data)
     clock.mark("records")
     return result
 

@@ -48,23 +48,30 @@ from spherebench.planners.ompl.table import OBJECTIVES
 from spherebench.validity import ValidityChecker
 from spherebench.world import World
 
-# The phases of one run, in order, as ``spherebench.planners.ompl.adapter.solve_here(phases=...)`` reports them.
-# The first eight end when the first solution exists (their sum is ``first_solution_s``),
-# "improvement" ends with ``time_s`` (an anytime planner's resumed search; also the reading
-# of the status) and "records" is what follows (planner data, the result).  "planner and its
-# setup" includes setting the cost threshold and the parameters, and reading them back.
-PHASES = (
+# The phases of a set-up and of a run, in order, as ``spherebench.planners.ompl.adapter.solve_here(phases=...)``
+# reports them.  The set-up (once per world and configuration in a process, ``setup_s``) is the checker
+# (with its check of the start and the goal), the OMPL scene and, for a planner kept between runs, the
+# planner and its ``setup()`` (its parameters set and read back).  A run starts at "start and goal checks";
+# "planner cleared or made" is ``clear()`` of a kept planner or a new planner object and its ``setup()``,
+# with the cost threshold; the run's phases up to "solve" make up ``first_solution_s``, "improvement" ends
+# with ``time_s`` (an anytime planner's resumed search; also the reading of the status) and "records" is
+# what follows (planner data, the result).  A run on a kept set-up reports the run's phases only.
+SETUP_PHASES = (
     "checker",
-    "start and goal checks",
     "state space and SpaceInformation",
     "callback classes",
     "si.setup",
     "problem definition and objective",
     "planner and its setup",
+)
+RUN_PHASES = (
+    "start and goal checks",
+    "planner cleared or made",
     "solve",
     "improvement",
     "records",
 )
+PHASES = SETUP_PHASES + RUN_PHASES
 
 # validators(ob, si, checker) -> (state validity checker, motion validator)
 Validators = Callable[[Any, Any, ValidityChecker], tuple[Any, Any]]

@@ -88,6 +88,12 @@ class OmplPlannerInfo:
     reports_graph: bool = True  # getPlannerData describes the planner's graph (not AORRTC's)
     honours_threshold: bool = True  # solve() returns once the cost threshold is met (not AORRTC)
     resumable: bool = True  # solve() may be called again after a timed-out call (not AORRTC)
+    # Between runs on one set-up: True, the planner object is kept and ``clear()``ed (what follows
+    # it is what a fresh set-up would do, tested); False, a new planner object is made for each run
+    # on the kept space and problem definition, because clear() leaves state that steers the next
+    # run (RRT-Connect's which-tree-grows-next, the random generators RRT, RRT*, KPIECE1 and LBKPIECE1
+    # made when they were built) and the bindings cannot reseed or reset it.
+    cleared_between_runs: bool = False
 
     def __post_init__(self):
         if self.reproducible not in REPRODUCIBILITY:
@@ -357,6 +363,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             anytime=True,
             reproducible="no",
             threaded=True,
+            cleared_between_runs=True,
         ),
         OmplPlannerInfo(
             "prmstar",
@@ -368,6 +375,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             anytime=True,
             reproducible="no",
             threaded=True,
+            cleared_between_runs=True,
         ),
         OmplPlannerInfo(
             "bitstar",
@@ -378,6 +386,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             asymptotically_optimal=True,
             anytime=True,
             reproducible="first solution",
+            cleared_between_runs=True,
         ),
         OmplPlannerInfo(
             "fmt",
@@ -388,6 +397,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             asymptotically_optimal=True,
             anytime=False,
             reproducible="yes",
+            cleared_between_runs=True,
         ),
         OmplPlannerInfo(
             "bfmt",
@@ -398,6 +408,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             asymptotically_optimal=True,
             anytime=False,
             reproducible="yes",
+            cleared_between_runs=True,
         ),
         OmplPlannerInfo(
             "kpiece1",
@@ -418,6 +429,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             asymptotically_optimal=False,
             anytime=False,
             reproducible="yes",
+            cleared_between_runs=True,
         ),
         OmplPlannerInfo(
             "lbkpiece1",
@@ -451,3 +463,4 @@ FIRST_SOLUTION_REPRODUCIBLE = tuple(
     name for name, info in OMPL_PLANNERS.items() if info.reproducible == "first solution"
 )
 THREADED = tuple(name for name, info in OMPL_PLANNERS.items() if info.threaded)
+CLEARED_BETWEEN_RUNS = tuple(name for name, info in OMPL_PLANNERS.items() if info.cleared_between_runs)
