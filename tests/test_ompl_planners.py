@@ -319,6 +319,7 @@ def test_kpiece_trees_hold_only_states_and_motions_the_checker_accepted():
 def test_solve_here_is_the_workers_code_path_and_times_its_phases():
     got = run_script("""
         from spherebench.planners.ompl.adapter import PHASES, solve_here
+        from spherebench.planners.ompl.scene import RUN_PHASES, SETUP_PHASES
         from spherebench.planners.ompl.scene import make_validators
         from spherebench.planner import Budget, Problem, make_planner
         from spherebench.world import load_world
@@ -331,12 +332,21 @@ def test_solve_here_is_the_workers_code_path_and_times_its_phases():
             return make_validators(ob, si, checker)
 
         again = solve_here(make_planner("rrtconnect"), problem, Budget(5.0), seed=11, validators=validators)
-        print(json.dumps({"phases": list(spent), "to_first": sum(spent[p] for p in PHASES[:8]),
-                          "to_end": sum(spent[p] for p in PHASES[:9]), "first_solution_s": result.first_solution_s,
+        kept_spent = {}
+        kept = solve_here(make_planner("rrtconnect"), problem, Budget(5.0), seed=11, validators=validators,
+                          phases=kept_spent)
+        print(json.dumps({"phases": list(spent), "to_first": sum(spent[p] for p in RUN_PHASES[:3]),
+                          "to_end": sum(spent[p] for p in RUN_PHASES[:4]), "first_solution_s": result.first_solution_s,
+                          "setup": sum(spent[p] for p in SETUP_PHASES), "setup_s": result.setup_s,
                           "time_s": result.time_s, "path": result.path.tolist(), "again": again.path.tolist(),
+                          "kept_phases": list(kept_spent), "kept_setup_s": kept.setup_s, "kept": kept.path.tolist(),
                           "calls": len(calls)}))
     """)
     assert got["phases"] == list(PHASES)
+    assert got["setup"] == pytest.approx(got["setup_s"], abs=1e-9)
+    # the second call with the same validators kept its set-up: the run's phases only, no setup_s
+    assert got["kept_phases"] == list(PHASES[len(PHASES) - 5 :]) and got["kept_setup_s"] is None
+    assert got["kept"] == got["path"]
     assert got["to_first"] == pytest.approx(got["first_solution_s"], abs=1e-9)
     assert got["to_end"] == pytest.approx(got["time_s"], abs=1e-9)
     assert got["calls"] == 1 and got["again"] == got["path"]  # the validators hook replaces the callbacks only

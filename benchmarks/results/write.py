@@ -27,6 +27,7 @@ CSV_FIELDS = (
     "status",
     "solved",
     "time_s",
+    "setup_s",
     "solve_time_s",
     "first_solution_s",
     "path_length",

@@ -51,6 +51,7 @@ def make_record(spec: RunSpec, plan: PlanResult, *, host: str | None = None) -> 
         "status": status.value,
         "solved": solved,
         "time_s": plan.time_s,
+        "setup_s": plan.setup_s,
         "solve_time_s": plan.solve_time_s,
         "first_solution_s": plan.first_solution_s if solved else None,
         "first_solution_cost": _finite_or_none(plan.first_solution_cost) if solved else None,

@@ -275,14 +275,22 @@ class _Setup:
     used: dict[str, Any] | None = None  # the parameters as the planner reports them after set-up
     seconds: float = 0.0
     reported: bool = False  # setup_s goes with the first run on it only
+    runs: int = 0  # runs made on it
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)
     goal: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
-    def make_planner(self) -> Any:
-        """A new planner object on the scene, its parameters set, ``setup()`` done (reads ``used`` once)."""
+    def make_planner(self, *, seeded: bool = False) -> Any:
+        """A new planner object on the scene, its parameters set, ``setup()`` done (reads ``used`` once).
+
+        ``seeded``: made under ``SETUP_SEED``, so that what it draws at random while it is built is
+        the same every time (a planner kept between runs, or replaced before each).
+        """
         from ompl import geometric as og
+        from ompl import util as ou
 
         assert self.scene is not None
+        if seeded:
+            ou.RNG.setSeed(SETUP_SEED)
         info, params = self.info, self.params
         planner = getattr(og, info.class_name)(self.scene.si)
         _ALIVE.append(planner)  # AORRTC crashes if destroyed before setup(): never let it go
@@ -302,18 +310,30 @@ class _Setup:
             }
         return planner
 
-    def planner_for_run(self) -> Any:
-        """The planner of the next run, in the state a fresh set-up would hand it (the RNG already reseeded)."""
-        assert self.scene is not None
-        if self.info.cleared_between_runs:
+    def prepare(self) -> None:
+        """Before a run's clock starts: clear the kept planner, or replace the last run's (see ``between_runs``)."""
+        if self.scene is None:
+            return
+        mode = self.info.between_runs
+        if mode == "clear" or (mode == "replace" and self.runs == 0):
+            # clear() also for a planner's first run, so that every run follows the same calls
             self.planner.clear()  # its graph or roadmap, sampler and query: gone
-            self.scene.pdef.clearSolutionPaths()
-            return self.planner
+        elif mode == "replace":
+            self._retire_planner()
+            self.planner = self.make_planner(seeded=True)
+        self.scene.pdef.clearSolutionPaths()
+
+    def planner_for_run(self) -> Any:
+        """On the run's clock, after its seed is set: the planner, made now if it must be (``between_runs``)."""
+        self.runs += 1
+        if self.info.between_runs == "new":
+            self._retire_planner()
+            self.planner = self.make_planner()
+        return self.planner
+
+    def _retire_planner(self) -> None:
         if self.planner is not None:
             self.planner.clear()  # frees the last run's tree; the object is kept (never destroyed)
-        self.scene.pdef.clearSolutionPaths()
-        self.planner = self.make_planner()
-        return self.planner
 
 
 # this process's set-up: one (world, configuration) at a time (a worker's runs come grouped by it)
@@ -356,10 +376,10 @@ def _setup_for(
     if invalid_endpoint(checker.point_valid, problem) is None:
         objective_name = params.get("objective", "length")  # planners that do not optimize: length
         setup.scene = _build_scene(problem, checker, objective_name, validators=validators, clock=clock)
-        if info.cleared_between_runs:
-            setup.planner = setup.make_planner()
+        if info.between_runs != "new":
+            setup.planner = setup.make_planner(seeded=True)
         clock.mark("planner and its setup")
-    setup.seconds = time.perf_counter() - began
+    setup.seconds = clock.last - began  # the sum of the set-up phases
     _ALIVE.append(setup)  # never destroyed (see _solve_here)
     _SETUP = setup
     return setup
@@ -396,6 +416,7 @@ def _solve_here(
     stop_at_first = info.honours_threshold and not (uninterrupted and budget.iterations is None)
     whole_budget = uninterrupted and budget.iterations is None  # one solve() for the whole budget
     scene = setup.scene
+    setup.prepare()
 
     # ---- the run: its clock starts here
     clock = PhaseClock(phases)

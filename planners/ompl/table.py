@@ -66,6 +66,10 @@ class ChoiceSpec(ParamSpec):
         return "|".join(self.choices)
 
 
+# what happens to a planner object between two runs on one set-up (OmplPlannerInfo.between_runs)
+BETWEEN_RUNS = ("clear", "replace", "new")
+
+
 @dataclass(frozen=True)
 class OmplPlannerInfo:
     """What the toolkit knows about one OMPL planner class (the bindings cannot report specs).
@@ -88,16 +92,21 @@ class OmplPlannerInfo:
     reports_graph: bool = True  # getPlannerData describes the planner's graph (not AORRTC's)
     honours_threshold: bool = True  # solve() returns once the cost threshold is met (not AORRTC)
     resumable: bool = True  # solve() may be called again after a timed-out call (not AORRTC)
-    # Between runs on one set-up: True, the planner object is kept and ``clear()``ed (what follows
-    # it is what a fresh set-up would do, tested); False, a new planner object is made for each run
-    # on the kept space and problem definition, because clear() leaves state that steers the next
-    # run (RRT-Connect's which-tree-grows-next, the random generators RRT, RRT*, KPIECE1 and LBKPIECE1
-    # made when they were built) and the bindings cannot reseed or reset it.
-    cleared_between_runs: bool = False
+    # What happens to the planner object between two runs on one set-up (BETWEEN_RUNS):
+    # "clear": it is kept and clear()ed, and what follows is what a fresh set-up would do (tested);
+    # "replace": clear() leaves state that steers the next run (RRT-Connect: which tree grows
+    #   next), but nothing the planner draws at random while it is built reaches its path
+    #   (tested), so a new object is made before the run's clock starts, as clear() would be;
+    # "new": clear() leaves state, and so do the random generators the planner makes when it is
+    #   built (RRT, RRT*, KPIECE1 ...; the bindings cannot reseed them), so a new object is made
+    #   on the run's clock, after the run's seed is set.
+    between_runs: str = "new"
 
     def __post_init__(self):
         if self.reproducible not in REPRODUCIBILITY:
             raise ValueError(f"{self.name}: reproducible must be one of {REPRODUCIBILITY}, got {self.reproducible!r}")
+        if self.between_runs not in BETWEEN_RUNS:
+            raise ValueError(f"{self.name}: between_runs must be one of {BETWEEN_RUNS}, got {self.between_runs!r}")
         if self.threaded and self.reproducible != "no":
             raise ValueError(f"{self.name}: a threaded planner cannot be reproducible")
         missing = [s.name for s in self.params if s.name != "objective" and s.name not in self.setters]
@@ -322,6 +331,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             asymptotically_optimal=False,
             anytime=False,
             reproducible="yes",
+            between_runs="replace",
         ),
         OmplPlannerInfo(
             "rrtstar",
@@ -363,7 +373,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             anytime=True,
             reproducible="no",
             threaded=True,
-            cleared_between_runs=True,
+            between_runs="clear",
         ),
         OmplPlannerInfo(
             "prmstar",
@@ -375,7 +385,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             anytime=True,
             reproducible="no",
             threaded=True,
-            cleared_between_runs=True,
+            between_runs="clear",
         ),
         OmplPlannerInfo(
             "bitstar",
@@ -386,7 +396,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             asymptotically_optimal=True,
             anytime=True,
             reproducible="first solution",
-            cleared_between_runs=True,
+            between_runs="clear",
         ),
         OmplPlannerInfo(
             "fmt",
@@ -397,7 +407,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             asymptotically_optimal=True,
             anytime=False,
             reproducible="yes",
-            cleared_between_runs=True,
+            between_runs="clear",
         ),
         OmplPlannerInfo(
             "bfmt",
@@ -408,7 +418,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             asymptotically_optimal=True,
             anytime=False,
             reproducible="yes",
-            cleared_between_runs=True,
+            between_runs="clear",
         ),
         OmplPlannerInfo(
             "kpiece1",
@@ -429,7 +439,7 @@ OMPL_PLANNERS: dict[str, OmplPlannerInfo] = {
             asymptotically_optimal=False,
             anytime=False,
             reproducible="yes",
-            cleared_between_runs=True,
+            between_runs="clear",
         ),
         OmplPlannerInfo(
             "lbkpiece1",
@@ -463,4 +473,5 @@ FIRST_SOLUTION_REPRODUCIBLE = tuple(
     name for name, info in OMPL_PLANNERS.items() if info.reproducible == "first solution"
 )
 THREADED = tuple(name for name, info in OMPL_PLANNERS.items() if info.threaded)
-CLEARED_BETWEEN_RUNS = tuple(name for name, info in OMPL_PLANNERS.items() if info.cleared_between_runs)
+CLEARED_BETWEEN_RUNS = tuple(name for name, info in OMPL_PLANNERS.items() if info.between_runs == "clear")
+REPLACED_BETWEEN_RUNS = tuple(name for name, info in OMPL_PLANNERS.items() if info.between_runs == "replace")
