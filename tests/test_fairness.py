@@ -30,7 +30,8 @@ SINGLE = WorldEntry(load_world(ROOT / "worlds" / "single.json"), "worlds/single.
 CROWDED = WorldEntry(load_world(ROOT / "worlds" / "crowded.json"), "worlds/crowded.json")
 
 # fields that may differ between two runs of the same seed: times, and what timing decides
-TIMES = {"time_s", "solve_time_s", "first_solution_s", "simplify_time_s"}
+# (setup_s too: which runs built a set-up depends on how the runs were spread over the workers)
+TIMES = {"time_s", "setup_s", "solve_time_s", "first_solution_s", "simplify_time_s"}
 
 
 def comparable(record: dict) -> dict:

@@ -13,11 +13,14 @@ built a planner.  A worker is reused for up to ``RUNS_PER_WORKER`` runs:
 a fresh process pays about 0.7 ms of first touches (page faults, lazy binding)
 on the clock of its first plan, a reused one does not.
 
-Seeding.  Each run calls ``ou.RNG.setSeed(seed)`` before it makes its planner.
-OMPL then reseeds the generator that seeds every new random generator, so a
-run's path depends on its seed only, whichever runs the worker did before:
-tested against fresh processes (``tests/test_planner_contract.py``).  A worker
-that times out, dies or is interrupted is never reused.
+Set-ups and seeding.  A worker keeps an OMPL planner's set-up (the checker and
+the OMPL objects of one world and configuration) between runs, so a run goes to
+the idle worker that last ran the same planner, parameters and world object
+(``setup_key``; the worker itself compares the world's contents before reusing
+anything).  Each run calls ``ou.RNG.setSeed(seed)`` before anything of the run
+draws, so a run's path depends on its seed only, whichever runs the worker did
+before: tested against fresh set-ups (``tests/test_setup_reuse.py``).  A worker
+that times out, dies or is interrupted is never reused; its set-up goes with it.
 
 Imports.  CPython's fork server runs ``python -c`` with the current directory
 first on its path and ignores the parent's ``sys.path``, so a folder named

@@ -199,7 +199,10 @@ def report(results: dict) -> str:
         lines.append("")
     section = results.get("ompl")
     if section:
-        lines.append("4. RRTConnect, time to first solution (median; set-up included on both sides)")
+        lines.append(
+            "4. RRTConnect, time to first solution (median; C++: set-up included; Python: the set-up kept "
+            "between runs, as bench runs them, is not)"
+        )
         if not section["cpp_harness"]:
             lines.append(f"C++ harness not run: {section['cpp_missing']}")
         lines.append(
@@ -226,6 +229,25 @@ def report(results: dict) -> str:
             for name, fresh_s in breakdown["fresh"]["phases_s"].items():
                 lines.append(f"| {name} | {_ms(fresh_s)} | {_ms(breakdown['warm']['phases_s'][name])} |")
             lines.append(f"| total | {_ms(breakdown['fresh']['total_s'])} | {_ms(breakdown['warm']['total_s'])} |")
+        overhead = section.get("overhead")
+        if overhead:
+            worlds = list(overhead)
+            lines.append("")
+            lines.append(
+                "Time outside solve() per run, median time_s - solve_time_s in us, set-up kept between runs "
+                f"(as bench runs them; limit {section['overhead_limit_s']:g} s); in brackets with a fresh set-up "
+                "per run, setup_s included (what every run cost when nothing was kept):"
+            )
+            lines.append("| planner | " + " | ".join(worlds) + " | target 30 us |")
+            lines.append("|---|" + "---|" * len(worlds) + "---|")
+            for i, row in enumerate(overhead[worlds[0]]):
+                cells = []
+                for w in worlds:
+                    r = overhead[w][i]
+                    us = lambda v: "-" if v is None else f"{v * 1e6:.0f}"  # noqa: E731
+                    cells.append(f"{us(r['overhead_s'])} ({us(r['fresh_overhead_s'])})")
+                met = all(overhead[w][i]["met"] for w in worlds)
+                lines.append(f"| {row['planner']} | " + " | ".join(cells) + f" | {'met' if met else 'NOT met'} |")
         g = goals.get("4")
         if g:
             lines.append(

@@ -87,7 +87,9 @@ def _solve_time(record: dict[str, Any]) -> Any:
 # like.  Spherebench's own measures go under their own names.
 RUN_PROPERTIES: tuple[tuple[str, str, Callable[[dict[str, Any]], Any]], ...] = (
     ("time", "REAL", _solve_time),
-    ("setup and solve time", "REAL", lambda r: r.get("time_s")),
+    ("run time", "REAL", lambda r: r.get("time_s")),
+    # the seconds of the set-up kept between runs, on the run that built it (empty on the others)
+    ("setup time", "REAL", lambda r: r.get("setup_s")),
     ("solved", "BOOLEAN", lambda r: bool(r.get("solved"))),
     ("status", "ENUM", _status_code),
     ("approximate solution", "BOOLEAN", lambda r: r.get("status") == "approximate"),

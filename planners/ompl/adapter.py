@@ -9,19 +9,30 @@ OMPL objects of a run (space, callbacks, objectives) are built by
 ``spherebench.planners.ompl.scene`` from the ``ompl.base`` module handed to it, and an
 anytime planner's improvement is cut into slices by ``spherebench.planners.ompl.improve``.
 
-Timing.  ``time_s`` starts before the checker is built and ends when the
-planner has finished; ``first_solution_s`` is when the first exact solution
-existed.  OMPL's anytime planners report a solution only when ``solve()``
+Set-up.  The checker and the OMPL objects that depend only on the world and
+the configuration (state space, ``SpaceInformation`` with the callbacks,
+problem definition and objective, and the planner where it is kept) are built
+once per (world, configuration) in a process and kept between runs, as OMPL's
+Benchmark does (``_setup_for``); the run that built them reports their seconds
+as ``setup_s``.  Between runs the planner is cleared, replaced before the clock
+or made anew on the clock, as its table entry says (``between_runs``: what
+``clear()`` leaves behind differs by planner).
+
+Timing.  ``time_s`` starts when the run starts (after the set-up) and ends
+when the planner has finished; ``first_solution_s`` is when the first exact
+solution existed, from the same start.  OMPL's anytime planners report a solution only when ``solve()``
 returns, so an anytime planner is first run with a cost threshold every path
 meets (it returns at its first solution: that instant is ``first_solution_s``)
 and then resumed in slices with a threshold no path meets, its best cost
 recorded after each (``cost_history``).  Other planners stop at their first
 solution.
 
-Seeding.  ``plan()`` runs the planner in a worker process (``spherebench.isolation``)
-where ``ou.RNG.setSeed`` is called before the run's planner is made (it reseeds
-the generator of every new random generator, so earlier runs of the worker do
-not matter).  What that promises is each planner's ``reproducible`` flag.
+Seeding.  ``plan()`` runs the planner in a worker process (``spherebench.isolation``).
+A set-up is built under ``SETUP_SEED``; each run calls ``ou.RNG.setSeed`` with
+its seed before anything of the run draws (it reseeds the generator of every
+new random generator), so earlier runs of the worker do not matter: a kept
+set-up gives the path a fresh one gives.  What that promises is each
+planner's ``reproducible`` flag.
 
 Quirks of OMPL 2.0.1 and its bindings, found by probing each planner in a
 child process, and what each required:

@@ -25,6 +25,8 @@ from spherebench.benchmarks.perf.options import Settings, say
 from spherebench.planner import Budget, Problem, make_planner
 from spherebench.world import World, load_world
 
+# the time limit of the overhead runs (anytime planners use all of it, in 0.05 s slices)
+OVERHEAD_LIMIT_S = 0.25
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 SOURCE = HERE / "ompl_rrtconnect.cpp"
@@ -167,6 +169,29 @@ def phases(world_file: Path, runs: int) -> dict:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
+def overheads(world_file: Path, runs: int, time_limit_s: float) -> list[dict]:
+    """Every OMPL planner's time outside solve() on one world (ompl_phases ``overhead``, its own process)."""
+    from spherebench.planners.ompl.table import OMPL_PLANNERS
+
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "spherebench.benchmarks.perf.sections.ompl_phases",
+            "overhead",
+            str(world_file),
+            str(runs),
+            str(time_limit_s),
+            *OMPL_PLANNERS,
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+    )
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
 def median(values) -> float | None:
     values = list(values)
     return statistics.median(values) if values else None
@@ -217,9 +242,15 @@ def section(settings: Settings, world_files: dict[str, Path]) -> dict:
         )
     say("  ompl: where the time goes (crowded)")
     breakdown = phases(world_files["crowded"], 10 if settings.quick else 40)
+    overhead = {}
+    for name, path in world_files.items():
+        say(f"  ompl: every planner's time outside solve() ({name})")
+        overhead[name] = overheads(path, 4 if settings.quick else 12, OVERHEAD_LIMIT_S)
     return {
         "cpp_harness": str(binary) if binary else None,
         "cpp_missing": why,
         "worlds": rows,
         "phases_crowded": breakdown,
+        "overhead_limit_s": OVERHEAD_LIMIT_S,
+        "overhead": overhead,
     }
