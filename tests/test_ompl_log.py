@@ -94,6 +94,7 @@ def document():
             params={"range": 2.0},
             graph_states=900,
             time_s=1.0,
+            setup_s=0.0003,  # this run built the set-up the next one kept
             cost_history=[[0.1, 13.0], [0.5, 12.0], [0.5, 12.0], [1.0, 11.7]],
         ),
         _record(
@@ -156,7 +157,9 @@ def test_statistics_script_reads_every_value_back(tmp_path, document):
         assert row["planner"] == record["planner"]
         # OMPL's meanings under OMPL's names, Spherebench's under its own
         assert row["time"] == (record["solve_time_s"] if record["solve_time_s"] is not None else record["time_s"])
-        assert row["setup_and_solve_time"] == record["time_s"]
+        assert row["run_time"] == record["time_s"]
+        assert row["setup_time"] == record.get("setup_s")
+    assert [row["setup_time"] for row in rows] == [None, None, 0.0003, None]
         assert row["solved"] == int(record["solved"])
         assert row["solution_length"] == record["path_length"]
         assert row["solution_clearance"] == record["mean_state_clearance"]

@@ -147,7 +147,12 @@ def build_scene(
 
 def status_of(ob, planner_status) -> Status:
     """OMPL's ``PlannerStatus`` as the toolkit's ``Status`` (anything else: ``ERROR``)."""
-    code = planner_status.getStatus()
+    return _status_codes(ob).get(planner_status.getStatus(), Status.ERROR)
+
+
+@functools.cache
+def _status_codes(ob) -> dict[Any, Status]:
+    """OMPL's status codes to the toolkit's, built once per process (a run reads it after every ``solve()``)."""
     kinds = ob.PlannerStatus
     return {
         kinds.EXACT_SOLUTION: Status.EXACT,
@@ -156,7 +161,7 @@ def status_of(ob, planner_status) -> Status:
         kinds.INFEASIBLE: Status.INFEASIBLE,
         kinds.INVALID_START: Status.INVALID_START,
         kinds.INVALID_GOAL: Status.INVALID_GOAL,
-    }.get(code, Status.ERROR)
+    }
 
 
 def path_array(path) -> np.ndarray:
