@@ -159,7 +159,6 @@ def test_statistics_script_reads_every_value_back(tmp_path, document):
         assert row["time"] == (record["solve_time_s"] if record["solve_time_s"] is not None else record["time_s"])
         assert row["run_time"] == record["time_s"]
         assert row["setup_time"] == record.get("setup_s")
-    assert [row["setup_time"] for row in rows] == [None, None, 0.0003, None]
         assert row["solved"] == int(record["solved"])
         assert row["solution_length"] == record["path_length"]
         assert row["solution_clearance"] == record["mean_state_clearance"]
@@ -167,6 +166,7 @@ def test_statistics_script_reads_every_value_back(tmp_path, document):
         assert row["graph_states"] == record["graph_states"]
         assert row["expanded_states"] == record["expanded"]
         assert row["seed"] == record["seed"]
+    assert [row["setup_time"] for row in rows] == [None, None, 0.0003, None]
     assert [r["status"] for r in rows] == [6, 6, 6, 4]
     statuses = dict(db.execute("SELECT value, description FROM enums WHERE name = 'status'").fetchall())
     assert (statuses[6], statuses[4]) == ("Exact solution", "Timeout")
