@@ -221,9 +221,11 @@ def test_real_benchmark_log_becomes_a_planner_arena_database(tmp_path):
     assert counts == {"astar": 2, "rrtstar": 2, "rrtconnect": 2}
     lengths = [row[0] for row in db.execute("SELECT solution_length FROM runs ORDER BY id")]
     assert lengths == [r["path_length"] for r in result.records]
-    times = db.execute("SELECT time, setup_and_solve_time, solution_clearance, minimum_clearance FROM runs ORDER BY id")
-    for (solve_time, total, mean_clearance, minimum), r in zip(times, result.records):
+    times = db.execute("SELECT time, run_time, setup_time, solution_clearance, minimum_clearance FROM runs ORDER BY id")
+    for (solve_time, total, setup, mean_clearance, minimum), r in zip(times, result.records):
         assert solve_time == pytest.approx(r["solve_time_s"]) and 0 < solve_time <= total == pytest.approx(r["time_s"])
+        # the OMPL planners' first run of the world built the set-up the second kept; the A* has none
+        assert (setup is not None) == (r["planner"] != "astar" and r["run"] == 0)
         assert minimum == pytest.approx(r["min_clearance"]) and mean_clearance >= minimum
     anytime = [r for r in result.records if r["cost_history"]]
     assert anytime, "RRT* should have recorded its best cost over time"

@@ -131,3 +131,17 @@ def test_bench_runs_record_setup_s_once_per_world_configuration_and_worker(tmp_p
     again = run_benchmark([entry], ["rrtconnect", "bkpiece1"], runs=3, time_limit_s=5.0, seed=3, jobs=2)
     assert [r["path"] for r in again.records] == [r["path"] for r in result.records]
     assert sum(r["setup_s"] is not None for r in again.records) >= 2
+
+
+def test_a_run_goes_to_the_worker_that_holds_its_set_up():
+    multi = Problem(load_world(WORLDS / "multi.json"))
+    crowded = Problem(load_world(WORLDS / "crowded.json"))
+    planner = make_planner("rrtconnect")
+    isolation.shutdown()
+    on_crowded = isolation.start_isolated(planner, crowded, Budget(20.0), 1)
+    on_multi = isolation.start_isolated(planner, multi, Budget(20.0), 1)  # a second worker: the first is busy
+    assert on_crowded.result().setup_s is not None
+    assert on_multi.result().setup_s is not None  # given back last: the idle worker taken first without a key
+    again = planner.plan(crowded, Budget(20.0), seed=2)
+    assert again.setup_s is None  # the crowded worker took it, with its set-up
+    assert len(isolation._idle) == 2
