@@ -7,8 +7,11 @@ callbacks answer with numpy.  C++ side: ``ompl_rrtconnect.cpp`` over Debian's
 libompl-dev, with csrc/sphere_checker.c as its checker (the same code behind
 spherebench.validity), built here with g++ when the headers are present; warm
 (consecutive runs in one process) and cold (the first run of fresh processes).
-Both sides time the same span: from before the checker is built to the end
-of ``solve()``.  ``section`` runs it all on the suite's worlds, with the
+The warm sides time the same span: from before the checker is built to the end
+of ``solve()`` (the Python warm process builds a fresh set-up per run for it);
+as bench runs it, a worker keeps the set-up between runs, so that column is the
+run's own span.  ``overheads`` measures every OMPL planner's time outside
+``solve()`` on each world (issue 24's 30 us target).  ``section`` runs it all on the suite's worlds, with the
 phase-by-phase breakdown of one world (``spherebench.benchmarks.perf.sections.ompl_phases``).
 """
 
@@ -136,7 +139,10 @@ def run_harness(binary: Path, world: World, runs: int, seed: int = 1) -> list[di
 
 
 def python_isolated(world: World, runs: int) -> list[float]:
-    """first_solution_s of the toolkit's rrtconnect as bench runs it: reused workers (seeds 1..runs)."""
+    """first_solution_s of the toolkit's rrtconnect as bench runs it: reused workers (seeds 1..runs).
+
+    The workers keep the set-up between runs, so this span holds no set-up (the C++ side's does).
+    """
     planner = make_planner("rrtconnect")
     times = []
     for seed in range(1, runs + 1):

@@ -7,7 +7,8 @@ callbacks call the compiled checker); ``numpy`` hands ``solve_here`` two
 callback classes that answer with spherebench.geometry's numpy closed form per
 call (its ``validators`` hook): the naive integration, for the before/after
 comparison.  Runs after the first in a process are warm: no first-touch costs
-of a fresh fork.
+of a fresh fork.  Each run builds a fresh set-up (``solve_here(fresh=True)``)
+and reports ``first_solution_s + setup_s``, the span the C++ harness times.
 """
 
 from __future__ import annotations
@@ -53,8 +54,11 @@ def main(argv: list[str]) -> None:
     problem = Problem(load_world(world_file))
     times = []
     for seed in range(1, runs + 1):
-        result = solve_here(planner, problem, Budget(5.0), seed=seed, validators=validators)
-        times.append(result.first_solution_s)
+        # a fresh set-up every run, its seconds added: the span the C++ harness times (checker and
+        # OMPL set-up + solve), which a run on a kept set-up would not include
+        result = solve_here(planner, problem, Budget(5.0), seed=seed, validators=validators, fresh=True)
+        fresh = result.first_solution_s is not None and result.setup_s is not None
+        times.append(result.first_solution_s + result.setup_s if fresh else None)
     sys.stdout.write(json.dumps(times) + "\n")
     sys.stdout.flush()
     os._exit(0)  # skip teardown: no nanobind leak report
