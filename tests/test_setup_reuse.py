@@ -145,3 +145,43 @@ def test_a_run_goes_to_the_worker_that_holds_its_set_up():
     again = planner.plan(crowded, Budget(20.0), seed=2)
     assert again.setup_s is None  # the crowded worker took it, with its set-up
     assert len(isolation._idle) == 2
+
+
+def _paths_built_under(setup_seed: int, names: list[str], world: str) -> dict:
+    """Each planner's paths for seeds 3, 4 and 7 when its set-up (and planner) is built under ``setup_seed``."""
+    import json
+    import subprocess
+    import sys
+
+    script = f"""
+import json, os
+import spherebench.planners
+import spherebench.planners.ompl.adapter as adapter
+from spherebench.planner import Budget, Problem, make_planner
+from spherebench.world import load_world
+adapter.SETUP_SEED = {setup_seed}
+problem = Problem(load_world({str(WORLDS / f"{world}.json")!r}))
+out = {{}}
+for name in {names!r}:
+    planner = make_planner(name)
+    runs = [adapter.solve_here(planner, problem, Budget(20.0), seed=s, fresh=True) for s in (3, 4, 7)]
+    out[name] = [r.path.tolist() for r in runs]
+print(json.dumps(out))
+os._exit(0)
+"""
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+@pytest.mark.parametrize("world", ["multi", "crowded"])
+def test_a_replaced_planner_draws_nothing_for_its_path_while_it_is_built(world):
+    # "replace" builds every run's planner under the set-up's seed; that gives independent runs only
+    # if what the planner draws while it is built never reaches its path. BKPIECE1, built under the
+    # set-up's seed too, shows that the check can tell: its path follows the state space's random
+    # projection (drawn at set-up, the same for all its runs, as in OMPL's Benchmark).
+    names = list(REPLACED_BETWEEN_RUNS) + ["bkpiece1"]
+    one, other = _paths_built_under(1, names, world), _paths_built_under(987654, names, world)
+    for name in REPLACED_BETWEEN_RUNS:
+        assert one[name] == other[name], name
+    assert one["bkpiece1"] != other["bkpiece1"]
