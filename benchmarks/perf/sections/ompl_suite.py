@@ -28,6 +28,8 @@ from spherebench.benchmarks.perf.options import Settings, say
 from spherebench.planner import Budget, Problem, make_planner
 from spherebench.world import World, load_world
 
+# the worlds the overhead is measured on: the six bundled worlds (worlds/)
+BUNDLED_WORLDS = ("single", "multi", "crowded", "cup", "pocket", "wall")
 # the time limit of the overhead runs (anytime planners use all of it, in 0.05 s slices)
 OVERHEAD_LIMIT_S = 0.25
 HERE = Path(__file__).resolve().parent
@@ -249,7 +251,8 @@ def section(settings: Settings, world_files: dict[str, Path]) -> dict:
     say("  ompl: where the time goes (crowded)")
     breakdown = phases(world_files["crowded"], 10 if settings.quick else 40)
     overhead = {}
-    for name, path in world_files.items():
+    for name in BUNDLED_WORLDS:  # issue 24's target is on the six bundled worlds
+        path = ROOT.parent / "worlds" / f"{name}.json"
         say(f"  ompl: every planner's time outside solve() ({name})")
         overhead[name] = overheads(path, 4 if settings.quick else 12, OVERHEAD_LIMIT_S)
     return {
