@@ -74,7 +74,7 @@ def run_benchmark(
     """Run the benchmark and return its records.
 
     ``jobs`` worker processes run at once (every run happens in a worker
-    either way, seeded before its planner exists, so results do not depend on
+    either way, seeded before anything of the run draws, so results do not depend on
     ``jobs`` beyond what the load changes: times, and what anytime planners
     reach within the limit).  ``planners`` holds planner names or configurations
     (``specs.Config``).  ``skip`` holds (world, configuration, run) keys already

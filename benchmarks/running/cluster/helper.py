@@ -7,8 +7,9 @@ starts this module as a plain subprocess, ``python -m spherebench.benchmarks.run
 which is not daemonic, and talks to it over its stdin and stdout: length-prefixed
 pickles of plain data.  Here every run goes through ``spherebench.isolation`` exactly
 as ``bench run`` does locally: a worker process forked from the fork server,
-seeded before its planner exists, killed at the hard time limit, never reused
-after it timed out or died.
+keeping an OMPL set-up between the runs of one world and configuration (each
+run seeded before anything of it draws), killed at the hard time limit, never
+reused after it timed out or died.
 
 The protocol, one frame each way at a time:
 
