@@ -463,16 +463,18 @@ def _solve_here(
             ob.exactSolnPlannerTerminationCondition(pdef),
         )
     solving = SolveClock()
-    status = status_of(ob, solving.solve(planner, until_first))
-    solved = status is Status.EXACT and pdef.hasExactSolution()
+    answer = solving.solve(planner, until_first)
     solve_end = clock.mark("solve")
-    first_solution_s = None if whole_budget or not solved else solve_end - clock_start
+    improves = info.anytime and not whole_budget
     first_cost = None
     path = None
     history = None
     stopped_by = "time"
     counted = budget.iterations is not None and not info.threaded
-    if solved and info.anytime and not whole_budget:
+    if improves:  # the status decides whether it goes on: part of the run's work
+        status = status_of(ob, answer)
+        solved = status is Status.EXACT and pdef.hasExactSolution()
+    if improves and solved:
         path = path_array(pdef.getSolutionPath())
         first_cost = cost(path)
         objective.setCostThreshold(ob.Cost(never_threshold))  # optimise to the limit (AORRTC's already is)
@@ -493,8 +495,12 @@ def _solve_here(
             first_cost,
             better,
         )
-    # the planner's work ends here; the rest (reading the path and the status) is bookkeeping
+    # the planner's work ends here; the rest (reading the status and the path) is bookkeeping
     elapsed = clock.mark("improvement") - clock_start
+    if not improves:
+        status = status_of(ob, answer)
+        solved = status is Status.EXACT and pdef.hasExactSolution()
+    first_solution_s = None if whole_budget or not solved else solve_end - clock_start
     used = dict(setup.used or params)  # read back from the planner once, at its first set-up
     if solved and path is None:
         path = path_array(pdef.getSolutionPath())

@@ -181,6 +181,9 @@ class SolveClock:
 def resumer(planner, scene: Scene, cost, solving: SolveClock, *, clear_between: bool):
     """``resume`` for ``improve``: one more ``solve()`` of ``planner`` under a slice, timed by ``solving``."""
     ob, pdef = scene.ob, scene.pdef
+    # the (state count, length) of the solution last looked at: a slice that ends with the same
+    # path again (most do, once the planner has converged) is not read out, its cost is no better
+    last = [_fingerprint(pdef.getSolutionPath()) if pdef.hasExactSolution() else None]
 
     def resume(piece):
         condition = (
@@ -192,8 +195,18 @@ def resumer(planner, scene: Scene, cost, solving: SolveClock, *, clear_between: 
             pdef.clearSolutionPaths()
         status = status_of(ob, solving.solve(planner, condition))
         if status is Status.EXACT and pdef.hasExactSolution():
-            candidate = path_array(pdef.getSolutionPath())
+            solution = pdef.getSolutionPath()
+            seen = _fingerprint(solution)
+            if seen == last[0]:
+                return None
+            last[0] = seen
+            candidate = path_array(solution)
             return candidate, cost(candidate)
         return None
 
     return resume
+
+
+def _fingerprint(solution) -> tuple[int, float]:
+    """What tells an OMPL solution path from the last one read, without reading its states."""
+    return solution.getStateCount(), solution.length()

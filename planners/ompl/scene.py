@@ -51,11 +51,12 @@ from spherebench.world import World
 # The phases of a set-up and of a run, in order, as ``spherebench.planners.ompl.adapter.solve_here(phases=...)``
 # reports them.  The set-up (once per world and configuration in a process, ``setup_s``) is the checker
 # (with its check of the start and the goal), the OMPL scene and, for a planner kept between runs, the
-# planner and its ``setup()`` (its parameters set and read back).  A run starts at "start and goal checks";
-# "planner cleared or made" is ``clear()`` of a kept planner or a new planner object and its ``setup()``,
-# with the cost threshold; the run's phases up to "solve" make up ``first_solution_s``, "improvement" ends
-# with ``time_s`` (an anytime planner's resumed search; also the reading of the status) and "records" is
-# what follows (planner data, the result).  A run on a kept set-up reports the run's phases only.
+# planner and its ``setup()`` (its parameters set and read back).  A run starts at "start and goal checks"
+# (the planner was cleared or replaced before, off the clock); "planner cleared or made" is a new planner
+# object and its ``setup()`` for a planner made per run, and the cost threshold; the run's phases up to
+# "solve" make up ``first_solution_s``, "improvement" ends with ``time_s`` (an anytime planner's reading of
+# its status and its resumed search) and "records" is what follows (the status of a planner that stops at
+# its first path, the path, planner data, the result).  A run on a kept set-up reports the run's phases.
 SETUP_PHASES = (
     "checker",
     "state space and SpaceInformation",
