@@ -185,3 +185,20 @@ def test_a_replaced_planner_draws_nothing_for_its_path_while_it_is_built(world):
     for name in REPLACED_BETWEEN_RUNS:
         assert one[name] == other[name], name
     assert one["bkpiece1"] != other["bkpiece1"]
+
+
+@pytest.mark.parametrize(
+    ("where", "status", "checks"), [("start", Status.INVALID_START, 1), ("goal", Status.INVALID_GOAL, 2)]
+)
+def test_an_invalid_endpoint_is_answered_alike_on_a_kept_set_up(where, status, checks):
+    from conftest import make_world
+
+    ends = {"start": (-4.0, 1.0, 0.0), "goal": (4.0, -1.0, 2.0), where: (0.0, 0.0, 0.0)}
+    world = make_world(obstacles=[((0.0, 0.0, 0.0), 1.0)], check_points=False, **ends)
+    planner = make_planner("rrtconnect")
+    isolation.shutdown()
+    results = [planner.plan(Problem(world), Budget(5.0), seed=s) for s in (1, 2)]
+    assert [r.setup_s is not None for r in results] == [True, False]
+    # the same status, words and count of checks (the start, then the goal if the start is valid)
+    assert [(r.status, r.collision_checks) for r in results] == [(status, checks)] * 2
+    assert results[0].message == results[1].message and where in results[0].message
