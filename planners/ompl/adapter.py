@@ -436,11 +436,14 @@ def _solve_here(
         ou.RNG.setSeed(ompl_seed(seed))
     deadline = clock_start + budget.time_limit_s
     counts.points = counts.motions = counts.clearances = 0  # this run's checks only
-    # the two checks every planner makes before it plans (counted), on the set-up's floats
-    endpoints_valid = checker.point_valid_xyz(*setup.start) and checker.point_valid_xyz(*setup.goal)
+    # the checks every planner makes before it plans (counted), on the set-up's floats: the start,
+    # then the goal if the start is valid
+    start_valid = bool(checker.point_valid_xyz(*setup.start))
+    goal_valid = start_valid and bool(checker.point_valid_xyz(*setup.goal))
     clock.mark("start and goal checks")
-    if not endpoints_valid or scene is None:
-        status, message = invalid_endpoint(lambda p: bool(checker.point_valid_xyz(*map(float, p))), problem) or (
+    if not goal_valid or scene is None:
+        answers = iter((start_valid, goal_valid))  # what invalid_endpoint asks, in its order, answered above
+        status, message = invalid_endpoint(lambda _point: next(answers), problem) or (
             Status.ERROR,
             "internal error: valid endpoints, but no scene was built for them",
         )
