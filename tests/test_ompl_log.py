@@ -94,6 +94,7 @@ def document():
             params={"range": 2.0},
             graph_states=900,
             time_s=1.0,
+            setup_s=0.0003,  # this run built the set-up the next one kept
             cost_history=[[0.1, 13.0], [0.5, 12.0], [0.5, 12.0], [1.0, 11.7]],
         ),
         _record(
@@ -156,7 +157,8 @@ def test_statistics_script_reads_every_value_back(tmp_path, document):
         assert row["planner"] == record["planner"]
         # OMPL's meanings under OMPL's names, Spherebench's under its own
         assert row["time"] == (record["solve_time_s"] if record["solve_time_s"] is not None else record["time_s"])
-        assert row["setup_and_solve_time"] == record["time_s"]
+        assert row["run_time"] == record["time_s"]
+        assert row["setup_time"] == record.get("setup_s")
         assert row["solved"] == int(record["solved"])
         assert row["solution_length"] == record["path_length"]
         assert row["solution_clearance"] == record["mean_state_clearance"]
@@ -164,6 +166,7 @@ def test_statistics_script_reads_every_value_back(tmp_path, document):
         assert row["graph_states"] == record["graph_states"]
         assert row["expanded_states"] == record["expanded"]
         assert row["seed"] == record["seed"]
+    assert [row["setup_time"] for row in rows] == [None, None, 0.0003, None]
     assert [r["status"] for r in rows] == [6, 6, 6, 4]
     statuses = dict(db.execute("SELECT value, description FROM enums WHERE name = 'status'").fetchall())
     assert (statuses[6], statuses[4]) == ("Exact solution", "Timeout")
@@ -218,9 +221,11 @@ def test_real_benchmark_log_becomes_a_planner_arena_database(tmp_path):
     assert counts == {"astar": 2, "rrtstar": 2, "rrtconnect": 2}
     lengths = [row[0] for row in db.execute("SELECT solution_length FROM runs ORDER BY id")]
     assert lengths == [r["path_length"] for r in result.records]
-    times = db.execute("SELECT time, setup_and_solve_time, solution_clearance, minimum_clearance FROM runs ORDER BY id")
-    for (solve_time, total, mean_clearance, minimum), r in zip(times, result.records):
+    times = db.execute("SELECT time, run_time, setup_time, solution_clearance, minimum_clearance FROM runs ORDER BY id")
+    for (solve_time, total, setup, mean_clearance, minimum), r in zip(times, result.records):
         assert solve_time == pytest.approx(r["solve_time_s"]) and 0 < solve_time <= total == pytest.approx(r["time_s"])
+        # the OMPL planners' first run of the world built the set-up the second kept; the A* has none
+        assert (setup is not None) == (r["planner"] != "astar" and r["run"] == 0)
         assert minimum == pytest.approx(r["min_clearance"]) and mean_clearance >= minimum
     anytime = [r for r in result.records if r["cost_history"]]
     assert anytime, "RRT* should have recorded its best cost over time"

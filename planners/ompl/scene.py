@@ -49,23 +49,31 @@ from spherebench.planners.ompl.table import OBJECTIVES
 from spherebench.validity import ValidityChecker
 from spherebench.world import World, arena_bounds
 
-# The phases of one run, in order, as ``spherebench.planners.ompl.adapter.solve_here(phases=...)`` reports them.
-# The first eight end when the first solution exists (their sum is ``first_solution_s``),
-# "improvement" ends with ``time_s`` (an anytime planner's resumed search; also the reading
-# of the status) and "records" is what follows (planner data, the result).  "planner and its
-# setup" includes setting the cost threshold and the parameters, and reading them back.
-PHASES = (
+# The phases of a set-up and of a run, in order, as ``spherebench.planners.ompl.adapter.solve_here(phases=...)``
+# reports them.  The set-up (once per world and configuration in a process, ``setup_s``) is the checker
+# (with its check of the start and the goal), the OMPL scene and, for a planner kept between runs, the
+# planner and its ``setup()`` (its parameters set and read back).  A run starts at "start and goal checks"
+# (the planner was cleared or replaced before, off the clock); "planner cleared or made" is a new planner
+# object and its ``setup()`` for a planner made per run, and the cost threshold; the run's phases up to
+# "solve" make up ``first_solution_s``, "improvement" ends with ``time_s`` (an anytime planner's reading of
+# its status and its resumed search) and "records" is what follows (the status of a planner that stops at
+# its first path, the path, planner data, the result).  A run on a kept set-up reports the run's phases.
+SETUP_PHASES = (
     "checker",
-    "start and goal checks",
     "state space and SpaceInformation",
     "callback classes",
     "si.setup",
     "problem definition and objective",
     "planner and its setup",
+)
+RUN_PHASES = (
+    "start and goal checks",
+    "planner cleared or made",
     "solve",
     "improvement",
     "records",
 )
+PHASES = SETUP_PHASES + RUN_PHASES
 
 # validators(ob, si, checker) -> (state validity checker, motion validator)
 Validators = Callable[[Any, Any, ValidityChecker], tuple[Any, Any]]
@@ -142,7 +150,12 @@ def build_scene(
 
 def status_of(ob, planner_status) -> Status:
     """OMPL's ``PlannerStatus`` as the toolkit's ``Status`` (anything else: ``ERROR``)."""
-    code = planner_status.getStatus()
+    return _status_codes(ob).get(planner_status.getStatus(), Status.ERROR)
+
+
+@functools.cache
+def _status_codes(ob) -> dict[Any, Status]:
+    """OMPL's status codes to the toolkit's, built once per process (a run reads it after every ``solve()``)."""
     kinds = ob.PlannerStatus
     return {
         kinds.EXACT_SOLUTION: Status.EXACT,
@@ -151,7 +164,7 @@ def status_of(ob, planner_status) -> Status:
         kinds.INFEASIBLE: Status.INFEASIBLE,
         kinds.INVALID_START: Status.INVALID_START,
         kinds.INVALID_GOAL: Status.INVALID_GOAL,
-    }.get(code, Status.ERROR)
+    }
 
 
 def path_array(path) -> np.ndarray:

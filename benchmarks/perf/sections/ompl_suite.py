@@ -7,8 +7,11 @@ callbacks answer with numpy.  C++ side: ``ompl_rrtconnect.cpp`` over Debian's
 libompl-dev, with csrc/sphere_checker.c as its checker (the same code behind
 spherebench.validity), built here with g++ when the headers are present; warm
 (consecutive runs in one process) and cold (the first run of fresh processes).
-Both sides time the same span: from before the checker is built to the end
-of ``solve()``.  ``section`` runs it all on the suite's worlds, with the
+The warm sides time the same span: from before the checker is built to the end
+of ``solve()`` (the Python warm process builds a fresh set-up per run for it);
+as bench runs it, a worker keeps the set-up between runs, so that column is the
+run's own span.  ``overheads`` measures every OMPL planner's time outside
+``solve()`` on each world (issue 24's 30 us target).  ``section`` runs it all on the suite's worlds, with the
 phase-by-phase breakdown of one world (``spherebench.benchmarks.perf.sections.ompl_phases``).
 """
 
@@ -25,6 +28,10 @@ from spherebench.benchmarks.perf.options import Settings, say
 from spherebench.planner import Budget, Problem, make_planner
 from spherebench.world import World, load_world
 
+# the worlds the overhead is measured on: the six bundled worlds (worlds/)
+BUNDLED_WORLDS = ("single", "multi", "crowded", "cup", "pocket", "wall")
+# the time limit of the overhead runs (anytime planners use all of it, in 0.05 s slices)
+OVERHEAD_LIMIT_S = 0.25
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parents[1]
 SOURCE = HERE / "ompl_rrtconnect.cpp"
@@ -134,7 +141,10 @@ def run_harness(binary: Path, world: World, runs: int, seed: int = 1) -> list[di
 
 
 def python_isolated(world: World, runs: int) -> list[float]:
-    """first_solution_s of the toolkit's rrtconnect as bench runs it: reused workers (seeds 1..runs)."""
+    """first_solution_s of the toolkit's rrtconnect as bench runs it: reused workers (seeds 1..runs).
+
+    The workers keep the set-up between runs, so this span holds no set-up (the C++ side's does).
+    """
     planner = make_planner("rrtconnect")
     times = []
     for seed in range(1, runs + 1):
@@ -159,6 +169,29 @@ def phases(world_file: Path, runs: int) -> dict:
     """Where the time goes: spherebench.benchmarks.perf.sections.ompl_phases in its own process."""
     done = subprocess.run(
         [sys.executable, "-m", "spherebench.benchmarks.perf.sections.ompl_phases", str(world_file), str(runs)],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=ROOT,
+    )
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def overheads(world_file: Path, runs: int, time_limit_s: float) -> list[dict]:
+    """Every OMPL planner's time outside solve() on one world (ompl_phases ``overhead``, its own process)."""
+    from spherebench.planners.ompl.table import OMPL_PLANNERS
+
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "spherebench.benchmarks.perf.sections.ompl_phases",
+            "overhead",
+            str(world_file),
+            str(runs),
+            str(time_limit_s),
+            *OMPL_PLANNERS,
+        ],
         capture_output=True,
         text=True,
         check=True,
@@ -217,9 +250,16 @@ def section(settings: Settings, world_files: dict[str, Path]) -> dict:
         )
     say("  ompl: where the time goes (crowded)")
     breakdown = phases(world_files["crowded"], 10 if settings.quick else 40)
+    overhead = {}
+    for name in BUNDLED_WORLDS:  # issue 24's target is on the six bundled worlds
+        path = ROOT.parent / "worlds" / f"{name}.json"
+        say(f"  ompl: every planner's time outside solve() ({name})")
+        overhead[name] = overheads(path, 4 if settings.quick else 12, OVERHEAD_LIMIT_S)
     return {
         "cpp_harness": str(binary) if binary else None,
         "cpp_missing": why,
         "worlds": rows,
         "phases_crowded": breakdown,
+        "overhead_limit_s": OVERHEAD_LIMIT_S,
+        "overhead": overhead,
     }
