@@ -15,7 +15,12 @@ machine, in one process run:
    20 to 400 and of obstacle count from 10 to 10,000, with the cost of one
    motion check;
 4. OMPL RRTConnect's time to first solution from Python against the same
-   planner and checker in C++ (benchmarks/perf/ompl_rrtconnect.cpp).
+   planner and checker in C++ (benchmarks/perf/ompl_rrtconnect.cpp);
+5. Spherebench's planners against VAMP's vectorized RRT-Connect on the six
+   paper worlds, VAMP's paths re-checked exactly (when vamp can run here:
+   spherebench.benchmarks.perf.sections.vamp_headline);
+6. the compiled checker's motion-check cost and build from 100 to 100,000
+   spheres (spherebench.benchmarks.perf.sections.checker_scaling).
 
 It prints the ratios, and writes ``perf.json``, ``perf.png`` (log-log) and
 ``perf.log`` to ``--out``.  Absolute times are for orientation only: the
@@ -37,7 +42,7 @@ from pathlib import Path
 
 from spherebench.benchmarks.perf.arenas import PAPER_WORLDS, paper_sized, write_world
 from spherebench.benchmarks.perf.options import Settings, add_arguments, say
-from spherebench.benchmarks.perf.sections import alternatives, ompl_suite
+from spherebench.benchmarks.perf.sections import alternatives, checker_scaling, ompl_suite, vamp_headline
 from spherebench.benchmarks.perf.sections.astar_suite import end_to_end, scale, throughput
 from spherebench.benchmarks.perf.verdicts import report, targets
 
@@ -104,6 +109,12 @@ def run(settings: Settings) -> dict:
     if "ompl" in settings.sections:
         say("4. ompl")
         results["ompl"] = ompl_suite.section(settings, world_files)
+    if "vamp" in settings.sections:
+        say("5. vamp")
+        results["vamp"] = vamp_headline.section(settings)
+    if "checker_scaling" in settings.sections:
+        say("6. checker scaling")
+        results["checker_scaling"] = checker_scaling.section(settings)
     results["targets"] = targets(results)
     results["environment"]["load_average_at_end"] = list(os.getloadavg())
     results["elapsed_s"] = time.perf_counter() - started

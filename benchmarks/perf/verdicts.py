@@ -4,15 +4,17 @@
 (each figure, its goal, met or not): end-to-end ratio against the fastest
 alternative and crowded under 5 ms; at least 500,000 expansions per second;
 the big arena under 1 s and 1 GB with sub-logarithmic growth of the check
-cost; OMPL from Python within 5x of C++.  ``report`` writes the sections and
-the verdicts as the text of perf.log (also printed).
+cost; OMPL from Python within 5x of C++; and, from their own sections, the two
+goals against VAMP (``vamp_headline``) and the checker's growth to 100,000
+spheres (``checker_scaling``).  ``report`` writes the sections and the
+verdicts as the text of perf.log (also printed).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from spherebench.benchmarks.perf.sections import alternatives
+from spherebench.benchmarks.perf.sections import alternatives, checker_scaling, vamp_headline
 
 TARGET_END_TO_END_RATIO = 25.0
 TARGET_CROWDED_MS = 5.0
@@ -36,7 +38,8 @@ def targets(results: dict) -> dict:
             per_world.setdefault(row["world"], []).append(row)
         ratios: dict[str, dict[str, dict]] = {"astar": {}, "astar-w1": {}}
         for world, entries in per_world.items():
-            alts = [e for e in entries if e["method"] in alternatives.RUNNERS and e.get("total_s")]
+            # target 1 is about lattice planners: VAMP (sampling) is in the table, not in this ratio
+            alts = [e for e in entries if e["method"] in alternatives.LATTICE_RUNNERS and e.get("total_s")]
             if not alts:
                 continue
             fastest = min(alts, key=lambda e: e["total_s"])
@@ -91,6 +94,15 @@ def targets(results: dict) -> dict:
         found["4"]["max_isolated_vs_cpp_warm"] = max(w["isolated_vs_cpp_warm"] for w in worlds)
         found["4"]["met_warm"] = found["4"]["max_warm_vs_cpp_warm"] <= TARGET_OMPL_RATIO
         found["4"]["met_isolated"] = found["4"]["max_isolated_vs_cpp_warm"] <= TARGET_OMPL_RATIO
+    section = results.get("vamp")
+    if section and "worlds" in section:
+        found["5"] = {
+            row["world"]: {"fastest": row["fastest"]["met"], "shortest": row["shortest"]["met"]}
+            for row in section["worlds"]
+        }
+    section = results.get("checker_scaling")
+    if section:
+        found["6"] = {key: v["met"] for key, v in section["verdicts"].items()}
     return found
 
 
@@ -236,4 +248,9 @@ def report(results: dict) -> str:
                 f"{g['isolated_vs_cpp_cold']:.1f}x of C++'s own first run (geometric mean); "
                 f"numpy callbacks: {g['numpy_warm_vs_cpp_warm']:.1f}x"
             )
+        lines.append("")
+    if "vamp" in results:
+        lines.extend(vamp_headline.report_lines(results["vamp"]))
+    if "checker_scaling" in results:
+        lines.extend(checker_scaling.report_lines(results["checker_scaling"]))
     return "\n".join(lines) + "\n"

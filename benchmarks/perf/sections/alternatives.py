@@ -19,10 +19,16 @@ test of every edge: the comparison favours them.
   ``AStar`` (numba kernels; the first call in a process pays the JIT or
   cache load, reported apart as ``warmup_s``);
 * ``heapq``: a plain heapq A* checking each expanded node's 26 motions with
-  numpy against every obstacle (the exact rule, as spherebench.geometry).
+  numpy against every obstacle (the exact rule, as spherebench.geometry);
+* ``vamp``: not a lattice planner but the fast one a user would pick, VAMP's
+  vectorized RRT-Connect (``pip install vamp-planner``): its build is the
+  world turned into VAMP's environment and bounds, its search the wall time
+  of one ``rrtc`` call; its path is re-checked with the exact rule
+  (``extras["path_valid"]``).  Target 1 (against lattice planners) leaves it
+  out; ``spherebench.benchmarks.perf.sections.vamp_headline`` compares it properly.
 
-They are optional: installed by ``pip install '.[perf]'``; one that is not
-installed is reported as such.
+They are optional: installed by ``pip install '.[perf]'`` (VAMP apart, see
+docs/performance.md); one that is not installed is reported as such.
 """
 
 from __future__ import annotations
@@ -266,26 +272,69 @@ def run_heapq(world: World, step: float, *, time_limit_s: float = 60.0) -> Outco
     return Outcome("heapq", build_s=0.0, search_s=t1 - t0, solved=solved, expansions=expansions, note=note)
 
 
+# ------------------------------------------------------------------ VAMP's RRT-Connect
+
+
+def run_vamp(world: World, step: float) -> Outcome:
+    """VAMP's RRT-Connect once (``step`` unused: it samples, no lattice); its path re-checked exactly."""
+    import vamp
+
+    from spherebench.benchmarks.perf.sections.vamp_headline import RecheckTally, vamp_once, vamp_setup
+
+    t0 = time.perf_counter()
+    setup = vamp_setup(vamp, world)
+    build_s = time.perf_counter() - t0
+    vamp_once(setup, 0)  # untimed: first-call costs
+    run = vamp_once(setup, 1)
+    valid = RecheckTally().add(world, run["path"]) if run["solved"] else None
+    return Outcome(
+        "vamp",
+        build_s=build_s,
+        search_s=run["wall_s"],
+        solved=run["solved"],
+        note="RRT-Connect (sampling, not a lattice); not in target 1",
+        extras={"vamp_nanoseconds_s": run["solve_s"], "path_valid": valid},
+    )
+
+
 RUNNERS = {
     "networkx": run_networkx,
     "pathfinding3d": run_pathfinding3d,
     "python_motion_planning": run_python_motion_planning,
     "heapq": run_heapq,
+    "vamp": run_vamp,
 }
+
+LATTICE_RUNNERS = ("networkx", "pathfinding3d", "python_motion_planning", "heapq")
+"""The alternatives that plan on the A*'s lattice: the ones target 1 compares against."""
 
 PACKAGES = {
     "networkx": "networkx",
     "pathfinding3d": "pathfinding3d",
     "python_motion_planning": "python_motion_planning",
     "heapq": None,
+    "vamp": "vamp",
 }
 
 
 def available(method: str) -> bool:
-    """Is the package behind ``method`` installed?"""
+    """Is the package behind ``method`` installed (and, for VAMP, able to run on this processor)?"""
     package = PACKAGES[method]
     if package is None:
         return True
+    if method == "vamp":  # importing a build for another processor kills the process: ask a child
+        from spherebench.benchmarks.perf.sections.vamp_headline import vamp_status
+
+        return vamp_status()[0]
     import importlib.util
 
     return importlib.util.find_spec(package) is not None
+
+
+def missing_note(method: str) -> str:
+    """Why ``method`` is not run, in one line."""
+    if method == "vamp":
+        from spherebench.benchmarks.perf.sections.vamp_headline import vamp_status
+
+        return vamp_status()[1].replace("VAMP section skipped: ", "")
+    return "not installed: pip install '.[perf]'"

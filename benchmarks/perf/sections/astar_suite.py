@@ -78,7 +78,7 @@ def end_to_end(settings: Settings, world_files: dict[str, Path]) -> list[dict]:
                         "obstacles": len(world.obstacles),
                         "method": method,
                         "total_s": None,
-                        "note": "not installed: pip install '.[perf]'",
+                        "note": alternatives.missing_note(method),
                     }
                 )
                 continue
