@@ -59,3 +59,24 @@ def test_a_measurement_answers_and_the_report_names_every_verdict():
     assert all(v["growth"] == pytest.approx(1.0) and v["met"] for v in result["verdicts"].values())
     text = "\n".join(cs.report_lines(result))
     assert "surface/near_surface/long: 100k/1k x1.00" in text and "in 4 of 4 cases" in text
+
+
+@pytest.mark.skipif(not COMPILED, reason="the section measures the compiled checker")
+def test_the_broad_phase_load_tells_tested_from_touched_spheres():
+    from spherebench.validity import ValidityChecker
+    from spherebench.world import world_from_dict
+
+    # origin (0, 0, 0): the sphere at x = 1.2 (radius 0.5) touches the edge along +x (it reaches
+    # x = 0.7 < 1), the one at (30, 30, 30) no motion from the origin
+    world = world_from_dict(
+        {
+            "boundary": {"center": [0, 0, 0], "radius": 40},
+            "obstacles": [{"center": [1.2, 0, 0], "radius": 0.5}, {"center": [30, 30, 30], "radius": 0.5}],
+            "start": [0, 0, 0],
+            "goal": [-5, -5, -5],
+        }
+    )
+    checker = ValidityChecker(world)
+    load = cs.broad_phase_load(checker, world, np.zeros((1, 3)), np.random.default_rng(0))
+    assert load["short_needed"] == 1.0 and load["short_candidates"] >= 1.0
+    assert load["long_needed"] <= load["long_candidates"]

@@ -36,6 +36,7 @@ import time
 import numpy as np
 
 from spherebench.benchmarks.perf.arenas import sphere_arena
+from spherebench.geometry import segment_point_distances
 from spherebench.validity import ValidityChecker
 from spherebench.world import World, world_from_dict
 
@@ -178,6 +179,39 @@ def time_long(checker: ValidityChecker, origins: np.ndarray, rng, repeats: int) 
     return statistics.median(runs)
 
 
+def broad_phase_load(checker: ValidityChecker, world: World, origins: np.ndarray, rng, sample: int = 200) -> dict:
+    """Spheres the broad phase hands the narrow phase per call (its box's candidates) against those that matter.
+
+    ``short``: the union box of the 26 step-1 edges of an origin (what ``motions_valid_from``
+    gathers); ``long``: the box of one length-10 motion (what ``motion_valid_xyz`` gathers).
+    Needed: the spheres whose grown ball the motion(s) actually touch (exact segment distance),
+    which any exact checker must test; the rest is the broad phase's overhead.
+    """
+    from spherebench.planners.lattice.astar import DIRECTIONS
+
+    offsets = DIRECTIONS.astype(float)
+    grown = world.obstacle_radii + world.safety_rim
+    centres = world.obstacle_centers
+    found = {"short_candidates": [], "short_needed": [], "long_candidates": [], "long_needed": []}
+    for p in origins[:sample]:
+        targets = p + offsets
+        boxes = {"short": (targets.min(axis=0), targets.max(axis=0), targets)}
+        direction = rng.normal(size=3)
+        q = p + direction * LONG_MOTION / np.linalg.norm(direction)
+        boxes["long"] = (np.minimum(p, q), np.maximum(p, q), q[None, :])
+        for kind, (lo, hi, ends) in boxes.items():
+            near = np.asarray(checker.candidates(lo, hi), dtype=int)
+            found[f"{kind}_candidates"].append(len(near))
+            if len(near) == 0:
+                found[f"{kind}_needed"].append(0)
+                continue
+            touched = np.zeros(len(near), dtype=bool)
+            for end in ends:
+                touched |= segment_point_distances(p, end, centres[near]) <= grown[near]
+            found[f"{kind}_needed"].append(int(touched.sum()))
+    return {key: float(np.mean(values)) if values else 0.0 for key, values in found.items()}
+
+
 def measure(world: World, *, near_surface: bool, origins: int, repeats: int, seed: int = 3) -> dict:
     """Build time and memory, and per-motion times, of the compiled checker on ``world``."""
     before = resident_bytes()
@@ -203,12 +237,11 @@ def measure(world: World, *, near_surface: bool, origins: int, repeats: int, see
     if near_surface:
         places["near_surface"] = origins_near_surface(checker, rng, origins)
     for place, points in places.items():
-        candidates = [len(checker.candidates(p - 0.5, p + 0.5)) for p in points[:300]]
         row[place] = {
             "origins": len(points),
             "short_s": time_short(checker, points, repeats),
             "long_s": time_long(checker, points, rng, repeats),
-            "candidates_per_unit_box": float(np.mean(candidates)) if candidates else 0.0,
+            **broad_phase_load(checker, world, points, rng),
         }
     return row
 
@@ -256,9 +289,9 @@ def report_lines(result: dict) -> list[str]:
     ]
     lines.append(
         "| world | spheres | arena R | sphere r | cells/axis | build | build memory | where | short | long "
-        "| candidates in a unit box |"
+        "| spheres tested / touched: short (26 edges) | long |"
     )
-    lines.append("|---|---|---|---|---|---|---|---|---|---|---|")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for rows in result["families"].values():
         for r in rows:
             for place in ("anywhere", "near_surface"):
@@ -268,7 +301,9 @@ def report_lines(result: dict) -> list[str]:
                 lines.append(
                     f"| {r['world']} | {r['obstacles']} | {r['arena_radius']:.0f} | {r['sphere_radius_mean']:.2f} "
                     f"| {r['cells_per_axis']} | {r['build_s'] * 1e3:.1f} ms | {r['build_resident_mb']:.1f} MB "
-                    f"| {place} | {_ns(m['short_s'])} | {_ns(m['long_s'])} | {m['candidates_per_unit_box']:.1f} |"
+                    f"| {place} | {_ns(m['short_s'])} | {_ns(m['long_s'])} "
+                    f"| {m['short_candidates']:.1f} / {m['short_needed']:.1f} "
+                    f"| {m['long_candidates']:.1f} / {m['long_needed']:.1f} |"
                 )
     met = [k for k, v in result["verdicts"].items() if v["met"]]
     for key, v in result["verdicts"].items():
