@@ -42,6 +42,8 @@ with "Illegal instruction", which must not take the suite down with it.
 from __future__ import annotations
 
 import functools
+import json
+import os
 import signal
 import statistics
 import subprocess
@@ -270,9 +272,11 @@ class Ours:
             self.planner.plan(self.problem, Budget(10.0))
             wall_s = time.perf_counter() - t0
             exact = outcome == "exact"
-        else:
+        else:  # OMPL in this process, on a worker's code path (plan() would hand it to another process)
+            from spherebench.planners.ompl.adapter import solve_here
+
             t0 = time.perf_counter()
-            result = self.planner.plan(self.problem, Budget(10.0), seed=repetition + 1)
+            result = solve_here(self.planner, self.problem, Budget(10.0), seed=repetition + 1)
             wall_s = time.perf_counter() - t0
             path, solve_s, exact = result.path, result.solve_time_s, result.solved
         valid = bool(exact and path is not None and check_path(self.world, path).valid)
@@ -427,14 +431,35 @@ def section(settings, *, module: str = "vamp") -> dict:
     if not ok:
         say(f"  {note}")
         return {"skipped": note}
+    repeats = 20 if settings.quick else 200
+    # in a child that ends with os._exit: OMPL's objects made in-process cannot all be destroyed
+    root = Path(__file__).resolve().parents[3]
+    try:
+        done = subprocess.run(
+            [sys.executable, "-m", "spherebench.benchmarks.perf.sections.vamp_headline", module, str(repeats)],
+            stdout=subprocess.PIPE,  # its progress lines go to this process's stderr as they come
+            text=True,
+            timeout=3600,
+            cwd=root,
+        )
+    except subprocess.TimeoutExpired:
+        return {"skipped": "VAMP section stopped: it did not finish in an hour"}
+    if done.returncode:
+        return {"skipped": f"VAMP section failed with exit status {done.returncode} (its error is above)"}
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def measure_all(module: str, repeats: int, *, quick: bool) -> dict:
+    """Every paper world, measured in this process (the child of ``section``)."""
     import importlib
 
+    from spherebench.benchmarks.perf.options import say
+
     vamp = importlib.import_module(module)
-    repeats = 20 if settings.quick else 200
     rows = []
     for name in WORLDS:
         world = load_world(WORLDS_DIR / f"{name}.json")
-        reference, how = world_reference(world, time_limit_s=0.5 if settings.quick else 2.0)
+        reference, how = world_reference(world, time_limit_s=0.5 if quick else 2.0)
         say(f"  vamp: {name}, {repeats} interleaved repetitions")
         row = measure_world(vamp, world, repeats, reference=reference)
         row["reference_from"] = how
@@ -503,3 +528,15 @@ def report_lines(section_result: dict) -> list[str]:
         f"{section_result['met_shortest']} of {n} worlds"
     )
     return [*lines, ""]
+
+
+def main(argv: list[str]) -> None:
+    module, repeats = argv[0], int(argv[1])
+    result = measure_all(module, repeats, quick=repeats < 50)
+    sys.stdout.write(json.dumps(result, default=float) + "\n")
+    sys.stdout.flush()
+    os._exit(0)  # skip teardown: OMPL's objects (see ``section``)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
