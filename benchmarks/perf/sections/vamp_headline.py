@@ -21,7 +21,9 @@ The clocks, the same on both sides:
   OMPL's ``solve()`` calls, with the OMPL objects built before.
 * ``wall``: ``time.perf_counter`` around the whole Python call: VAMP's
   ``rrtc(...)`` (environment conversion and buffers included), and
-  Spherebench's ``planner.plan(...)`` (checker and OMPL objects built inside).
+  Spherebench's ``planner.plan(...)`` (checker and OMPL objects built inside;
+  for the lattice planners a second call in the same repetition, for
+  ``rrtconnect`` the same call, run in-process through ``solve_here``).
 
 The runs are interleaved (VAMP, then each of ours, repetition after
 repetition) so that the machine's noise falls on both sides alike; medians and
