@@ -258,3 +258,16 @@ def test_the_bounding_box_of_a_ball():
     low, high = vamp_headline.bounding_box(world)
     assert low == [-10.0] * 3 and high == [10.0] * 3
     assert math.isclose(vamp_headline.REFERENCE_SLACK, 0.005)
+
+
+def test_target_1_compares_with_lattice_alternatives_only():
+    from spherebench.benchmarks.perf.verdicts import targets
+
+    rows = [
+        {"world": "crowded", "method": "astar", "total_s": 0.001},
+        {"world": "crowded", "method": "astar-w1", "total_s": 0.002},
+        {"world": "crowded", "method": "heapq", "total_s": 0.5},
+        {"world": "crowded", "method": "vamp", "total_s": 0.0002},  # faster, but not a lattice planner
+    ]
+    got = targets({"end_to_end": rows})["1"]["ratios"]["astar"]["crowded"]
+    assert got["fastest"] == "heapq" and got["ratio"] == pytest.approx(500.0)
