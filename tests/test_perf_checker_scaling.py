@@ -10,7 +10,7 @@ import math
 import numpy as np
 import pytest
 
-from spherebench.benchmarks.perf.sections import checker_scaling as cs
+from spherebench.benchmarks.perf.sections.limits import checker_scaling as cs
 from spherebench.validity import COMPILED
 
 

@@ -16,8 +16,9 @@ import pytest
 from conftest import WORLDS
 
 from spherebench.benchmarks.perf.options import Settings
-from spherebench.benchmarks.perf.sections import alternatives, vamp_headline
-from spherebench.benchmarks.perf.sections.vamp_headline import (
+from spherebench.benchmarks.perf.sections import alternatives
+from spherebench.benchmarks.perf.sections.limits import vamp_headline
+from spherebench.benchmarks.perf.sections.limits.vamp_headline import (
     NOT_INSTALLED,
     RecheckTally,
     fastest_verdict,

@@ -315,28 +315,28 @@ MUTANTS: tuple[Mutant, ...] = (
     # ------------------------------------------------------------------ the speed suite's verdicts
     Mutant(
         "speed suite: as fast as VAMP counts as faster",
-        "benchmarks/perf/sections/vamp_headline.py",
+        "benchmarks/perf/sections/limits/vamp_headline.py",
         '"met": ratio < FASTEST_GOAL',
         '"met": ratio <= FASTEST_GOAL',
         ("tests/test_perf_vamp.py",),
     ),
     Mutant(
         "speed suite: a VAMP path failing the exact re-check is not counted",
-        "benchmarks/perf/sections/vamp_headline.py",
+        "benchmarks/perf/sections/limits/vamp_headline.py",
         "self.failed += 1",
         "pass",
         ("tests/test_perf_vamp.py",),
     ),
     Mutant(
         "speed suite: within 1% of the reference instead of 0.5%",
-        "benchmarks/perf/sections/vamp_headline.py",
+        "benchmarks/perf/sections/limits/vamp_headline.py",
         'r["length"] <= (1.0 + REFERENCE_SLACK) * reference',
         'r["length"] <= (1.0 + 2 * REFERENCE_SLACK) * reference',
         ("tests/test_perf_vamp.py",),
     ),
     Mutant(
         "speed suite: twice a logarithmic growth passes as logarithmic",
-        "benchmarks/perf/sections/checker_scaling.py",
+        "benchmarks/perf/sections/limits/checker_scaling.py",
         '"met": growth <= limit}',
         '"met": growth <= 2 * limit}',
         ("tests/test_perf_checker_scaling.py",),

@@ -18,9 +18,9 @@ machine, in one process run:
    planner and checker in C++ (benchmarks/perf/ompl_rrtconnect.cpp);
 5. Spherebench's planners against VAMP's vectorized RRT-Connect on the six
    paper worlds, VAMP's paths re-checked exactly (when vamp can run here:
-   spherebench.benchmarks.perf.sections.vamp_headline);
+   spherebench.benchmarks.perf.sections.limits.vamp_headline);
 6. the compiled checker's motion-check cost and build from 100 to 100,000
-   spheres (spherebench.benchmarks.perf.sections.checker_scaling).
+   spheres (spherebench.benchmarks.perf.sections.limits.checker_scaling).
 
 It prints the ratios, and writes ``perf.json``, ``perf.png`` (log-log) and
 ``perf.log`` to ``--out``.  Absolute times are for orientation only: the
@@ -42,8 +42,9 @@ from pathlib import Path
 
 from spherebench.benchmarks.perf.arenas import PAPER_WORLDS, paper_sized, write_world
 from spherebench.benchmarks.perf.options import Settings, add_arguments, say
-from spherebench.benchmarks.perf.sections import alternatives, checker_scaling, ompl_suite, vamp_headline
+from spherebench.benchmarks.perf.sections import alternatives, ompl_suite
 from spherebench.benchmarks.perf.sections.astar_suite import end_to_end, scale, throughput
+from spherebench.benchmarks.perf.sections.limits import checker_scaling, vamp_headline
 from spherebench.benchmarks.perf.verdicts import report, targets
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -14,7 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from spherebench.benchmarks.perf.sections import alternatives, checker_scaling, vamp_headline
+from spherebench.benchmarks.perf.sections import alternatives
+from spherebench.benchmarks.perf.sections.limits import checker_scaling, vamp_headline
 
 TARGET_END_TO_END_RATIO = 25.0
 TARGET_CROWDED_MS = 5.0

@@ -25,7 +25,7 @@ test of every edge: the comparison favours them.
   world turned into VAMP's environment and bounds, its search the wall time
   of one ``rrtc`` call; its path is re-checked with the exact rule
   (``extras["path_valid"]``).  Target 1 (against lattice planners) leaves it
-  out; ``spherebench.benchmarks.perf.sections.vamp_headline`` compares it properly.
+  out; ``spherebench.benchmarks.perf.sections.limits.vamp_headline`` compares it properly.
 
 They are optional: installed by ``pip install '.[perf]'`` (VAMP apart, see
 docs/performance.md); one that is not installed is reported as such.
@@ -279,7 +279,7 @@ def run_vamp(world: World, step: float) -> Outcome:
     """VAMP's RRT-Connect once (``step`` unused: it samples, no lattice); its path re-checked exactly."""
     import vamp
 
-    from spherebench.benchmarks.perf.sections.vamp_headline import RecheckTally, vamp_once, vamp_setup
+    from spherebench.benchmarks.perf.sections.limits.vamp_headline import RecheckTally, vamp_once, vamp_setup
 
     t0 = time.perf_counter()
     setup = vamp_setup(vamp, world)
@@ -323,7 +323,7 @@ def available(method: str) -> bool:
     if package is None:
         return True
     if method == "vamp":  # importing a build for another processor kills the process: ask a child
-        from spherebench.benchmarks.perf.sections.vamp_headline import vamp_status
+        from spherebench.benchmarks.perf.sections.limits.vamp_headline import vamp_status
 
         return vamp_status()[0]
     import importlib.util
@@ -334,7 +334,7 @@ def available(method: str) -> bool:
 def missing_note(method: str) -> str:
     """Why ``method`` is not run, in one line."""
     if method == "vamp":
-        from spherebench.benchmarks.perf.sections.vamp_headline import vamp_status
+        from spherebench.benchmarks.perf.sections.limits.vamp_headline import vamp_status
 
         return vamp_status()[1].replace("VAMP section skipped: ", "")
     return "not installed: pip install '.[perf]'"

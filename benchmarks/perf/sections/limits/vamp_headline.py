@@ -62,7 +62,7 @@ from spherebench.planner import Budget, Problem, make_planner
 from spherebench.validity import ValidityChecker
 from spherebench.world import World, load_world
 
-WORLDS_DIR = Path(__file__).resolve().parents[3] / "worlds"
+WORLDS_DIR = Path(__file__).resolve().parents[4] / "worlds"
 WORLDS = ("single", "multi", "crowded", "cup", "pocket", "wall")
 LATTICE_PLANNERS = ("astar", "astar-w1", "astar-sc", "thetastar-sc")
 OURS = (*LATTICE_PLANNERS, "rrtconnect")
@@ -435,10 +435,10 @@ def section(settings, *, module: str = "vamp") -> dict:
         return {"skipped": note}
     repeats = 20 if settings.quick else 200
     # in a child that ends with os._exit: OMPL's objects made in-process cannot all be destroyed
-    root = Path(__file__).resolve().parents[3]
+    root = Path(__file__).resolve().parents[4]
     try:
         done = subprocess.run(
-            [sys.executable, "-m", "spherebench.benchmarks.perf.sections.vamp_headline", module, str(repeats)],
+            [sys.executable, "-m", "spherebench.benchmarks.perf.sections.limits.vamp_headline", module, str(repeats)],
             stdout=subprocess.PIPE,  # its progress lines go to this process's stderr as they come
             text=True,
             timeout=3600,
