@@ -36,7 +36,21 @@ EXIT_STATUSES = {
 BAD_INPUT, CANNOT_RUN, INTERRUPTED = 2, 1, 130
 
 # subcommand modules, in the order ``bench --help`` lists them
-COMMANDS = ("run", "planners", "worlds", "generate", "reference", "paper", "report", "export", "plot", "perf")
+COMMANDS = (
+    "run",
+    "planners",
+    "worlds",
+    "generate",
+    "reference",
+    "paper",
+    "report",
+    "export",
+    "plot",
+    "import",
+    "perf",
+)
+# the module of a subcommand whose name is a Python keyword
+MODULES = {"import": "importing"}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -86,7 +100,7 @@ def build_parser() -> _Parser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     subparsers.required = True
     for name in COMMANDS:
-        module = importlib.import_module(f"spherebench.benchmarks.commands.{name}")
+        module = importlib.import_module(f"spherebench.benchmarks.commands.{MODULES.get(name, name)}")
         module.add_parser(subparsers)
     parser.commands = subparsers.choices
     return parser

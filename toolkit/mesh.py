@@ -1,6 +1,7 @@
 """A world and its planned paths as one 3D scene, written as glTF, OBJ, STL or PLY.
 
-This is the only module that imports ``trimesh``.  The scene holds:
+This is the only module that imports ``trimesh``: it also reads the meshes ``bench import`` turns
+into worlds (``read_geometry``).  The scene holds:
 
 * the boundary sphere, translucent and double-sided (you look through it);
 * each obstacle, and optionally its rim shell (the obstacle grown by the
@@ -440,3 +441,34 @@ def write_mesh(
 def load_scene(data: bytes, file_format: str = ".glb") -> trimesh.Scene:
     """Read a written scene back (for checks): a ``trimesh.Scene`` with its node names."""
     return cast(trimesh.Scene, trimesh.load(io.BytesIO(data), file_type=file_format.lstrip("."), force="scene"))
+
+
+# --------------------------------------------------------------------------- reading (bench import)
+
+
+def read_geometry(path: str | Path) -> tuple[np.ndarray, np.ndarray | None]:
+    """The vertices (n, 3) and triangles (m, 3) of the mesh in ``path``, or (points, None) for a PLY
+    without faces; a scene's meshes are placed by their node transforms and joined.
+
+    UsageError (one line, naming the file) for a file trimesh cannot read or one with nothing in it.
+    Vertices are returned as read (``process=False``): nothing merged, nothing non-finite dropped.
+    """
+    path = Path(path)
+    try:
+        loaded = trimesh.load(str(path), file_type=path.suffix.lower().lstrip("."), process=False)
+    except Exception as error:  # trimesh raises many kinds (ValueError, KeyError, struct.error...) for bad files
+        text = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise UsageError(f"{path}: cannot read as a mesh: {text[:200]}") from None
+    if isinstance(loaded, trimesh.Scene):
+        geometry = [g for g in loaded.dump() if isinstance(g, trimesh.Trimesh | trimesh.PointCloud)]
+        meshes = [g for g in geometry if isinstance(g, trimesh.Trimesh) and len(g.faces)]
+        if meshes:
+            loaded = trimesh.util.concatenate(meshes) if len(meshes) > 1 else meshes[0]
+        elif geometry:
+            loaded = trimesh.PointCloud(np.concatenate([np.asarray(g.vertices) for g in geometry]))
+        else:
+            raise UsageError(f"{path}: the file holds no mesh and no points")
+    if isinstance(loaded, trimesh.Trimesh) and len(loaded.faces):
+        return np.asarray(loaded.vertices, dtype=float), np.asarray(loaded.faces, dtype=np.int64)
+    vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=float).reshape(-1, 3)
+    return vertices, None

@@ -53,6 +53,7 @@ TOP_LEVEL_KEYS = (
     "planners",
     "generator",
     "reference",
+    "source",
 )
 BOUNDARY_KEYS = ("center", "radius")
 OBSTACLE_KEYS = ("center", "radius", "name")
@@ -62,6 +63,9 @@ GENERATOR_KEYS = ("family", "params", "seed", "index", "solvable")
 GENERATOR_OPTIONAL_KEYS = ("proof",)
 # the shortest valid path ``bench reference`` found (docs/world-format.md): an upper bound on the true one
 REFERENCE_KEYS = ("length", "planner", "time_limit_s", "date")
+# where ``bench import`` made the world from (docs/import.md): the file, its digest, the cover's settings and results
+SOURCE_KEYS = ("file", "sha256", "kind", "resolution", "noise", "bounds", "counts", "bound")
+SOURCE_KINDS = ("mesh", "cloud")
 
 
 @dataclass(frozen=True)
@@ -96,6 +100,7 @@ class World:
     planners: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
     generator: Mapping[str, Any] | None = None
     reference: Mapping[str, Any] | None = None
+    source: Mapping[str, Any] | None = None
 
     @cached_property
     def obstacle_centers(self) -> np.ndarray:
@@ -131,6 +136,8 @@ class World:
             data["generator"] = {**self.generator, "params": dict(self.generator["params"])}
         if self.reference is not None:
             data["reference"] = dict(self.reference)
+        if self.source is not None:
+            data["source"] = json.loads(json.dumps(self.source))  # a deep copy of plain JSON data
         return data
 
     def __getstate__(self):
@@ -257,6 +264,7 @@ def world_from_dict(
         raise where.error("planners", "must be an object mapping planner names to parameter objects")
     generator = _generator(data["generator"], where) if "generator" in data else None
     reference = _reference(data["reference"], where) if "reference" in data else None
+    source_record = _source(data["source"], where) if "source" in data else None
 
     world = World(
         boundary=boundary,
@@ -270,6 +278,7 @@ def world_from_dict(
         planners={k: dict(v) for k, v in planners.items()},
         generator=generator,
         reference=reference,
+        source=source_record,
     )
     if check_points:
         for field_name in ("start", "goal"):
@@ -449,6 +458,43 @@ def _reference(value: Any, where: _Where) -> dict[str, Any]:
         "planner": value["planner"],
         "time_limit_s": _positive(value["time_limit_s"], where, "reference.time_limit_s"),
         "date": value["date"],
+    }
+
+
+def _source(value: Any, where: _Where) -> dict[str, Any]:
+    """The ``source`` record of an imported world: the file, its SHA-256, how it was covered and what came out."""
+    if not isinstance(value, dict):
+        raise where.error("source", f"must be an object with {', '.join(SOURCE_KEYS)}, got {_kind(value)}")
+    _refuse_unknown_keys(value, SOURCE_KEYS, where, "source.")
+    for key in SOURCE_KEYS:
+        _required(value, key, where, "source.")
+    if not isinstance(value["file"], str) or not value["file"].strip():
+        raise where.error("source.file", f"must be a non-empty string, got {_kind(value['file'])}")
+    _plain_text(value["file"], where, "source.file")
+    digest = value["sha256"]
+    if not (isinstance(digest, str) and len(digest) == 64 and all(c in "0123456789abcdef" for c in digest)):
+        raise where.error("source.sha256", f"must be 64 lower-case hexadecimal digits, got {_kind(digest)}")
+    if value["kind"] not in SOURCE_KINDS:
+        raise where.error("source.kind", f"must be one of {', '.join(SOURCE_KINDS)}, got {_kind(value['kind'])}")
+    noise = _number(value["noise"], where, "source.noise")
+    if noise < 0:
+        raise where.error("source.noise", f"must be >= 0, got {noise!r}")
+    bounds = value["bounds"]
+    if not isinstance(bounds, dict) or sorted(bounds) != ["max", "min"]:
+        raise where.error("source.bounds", f"must be an object with min and max, got {_kind(bounds)}")
+    low, high = _point(bounds["min"], where, "source.bounds.min"), _point(bounds["max"], where, "source.bounds.max")
+    counts = value["counts"]
+    if not isinstance(counts, dict) or not counts:
+        raise where.error("source.counts", f"must be an object of whole numbers, got {_kind(counts)}")
+    return {
+        "file": value["file"],
+        "sha256": digest,
+        "kind": value["kind"],
+        "resolution": _positive(value["resolution"], where, "source.resolution"),
+        "noise": noise,
+        "bounds": {"min": list(low), "max": list(high)},
+        "counts": {str(k): _whole(v, where, f"source.counts.{k}") for k, v in counts.items()},
+        "bound": _number(value["bound"], where, "source.bound"),
     }
 
 
