@@ -45,7 +45,7 @@ FINE = 4  # voxel balls of radius resolution / (2 FINE): their merges can reach 
 LEVELS = 3  # the largest merge cell is 2**LEVELS voxels on a side (about 1.5 resolution)
 SLACK = 1e-9  # relative inflation of every radius, for rounding (see the module docstring)
 MAX_SPHERES = 250_000  # as many obstacles as a world file may hold (spherebench.world.MAX_OBSTACLES)
-MAX_PIECES = 20_000_000  # triangle pieces (after cutting triangles to the voxel size) one import may make
+MAX_COLUMNS = 30_000_000  # voxel columns one import may sweep (about 3 voxels each; a minute or two of work)
 MAX_POINTS = 50_000_000
 MAX_GRID = 2**21  # voxels along one axis (the packed voxel key has 21 bits per axis)
 CHUNK = 250_000  # triangle pieces handled at once (memory)
@@ -221,14 +221,6 @@ def _keep_nearest(keys: np.ndarray, distances: np.ndarray, nearest: np.ndarray):
     first = np.ones(len(keys), dtype=bool)
     first[1:] = keys[1:] != keys[:-1]
     return keys[first], distances[first], nearest[first]
-
-
-def piece_count(triangles: np.ndarray, side: float) -> int:
-    """How many pieces cutting every triangle into quarters until its edges are at most ``side`` makes."""
-    longest = _longest_edges(triangles)
-    with np.errstate(divide="ignore"):
-        cuts = np.ceil(np.log2(np.maximum(longest / side, 1.0)))
-    return int(np.sum(4.0 ** np.maximum(cuts, 0)))
 
 
 def _longest_edges(triangles: np.ndarray) -> np.ndarray:
@@ -410,14 +402,14 @@ def cover_triangles(triangles, resolution: float) -> Cover:
     low, high = triangles.reshape(-1, 3).min(axis=0), triangles.reshape(-1, 3).max(axis=0)
     side = voxel_side(resolution)
     _check_grid(low, high, side, resolution)
-    pieces = piece_count(triangles, side)
-    if pieces > MAX_PIECES:
-        raise UsageError(
-            f"--resolution {resolution:g}: the triangles would be cut into {pieces} pieces of voxel size {side:.3g}, "
-            f"more than the cap of {MAX_PIECES}; a coarser resolution (about "
-            f"{resolution * math.sqrt(pieces / MAX_PIECES):.3g}) fits"
-        )
     origin = _grid_origin(low, side)
+    columns = int(column_counts(triangles, origin, side).sum())
+    if columns > MAX_COLUMNS:
+        raise UsageError(
+            f"--resolution {resolution:g}: the surface spans {columns} columns of voxels of side {side:.3g}, more than "
+            f"the cap of {MAX_COLUMNS}; a coarser resolution (about "
+            f"{resolution * math.sqrt(columns / MAX_COLUMNS):.3g}) fits"
+        )
     keys, _, nearest = _triangle_voxels(triangles, origin, side)
     baseline_side = side * FINE
     baseline = len(_triangle_voxels(triangles, _grid_origin(low, baseline_side), baseline_side)[0])
