@@ -29,7 +29,8 @@ from spherebench.world import load_world, world_from_dict
 
 def box(low, high) -> trimesh.Trimesh:
     low, high = np.asarray(low, float), np.asarray(high, float)
-    return trimesh.creation.box(extents=high - low, transform=trimesh.transformations.translation_matrix((low + high) / 2))
+    place = trimesh.transformations.translation_matrix((low + high) / 2)
+    return trimesh.creation.box(extents=high - low, transform=place)
 
 
 def room() -> trimesh.Trimesh:
@@ -80,8 +81,8 @@ def terrain() -> trimesh.Trimesh:
 # name: (mesh, start, goal, resolution, rim)
 SCENES = {
     "room": (room, [1, 1, 1], [5, 3, 1], 0.25, 0.1),
-    "holed_box": (holed_box, [0, 0, 0], [4, 0, 0], 0.2, 0.05),
-    "torus": (torus, [0, 0, 1.5], [0, 0, -1.5], 0.2, 0.1),
+    "holed_box": (holed_box, [0, 0, 0], [2.9, 0, 0], 0.2, 0.05),
+    "torus": (torus, [0, 0, 1.2], [0, 0, -1.2], 0.2, 0.1),
     "terrain": (terrain, [0.5, 0.5, 1.6], [7.5, 7.5, 1.6], 0.25, 0.1),
 }
 
@@ -134,6 +135,10 @@ def test_a_mesh_cover_holds_every_surface_point_and_stays_within_the_resolution(
     samples, _ = trimesh.sample.sample_surface(mesh, 20_000, seed=1)
     samples = np.concatenate([samples, mesh.vertices])
     assert inside_some_sphere(samples, cover.centers, cover.radii).all()
+    # and before merging: the voxel each sample falls in (voxel k spans origin + k h to origin + (k + 1) h) was kept
+    voxel = np.floor((samples - cover.origin) / cover.voxel).astype(np.int64)
+    kept = {tuple(k) for k in ((cover.fine_centers - cover.origin) / cover.voxel - 0.5).round().astype(np.int64)}
+    assert {tuple(k) for k in voxel} <= kept
     # tight: points of the spheres, their surfaces and insides, are within the resolution of the mesh, and
     # within the bound the cover claims
     probe = points_in_spheres(cover.centers, cover.radii, 4)
@@ -222,6 +227,8 @@ def import_scene(tmp_path, scene: str, arena: str, suffix: str = ".obj"):
         str(rim),
         "--arena",
         arena,
+        "--margin",
+        "1",
     )
     assert done.returncode == 0, done.stderr
     return mesh, out, done.stdout
@@ -231,7 +238,7 @@ def load_or_skip(path):
     try:
         return load_world(path)
     except WorldError as error:
-        if "boundary" in str(error):
+        if "boundary.min: unknown key" in str(error):
             pytest.skip(f"the loader does not read box arenas yet (the box-arenas branch adds them): {error}")
         raise
 
@@ -257,7 +264,10 @@ def test_paths_planned_in_an_imported_world_keep_the_rim_from_the_mesh_itself(tm
     source = json.loads(out.read_text())["source"]
     assert source["kind"] == "mesh" and source["counts"]["triangles"] == len(mesh.faces)
     assert source["counts"]["spheres"] == len(world.obstacles) and source["bound"] <= SCENES[scene][3]
-    rim = world.safety_rim
+    samples, _ = trimesh.sample.sample_surface(mesh, 20_000, seed=7)
+    assert inside_some_sphere(samples, world.obstacle_centers, world.obstacle_radii).all()
+    rim = SCENES[scene][4]
+    assert world.safety_rim == rim
     spacing = rim / 20
     for planner, params in (("astar", {"step": 0.1}), ("rrtconnect", {})):
         result = make_planner(planner, **params).plan(Problem(world), Budget(20.0), seed=1)
