@@ -55,6 +55,7 @@ from spherebench.palette import (
     GOAL_COLOR,
     OBSTACLE_COLOR,
     RIM_COLOR,
+    SOURCE_MESH_COLOR,
     START_COLOR,
     UNSENSED_OBSTACLE_COLOR,
     config_colors,
@@ -211,12 +212,18 @@ class ScenePart:
 
 
 def scene_parts(
-    world: World, records: Iterable[dict[str, Any]] = (), *, rim_shells: bool = False, tube_radius: float | None = None
+    world: World,
+    records: Iterable[dict[str, Any]] = (),
+    *,
+    rim_shells: bool = False,
+    tube_radius: float | None = None,
+    source_triangles: np.ndarray | None = None,
 ) -> list[ScenePart]:
     """Every piece of ``world``'s scene, paths from the solved ``records`` of this world.
 
     records : contract run records (``world``, ``planner``, ``run``, ``path``);
     those of other worlds and unsolved ones (``path`` null) are left out.
+    source_triangles : (m, 3, 3), the mesh the world was imported from: a piece named ``source mesh``.
     """
     scale = world.boundary.radius
     radius = TUBE_RADIUS_FRACTION * scale if tube_radius is None else float(tube_radius)
@@ -248,6 +255,11 @@ def scene_parts(
                     double_sided=True,
                 )
             )
+    if source_triangles is not None:
+        corners = np.asarray(source_triangles, dtype=float).reshape(-1, 3)
+        faces = np.arange(len(corners)).reshape(-1, 3)
+        mesh = trimesh.Trimesh(corners, faces, vertex_normals=_smooth_normals(corners, faces), process=False)
+        parts.append(ScenePart("source mesh", mesh, SOURCE_MESH_COLOR, root, double_sided=True))
     marker = MARKER_RADIUS_FRACTION * scale
     parts.append(ScenePart("start", sphere_mesh(world.start, marker, 2), START_COLOR, root))
     parts.append(ScenePart("goal", sphere_mesh(world.goal, marker, 2), GOAL_COLOR, root))
@@ -416,12 +428,15 @@ def scene_bytes(
     file_format: str = ".glb",
     rim_shells: bool = False,
     tube_radius: float | None = None,
+    source_triangles: np.ndarray | None = None,
 ) -> bytes:
     """The scene encoded in ``file_format`` (a key of ``EXPORTERS``)."""
     if file_format not in EXPORTERS:
         hint = did_you_mean(file_format, EXPORTERS)
         raise UsageError(f"unknown mesh format {file_format!r}{hint}; use one of {', '.join(EXPORTERS)}")
-    parts = scene_parts(world, records, rim_shells=rim_shells, tube_radius=tube_radius)
+    parts = scene_parts(
+        world, records, rim_shells=rim_shells, tube_radius=tube_radius, source_triangles=source_triangles
+    )
     return EXPORTERS[file_format](parts, root_node(world.name))
 
 
@@ -432,9 +447,17 @@ def write_mesh(
     *,
     rim_shells: bool = False,
     tube_radius: float | None = None,
+    source_triangles: np.ndarray | None = None,
 ) -> None:
     """Write the scene to ``path``, its format from the extension, atomically."""
-    data = scene_bytes(world, records, file_format=mesh_format(path), rim_shells=rim_shells, tube_radius=tube_radius)
+    data = scene_bytes(
+        world,
+        records,
+        file_format=mesh_format(path),
+        rim_shells=rim_shells,
+        tube_radius=tube_radius,
+        source_triangles=source_triangles,
+    )
     write_atomic(path, data)
 
 

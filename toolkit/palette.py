@@ -81,6 +81,7 @@ PLANNER_PALETTE = tuple(
 START_COLOR = _hex("#009E73")
 GOAL_COLOR = _hex("#D55E00")
 OBSTACLE_COLOR = _hex("#8F8F8F")
+SOURCE_MESH_COLOR = _hex("#CC79A7", 0.7)  # the mesh an imported world was made from (bench export --source-mesh)
 RIM_COLOR = _hex("#C8C8C8", 0.25)  # translucent: the obstacle shows through its rim shell
 BOUNDARY_COLOR = _hex("#9EC3E6", 0.12)  # translucent: everything inside shows through
 # an obstacle no sensing run (bench run --sensing) ever learnt of: the same grey, faint

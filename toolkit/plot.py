@@ -54,6 +54,7 @@ from spherebench.palette import (
     BOUNDARY_COLOR,
     GOAL_COLOR,
     OBSTACLE_COLOR,
+    SOURCE_MESH_COLOR,
     START_COLOR,
     config_colors,
     config_styles,
@@ -269,24 +270,59 @@ def world_figure(
     size_in: float | None = None,
     dpi: float = DPI,
     title: str | None = None,
+    source_triangles: np.ndarray | None = None,
+    source_name: str = "source mesh",
 ) -> Figure:
     """One world in 3D with the paths of its solved ``records`` (if any).
 
     size : (width, height) in pixels at ``dpi`` (default ``WORLD_SIZE``); ``size_in``: a square of
-    that many inches instead.
+    that many inches instead.  ``source_triangles`` (m, 3, 3): the mesh the world was imported from,
+    drawn with the same paths in a panel of its own left of the spheres (twice as wide a picture).
     """
     records = list(records)
     width_in, height_in = (size_in, size_in) if size_in is not None else _inches(size or WORLD_SIZE, dpi)
+    if source_triangles is not None and size is None and size_in is None:
+        width_in *= 2
     figure = _new_figure(width_in, height_in, dpi, layout="constrained")
     engine = figure.get_layout_engine()
     assert isinstance(engine, ConstrainedLayoutEngine)
     engine.set(w_pad=AXIS_LABEL_ROOM_IN, h_pad=AXIS_LABEL_ROOM_IN)
-    axes = figure.add_subplot(projection="3d")
     colors = config_colors(r for r in records if r.get("world", world.name) == world.name)
+    if source_triangles is None:
+        axes = figure.add_subplot(projection="3d")
+    else:
+        mesh_axes = figure.add_subplot(1, 2, 1, projection="3d")
+        axes = figure.add_subplot(1, 2, 2, projection="3d")
     drawn = draw_world(axes, world, records, colors=colors)
     axes.set_title(world.name if title is None else title, fontsize=TITLE_FONT)
+    if source_triangles is not None:
+        draw_source_mesh(mesh_axes, np.asarray(source_triangles, dtype=float), world, records, colors, axes)
+        mesh_axes.set_title(f"{source_name}: {len(source_triangles)} triangles", fontsize=TITLE_FONT)
     _outside_legend(figure, drawn, colors, "outside right upper")
     return figure
+
+
+def draw_source_mesh(axes, triangles: np.ndarray, world: World, records, colors, beside) -> None:
+    """The mesh a world was imported from, its solved paths, start and goal, in the view and limits of ``beside``."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    axes.add_collection3d(
+        Poly3DCollection(triangles, facecolor=SOURCE_MESH_COLOR[:3], alpha=SOURCE_MESH_COLOR[3], edgecolor="none")
+    )
+    for record in by_config([r for r in records if r.get("world", world.name) == world.name]):
+        if record.get("path"):
+            path = np.asarray(record["path"], dtype=float).reshape(-1, 3)
+            axes.plot(path[:, 0], path[:, 1], path[:, 2], color=colors[record["planner"]], linewidth=1.4)
+    for point, color, marker in ((world.start, START_COLOR, "o"), (world.goal, GOAL_COLOR, "*")):
+        axes.scatter(*([c] for c in point), color=color, marker=marker, s=60, depthshade=False, edgecolors="black")
+    axes.set_xlim(beside.get_xlim())
+    axes.set_ylim(beside.get_ylim())
+    axes.set_zlim(beside.get_zlim())
+    axes.set_box_aspect((1, 1, 1))
+    for setter, getter in ((axes.set_xticks, beside.get_xticks), (axes.set_yticks, beside.get_yticks)):
+        setter(getter())
+    axes.set_zticks(beside.get_zticks())
+    axes.tick_params(labelsize=TICK_FONT - 1)
 
 
 def _inches(size: tuple[int, int], dpi: float) -> tuple[float, float]:
@@ -301,10 +337,16 @@ def write_world_picture(
     size: tuple[int, int] | None = None,
     size_in: float | None = None,
     dpi: float = DPI,
+    source_triangles: np.ndarray | None = None,
+    source_name: str = "source mesh",
 ) -> None:
-    """The picture of one world (e.g. for worlds/README.md), format from the extension."""
+    """The picture of one world (e.g. for worlds/README.md), format from the extension; with
+    ``source_triangles``, the mesh it was imported from beside it."""
     plot_format(path)
-    write_figure(path, world_figure(world, records, size=size, size_in=size_in, dpi=dpi))
+    figure = world_figure(
+        world, records, size=size, size_in=size_in, dpi=dpi, source_triangles=source_triangles, source_name=source_name
+    )
+    write_figure(path, figure)
 
 
 # --------------------------------------------------------------------------- benchmark panels

@@ -13,12 +13,13 @@ name) are drawn in; without, the world alone.
 from __future__ import annotations
 
 import argparse
+import warnings
 from pathlib import Path
 
 from spherebench.benchmarks.commands import arguments as options
 from spherebench.benchmarks.results import ompl_log
 from spherebench.benchmarks.results.load import load_results
-from spherebench.errors import UsageError, did_you_mean
+from spherebench.errors import SpherebenchWarning, UsageError, did_you_mean
 from spherebench.files import check_writable
 from spherebench.world import load_world, resolve_world
 
@@ -61,7 +62,37 @@ def add_parser(subparsers) -> None:
         metavar="LENGTH",
         help="meshes: radius of the path tubes (default 1%% of the boundary radius)",
     )
+    parser.add_argument(
+        "--source-mesh",
+        metavar="FILE",
+        default=None,
+        help="pictures and meshes: also draw the mesh an imported world was made from (bench import), the "
+        "picture's left panel; warns when its SHA-256 is not the one the world's source records",
+    )
     parser.set_defaults(handler=main)
+
+
+def source_mesh(path: str, world):
+    """The triangles of the mesh in ``path`` (UsageError for a point cloud); a warning when it is not the file
+    the world's ``source`` record names (by SHA-256)."""
+    from spherebench.importing.sources import read_source
+
+    source = read_source(path)
+    if source.triangles is None:
+        raise UsageError(f"--source-mesh {path}: a point cloud, not a mesh")
+    recorded = (world.source or {}).get("sha256")
+    if recorded is None:
+        message = f"--source-mesh {path}: the world {world.name!r} records no source (it was not made by bench import)"
+        warnings.warn(SpherebenchWarning(message), stacklevel=2)
+    elif recorded != source.sha256:
+        warnings.warn(
+            SpherebenchWarning(
+                f"--source-mesh {path}: not the file world {world.name!r} was imported from (its SHA-256 differs "
+                f"from the one the world records, of {world.source['file']})"
+            ),
+            stacklevel=2,
+        )
+    return source.triangles
 
 
 def main(args: argparse.Namespace) -> int:
@@ -95,14 +126,22 @@ def main(args: argparse.Namespace) -> int:
                 f"(it has runs of: {', '.join(names) or 'none'})"
             )
 
+    source = None
+    if args.source_mesh is not None:
+        if suffix in LOG_FORMATS:
+            raise UsageError("--source-mesh: only for a picture or a mesh, not an OMPL log")
+        source = source_mesh(args.source_mesh, world)
     if suffix in MESH_FORMATS:
         from spherebench.mesh import write_mesh
 
-        write_mesh(args.out, world, records, rim_shells=args.rim_shells, tube_radius=args.tube_radius)
+        write_mesh(
+            args.out, world, records, rim_shells=args.rim_shells, tube_radius=args.tube_radius, source_triangles=source
+        )
     elif suffix in PICTURE_FORMATS:
         from spherebench.plot import write_world_picture
 
-        write_world_picture(args.out, world, records, size=size)
+        name = Path(args.source_mesh).name if args.source_mesh else "source mesh"
+        write_world_picture(args.out, world, records, size=size, source_triangles=source, source_name=name)
     else:
         assert results is not None  # refused above: an OMPL log needs --results
         ompl_log.write_benchmark_log(args.out, results.document, world.name)
