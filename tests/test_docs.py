@@ -19,6 +19,7 @@ from spherebench.world import (
     GENERATOR_OPTIONAL_KEYS,
     OBSTACLE_KEYS,
     REFERENCE_KEYS,
+    SOURCE_KEYS,
     TOP_LEVEL_KEYS,
 )
 
@@ -34,6 +35,7 @@ PAGES = {
     "report": "statistics.md",
     "export": "outputs.md",
     "plot": "outputs.md",
+    "import": "import.md",
     "perf": "performance.md",
 }
 ALL_DOCS = sorted(DOCS.glob("*.md")) + [REPO / "README.md", REPO / "worlds" / "README.md", REPO / "CONTRIBUTING.md"]
@@ -136,6 +138,7 @@ def test_every_world_key_is_in_the_key_table():
         + [f"obstacles[k].{k}" for k in OBSTACLE_KEYS]
         + [f"generator.{k}" for k in GENERATOR_KEYS + GENERATOR_OPTIONAL_KEYS]
         + [f"reference.{k}" for k in REFERENCE_KEYS]
+        + [f"source.{k}" for k in SOURCE_KEYS]
     )
     assert sorted(rows) == sorted(expected)
 

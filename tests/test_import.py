@@ -431,3 +431,43 @@ def test_the_source_record_is_validated(tmp_path):
     missing = {**data, "source": {k: v for k, v in data["source"].items() if k != "file"}}
     with pytest.raises(WorldError, match="source.file: is required but missing"):
         world_from_dict(missing)
+
+
+# --------------------------------------------------------------------------- docs/import.md's example
+
+
+def test_the_worked_example_of_docs_import_md_runs_as_written(tmp_path):
+    import re
+    import shlex
+    import subprocess
+    import sys
+
+    from conftest import REPO
+
+    from spherebench.benchmarks.perf.pictures import IMPORT_EXAMPLE
+
+    text = (REPO / "docs" / "import.md").read_text()
+    block = re.search(r"<!-- tests/test_import.py runs the commands of this block.*?-->\n```bash\n(.*?)```", text, re.S)
+    commands = [shlex.split(line) for line in block.group(1).strip().splitlines()]
+    assert [c[0] for c in commands] == ["python", "bench", "bench", "bench"]
+    # the picture script makes the page's picture with these same commands
+    assert [c[1:] for c in commands[1:3]] == list(IMPORT_EXAMPLE[:2]) and commands[3][1:-2] == IMPORT_EXAMPLE[2]
+    for command in commands:
+        program = [sys.executable] if command[0] == "python" else [sys.executable, "-m", "spherebench.benchmarks"]
+        done = subprocess.run(program + command[1:], cwd=tmp_path, capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, (command, done.stderr)
+        if command[1] == "import":
+            shown = re.search(r"```\n(torus.obj: mesh.*?)```", text, re.S).group(1).splitlines()
+            printed = done.stdout.splitlines()
+            # the page shows what the command prints (the time on the last line but one differs)
+            assert printed[:4] == shown[:4] and printed[-1] == shown[-1]
+    assert (tmp_path / "torus.png").stat().st_size > 10_000
+    world = load_world(tmp_path / "torus.json")
+    results = json.loads((tmp_path / "torus-results.json").read_text())
+    assert all(run["solved"] for run in results["runs"])
+    for run in results["runs"]:
+        assert path_clearance(torus_of_the_example(), np.asarray(run["path"]), world.safety_rim / 20) > world.safety_rim
+
+
+def torus_of_the_example() -> trimesh.Trimesh:
+    return trimesh.creation.torus(major_radius=2, minor_radius=0.5)

@@ -14,7 +14,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-SECTIONS = ("end_to_end", "throughput", "scale", "ompl")
+SECTIONS = ("end_to_end", "throughput", "scale", "ompl", "import")
 
 
 @dataclass
@@ -60,5 +60,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="time limit of each alternative on the big arena (default 60)",
     )
     parser.add_argument(
-        "--only", default=None, metavar="SECTIONS", help="comma-separated subset of end_to_end,throughput,scale,ompl"
+        "--only",
+        default=None,
+        metavar="SECTIONS",
+        help="comma-separated subset of end_to_end,throughput,scale,ompl,import",
     )

@@ -15,7 +15,10 @@ code's):
   page screenshot in Chromium (Playwright, ``/usr/bin/chromium``; skipped with a note when
   either is missing).
 
-``--only NAME,...`` makes some of them (worlds, families, outputs, sensing, report).
+* ``docs/import-torus.png``: docs/import.md's worked example (``bench import``, ``bench run``,
+  ``bench export --source-mesh``).
+
+``--only NAME,...`` makes some of them (worlds, families, outputs, sensing, report, import).
 Runs from a checkout (benchmarks/perf is not installed); the clock-limited runs make
 pictures that differ a little from run to run, as their numbers do.
 """
@@ -92,6 +95,26 @@ def sensing(scratch: Path) -> None:
     )
 
 
+def imported(scratch: Path) -> None:
+    """docs/import-torus.png: the worked example of docs/import.md, its commands run in the scratch folder."""
+    import trimesh  # heavy: only for the example's mesh
+
+    trimesh.creation.torus(major_radius=2, minor_radius=0.5).export(scratch / "torus.obj")
+    bench(*IMPORT_EXAMPLE[0], cwd=scratch)
+    bench(*IMPORT_EXAMPLE[1], cwd=scratch)
+    bench(*IMPORT_EXAMPLE[2], "--out", str(REPO / "docs" / "import-torus.png"), cwd=scratch)
+
+
+# docs/import.md's example after its first line (which makes torus.obj): import, run, export (without --out)
+IMPORT_EXAMPLE = (
+    ["import", "torus.obj", "--out", "torus.json", "--start", "2,0,1.2", "--goal", "2,0,-1.2", "--resolution", "0.2",
+     "--safety-rim", "0.1", "--arena", "ball", "--margin", "1"],
+    ["run", "torus.json", "--planners", "astar,rrtconnect", "--param", "astar.step=0.1", "--runs", "1", "--json",
+     "torus-results.json", "--quiet"],
+    ["export", "torus.json", "--results", "torus-results.json", "--source-mesh", "torus.obj"],
+)  # fmt: skip
+
+
 def report(scratch: Path) -> None:
     try:
         from playwright.sync_api import sync_playwright
@@ -117,7 +140,14 @@ def report(scratch: Path) -> None:
     print("wrote docs/report-crowded.png")
 
 
-MAKERS = {"worlds": worlds, "families": families, "outputs": outputs, "sensing": sensing, "report": report}
+MAKERS = {
+    "worlds": worlds,
+    "families": families,
+    "outputs": outputs,
+    "sensing": sensing,
+    "report": report,
+    "import": imported,
+}
 
 
 def targets() -> dict[str, list[Path]]:
@@ -128,6 +158,7 @@ def targets() -> dict[str, list[Path]]:
         "outputs": [REPO / "docs" / "outputs-crowded.png"],
         "sensing": [REPO / "docs" / "sensing-crowded.png"],
         "report": [REPO / "docs" / "report-crowded.png"],
+        "import": [REPO / "docs" / "import-torus.png"],
     }
 
 

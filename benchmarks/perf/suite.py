@@ -15,7 +15,9 @@ machine, in one process run:
    20 to 400 and of obstacle count from 10 to 10,000, with the cost of one
    motion check;
 4. OMPL RRTConnect's time to first solution from Python against the same
-   planner and checker in C++ (benchmarks/perf/ompl_rrtconnect.cpp).
+   planner and checker in C++ (benchmarks/perf/ompl_rrtconnect.cpp);
+5. ``bench import`` of a 200,000-triangle mesh and a 1,000,000-point cloud
+   (spherebench.benchmarks.perf.sections.import_speed).
 
 It prints the ratios, and writes ``perf.json``, ``perf.png`` (log-log) and
 ``perf.log`` to ``--out``.  Absolute times are for orientation only: the
@@ -37,7 +39,7 @@ from pathlib import Path
 
 from spherebench.benchmarks.perf.arenas import PAPER_WORLDS, paper_sized, write_world
 from spherebench.benchmarks.perf.options import Settings, add_arguments, say
-from spherebench.benchmarks.perf.sections import alternatives, ompl_suite
+from spherebench.benchmarks.perf.sections import alternatives, import_speed, ompl_suite
 from spherebench.benchmarks.perf.sections.astar_suite import end_to_end, scale, throughput
 from spherebench.benchmarks.perf.verdicts import report, targets
 
@@ -104,6 +106,9 @@ def run(settings: Settings) -> dict:
     if "ompl" in settings.sections:
         say("4. ompl")
         results["ompl"] = ompl_suite.section(settings, world_files)
+    if "import" in settings.sections:
+        say("5. import")
+        results["import"] = import_speed.section(settings)
     results["targets"] = targets(results)
     results["environment"]["load_average_at_end"] = list(os.getloadavg())
     results["elapsed_s"] = time.perf_counter() - started
@@ -137,6 +142,8 @@ def main_with(args: argparse.Namespace) -> int:
     )
     results = run(settings)
     text = report(results)
+    if results.get("import"):
+        text += "\n" + "\n".join(import_speed.lines(results["import"])) + "\n"
     write_atomic(out / "perf.json", json.dumps(results, indent=1, default=float) + "\n")
     write_atomic(out / "perf.log", text)
     try:
