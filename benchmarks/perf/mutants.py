@@ -54,6 +54,11 @@ ASTAR_TESTS = ("tests/test_astar_core.py", "tests/test_astar.py", "tests/test_pr
 THETA_TESTS = ("tests/test_thetastar.py",)
 SHORTCUT_TESTS = ("tests/test_shortcut.py",)
 DSTAR_TESTS = ("tests/test_dstarlite.py",)
+IMPORT_COVER_TESTS = (
+    "tests/test_import.py::test_a_mesh_cover_holds_every_surface_point_and_stays_within_the_resolution",
+    "tests/test_import.py::test_a_cloud_cover_holds_every_noise_ball_and_stays_within_the_resolution",
+    "tests/test_import.py::test_the_cover_check_and_the_bound_answer_to_the_construction",
+)
 
 MUTANTS: tuple[Mutant, ...] = (
     # ------------------------------------------------------------------ the closed form (Python)
@@ -311,6 +316,42 @@ MUTANTS: tuple[Mutant, ...] = (
         'method="holm"',
         'method="bonferroni"',
         STATISTICS_TESTS,
+    ),
+    # ------------------------------------------------------------------ bench import's sphere cover
+    Mutant(
+        "import cover: voxels kept only within 0.9 of their ball's radius",
+        "toolkit/importing/cover.py",
+        "        near = distances <= radius\n        hits.append((_pack(cell[near])",
+        "        near = distances <= radius * 0.9\n        hits.append((_pack(cell[near])",
+        IMPORT_COVER_TESTS,
+    ),
+    Mutant(
+        "import cover: a merged ball reaches its members' centres, not their surfaces",
+        "toolkit/importing/cover.py",
+        "    reach = np.sqrt(np.sum((centers - mean[group]) ** 2, axis=1)) + radii\n",
+        "    reach = np.sqrt(np.sum((centers - mean[group]) ** 2, axis=1)) + 0 * radii\n",
+        IMPORT_COVER_TESTS,
+    ),
+    Mutant(
+        "import cover: merges accepted up to 1.5 times the resolution",
+        "toolkit/importing/cover.py",
+        "accept = (bounds <= resolution)",
+        "accept = (bounds <= 1.5 * resolution)",
+        IMPORT_COVER_TESTS,
+    ),
+    Mutant(
+        "import cover: a cloud's voxel ball without the noise",
+        "toolkit/importing/cover.py",
+        "radii = (np.maximum.reduceat(distances, starts) + noise)",
+        "radii = (np.maximum.reduceat(distances, starts) + 0 * noise)",
+        IMPORT_COVER_TESTS,
+    ),
+    Mutant(
+        "import: the world's spheres written smaller than the cover's",
+        "toolkit/importing/assemble.py",
+        '"radius": float(r)}',
+        '"radius": float(r) * 0.9}',
+        ("tests/test_import.py::test_paths_planned_in_an_imported_world_keep_the_rim_from_the_mesh_itself",),
     ),
 )
 
