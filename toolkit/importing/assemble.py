@@ -108,10 +108,10 @@ def import_world(
 
     distances = {}
     for label, point in (("start", start), ("goal", goal)):
+        distance = _geometry_distance(source, point, noise)
         where = _outside(boundary, point, safety_rim)
         if where:
-            raise UsageError(f"--{label} {point.tolist()}: {where}")
-        distance = _geometry_distance(source, point, noise)
+            raise UsageError(f"--{label} {point.tolist()}: {where}; it is {distance:.6g} from the nearest geometry")
         gaps = np.sqrt(np.sum((centers - point) ** 2, axis=1)) - (radii + safety_rim)
         inside = np.flatnonzero(~(gaps > 0))
         if inside.size:

@@ -127,16 +127,13 @@ def closest_on_triangles(a: np.ndarray, b: np.ndarray, c: np.ndarray, p: np.ndar
 
 
 def _closest_on_edges(a, b, c, p) -> np.ndarray:
-    best = None
-    best_d = None
-    for u, v in ((a, b), (b, c), (c, a)):
+    best = closest_on_segments(a, b, p)
+    best_d = _dot(best - p, best - p)
+    for u, v in ((b, c), (c, a)):
         q = closest_on_segments(u, v, p)
         d = _dot(q - p, q - p)
-        if best is None:
-            best, best_d = q, d
-        else:
-            better = d < best_d
-            best[better], best_d[better] = q[better], d[better]
+        better = d < best_d
+        best[better], best_d[better] = q[better], d[better]
     return best
 
 

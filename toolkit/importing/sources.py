@@ -100,7 +100,7 @@ def read_source(path: str | Path) -> Source:
 
 
 def _text_points(path: Path, data: bytes) -> np.ndarray:
-    rows = []
+    rows: list[list[float]] = []
     for number, line in enumerate(data.decode("utf-8", errors="replace").splitlines(), start=1):
         words = line.replace(",", " ").replace(";", " ").split()
         if not words or words[0].startswith("#") or words[0].startswith("//"):
