@@ -1,6 +1,7 @@
 """A world and its planned paths as one 3D scene, written as glTF, OBJ, STL or PLY.
 
-This is the only module that imports ``trimesh``.  The scene holds:
+This is the only module that imports ``trimesh``: it also reads the meshes ``bench import`` turns
+into worlds (``read_geometry``).  The scene holds:
 
 * the boundary, a sphere or a box arena's box, translucent and double-sided
   (you look through it);
@@ -55,6 +56,7 @@ from spherebench.palette import (
     GOAL_COLOR,
     OBSTACLE_COLOR,
     RIM_COLOR,
+    SOURCE_MESH_COLOR,
     START_COLOR,
     UNSENSED_OBSTACLE_COLOR,
     config_colors,
@@ -219,12 +221,18 @@ class ScenePart:
 
 
 def scene_parts(
-    world: World, records: Iterable[dict[str, Any]] = (), *, rim_shells: bool = False, tube_radius: float | None = None
+    world: World,
+    records: Iterable[dict[str, Any]] = (),
+    *,
+    rim_shells: bool = False,
+    tube_radius: float | None = None,
+    source_triangles: np.ndarray | None = None,
 ) -> list[ScenePart]:
     """Every piece of ``world``'s scene, paths from the solved ``records`` of this world.
 
     records : contract run records (``world``, ``planner``, ``run``, ``path``);
     those of other worlds and unsolved ones (``path`` null) are left out.
+    source_triangles : (m, 3, 3), the mesh the world was imported from: a piece named ``source mesh``.
     """
     scale = arena_radius(world.boundary)
     radius = TUBE_RADIUS_FRACTION * scale if tube_radius is None else float(tube_radius)
@@ -248,6 +256,11 @@ def scene_parts(
                     double_sided=True,
                 )
             )
+    if source_triangles is not None:
+        corners = np.asarray(source_triangles, dtype=float).reshape(-1, 3)
+        faces = np.arange(len(corners)).reshape(-1, 3)
+        mesh = trimesh.Trimesh(corners, faces, vertex_normals=_smooth_normals(corners, faces), process=False)
+        parts.append(ScenePart("source mesh", mesh, SOURCE_MESH_COLOR, root, double_sided=True))
     marker = MARKER_RADIUS_FRACTION * scale
     parts.append(ScenePart("start", sphere_mesh(world.start, marker, 2), START_COLOR, root))
     parts.append(ScenePart("goal", sphere_mesh(world.goal, marker, 2), GOAL_COLOR, root))
@@ -416,12 +429,15 @@ def scene_bytes(
     file_format: str = ".glb",
     rim_shells: bool = False,
     tube_radius: float | None = None,
+    source_triangles: np.ndarray | None = None,
 ) -> bytes:
     """The scene encoded in ``file_format`` (a key of ``EXPORTERS``)."""
     if file_format not in EXPORTERS:
         hint = did_you_mean(file_format, EXPORTERS)
         raise UsageError(f"unknown mesh format {file_format!r}{hint}; use one of {', '.join(EXPORTERS)}")
-    parts = scene_parts(world, records, rim_shells=rim_shells, tube_radius=tube_radius)
+    parts = scene_parts(
+        world, records, rim_shells=rim_shells, tube_radius=tube_radius, source_triangles=source_triangles
+    )
     return EXPORTERS[file_format](parts, root_node(world.name))
 
 
@@ -432,12 +448,51 @@ def write_mesh(
     *,
     rim_shells: bool = False,
     tube_radius: float | None = None,
+    source_triangles: np.ndarray | None = None,
 ) -> None:
     """Write the scene to ``path``, its format from the extension, atomically."""
-    data = scene_bytes(world, records, file_format=mesh_format(path), rim_shells=rim_shells, tube_radius=tube_radius)
+    data = scene_bytes(
+        world,
+        records,
+        file_format=mesh_format(path),
+        rim_shells=rim_shells,
+        tube_radius=tube_radius,
+        source_triangles=source_triangles,
+    )
     write_atomic(path, data)
 
 
 def load_scene(data: bytes, file_format: str = ".glb") -> trimesh.Scene:
     """Read a written scene back (for checks): a ``trimesh.Scene`` with its node names."""
     return cast(trimesh.Scene, trimesh.load(io.BytesIO(data), file_type=file_format.lstrip("."), force="scene"))
+
+
+# --------------------------------------------------------------------------- reading (bench import)
+
+
+def read_geometry(path: str | Path) -> tuple[np.ndarray, np.ndarray | None]:
+    """The vertices (n, 3) and triangles (m, 3) of the mesh in ``path``, or (points, None) for a PLY
+    without faces; a scene's meshes are placed by their node transforms and joined.
+
+    UsageError (one line, naming the file) for a file trimesh cannot read or one with nothing in it.
+    Vertices are returned as read (``process=False``): nothing merged, nothing non-finite dropped.
+    """
+    path = Path(path)
+    try:
+        loaded = trimesh.load(str(path), file_type=path.suffix.lower().lstrip("."), process=False)
+    except Exception as error:  # trimesh raises many kinds (ValueError, KeyError, struct.error...) for bad files
+        text = str(error).splitlines()[0] if str(error) else type(error).__name__
+        raise UsageError(f"{path}: cannot read as a mesh: {text[:200]}") from None
+    if isinstance(loaded, trimesh.Scene):
+        geometry = [g for g in loaded.dump() if isinstance(g, trimesh.Trimesh | trimesh.PointCloud)]
+        meshes = [g for g in geometry if isinstance(g, trimesh.Trimesh) and len(g.faces)]
+        if meshes:
+            loaded = trimesh.util.concatenate(meshes) if len(meshes) > 1 else meshes[0]
+        elif geometry:
+            loaded = trimesh.PointCloud(np.concatenate([np.asarray(g.vertices) for g in geometry]))
+        else:
+            raise UsageError(f"{path}: the file holds no mesh and no points")
+    if isinstance(loaded, trimesh.Trimesh) and len(loaded.faces):
+        return np.asarray(loaded.vertices, dtype=float), np.asarray(loaded.faces, dtype=np.int64)
+    vertices = np.asarray(getattr(loaded, "vertices", np.zeros((0, 3))), dtype=float).reshape(-1, 3)
+    return vertices, None

@@ -14,7 +14,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-SECTIONS = ("end_to_end", "throughput", "scale", "ompl", "vamp", "checker_scaling")
+SECTIONS = ("end_to_end", "throughput", "scale", "ompl", "vamp", "checker_scaling", "import")
 
 
 @dataclass

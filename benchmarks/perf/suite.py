@@ -21,6 +21,8 @@ machine, in one process run:
    spherebench.benchmarks.perf.sections.limits.vamp_headline);
 6. the compiled checker's motion-check cost and build from 100 to 100,000
    spheres (spherebench.benchmarks.perf.sections.limits.checker_scaling).
+7. ``bench import`` of a 200,000-triangle mesh and a 1,000,000-point cloud
+   (spherebench.benchmarks.perf.sections.import_speed).
 
 It prints the ratios, and writes ``perf.json``, ``perf.png`` (log-log) and
 ``perf.log`` to ``--out``.  Absolute times are for orientation only: the
@@ -42,7 +44,7 @@ from pathlib import Path
 
 from spherebench.benchmarks.perf.arenas import PAPER_WORLDS, paper_sized, write_world
 from spherebench.benchmarks.perf.options import Settings, add_arguments, say
-from spherebench.benchmarks.perf.sections import alternatives, ompl_suite
+from spherebench.benchmarks.perf.sections import alternatives, import_speed, ompl_suite
 from spherebench.benchmarks.perf.sections.astar_suite import end_to_end, scale, throughput
 from spherebench.benchmarks.perf.sections.limits import checker_scaling, vamp_headline
 from spherebench.benchmarks.perf.verdicts import report, targets
@@ -116,6 +118,9 @@ def run(settings: Settings) -> dict:
     if "checker_scaling" in settings.sections:
         say("6. checker scaling")
         results["checker_scaling"] = checker_scaling.section(settings)
+    if "import" in settings.sections:
+        say("7. import")
+        results["import"] = import_speed.section(settings)
     results["targets"] = targets(results)
     results["environment"]["load_average_at_end"] = list(os.getloadavg())
     results["elapsed_s"] = time.perf_counter() - started
@@ -149,6 +154,8 @@ def main_with(args: argparse.Namespace) -> int:
     )
     results = run(settings)
     text = report(results)
+    if results.get("import"):
+        text += "\n" + "\n".join(import_speed.lines(results["import"])) + "\n"
     write_atomic(out / "perf.json", json.dumps(results, indent=1, default=float) + "\n")
     write_atomic(out / "perf.log", text)
     try:
