@@ -234,15 +234,6 @@ def import_scene(tmp_path, scene: str, arena: str, suffix: str = ".obj"):
     return mesh, out, done.stdout
 
 
-def load_or_skip(path):
-    try:
-        return load_world(path)
-    except WorldError as error:
-        if "boundary.min: unknown key" in str(error):
-            pytest.skip(f"the loader does not read box arenas yet (the box-arenas branch adds them): {error}")
-        raise
-
-
 def path_clearance(mesh: trimesh.Trimesh, path: np.ndarray, spacing: float) -> float:
     """A lower bound on the least distance from the polyline to the mesh: the least distance of points spaced at
     most ``spacing`` along each segment, less spacing / 2 (distance to a set changes by at most the distance
@@ -260,7 +251,7 @@ def path_clearance(mesh: trimesh.Trimesh, path: np.ndarray, spacing: float) -> f
 def test_paths_planned_in_an_imported_world_keep_the_rim_from_the_mesh_itself(tmp_path, scene, arena):
     mesh, out, stdout = import_scene(tmp_path, scene, arena)
     assert "conservative: checked" in stdout and "tight: every point of every sphere" in stdout
-    world = load_or_skip(out)
+    world = load_world(out)
     source = json.loads(out.read_text())["source"]
     assert source["kind"] == "mesh" and source["counts"]["triangles"] == len(mesh.faces)
     assert source["counts"]["spheres"] == len(world.obstacles) and source["bound"] <= SCENES[scene][3]

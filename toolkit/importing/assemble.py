@@ -151,26 +151,17 @@ def import_world(
             "bound": verdict.bound,
         },
     }
-    check_world_format(world, arena)
+    check_world_format(world)
     report = ImportReport(
         source, cover, verdict, arena, distances["start"], distances["goal"], time.perf_counter() - began
     )
     return world, report
 
 
-def check_world_format(world: dict[str, Any], arena: str) -> None:
-    """Run the world format's checks on ``world`` (InfrastructureError if it fails: a bug here).
-
-    A box arena (``boundary: {min, max}``) is checked with its circumscribed ball in its place until the
-    loader reads boxes (the start and goal were checked against the box itself above).
-    """
-    data = world
-    if arena == "box":
-        low, high = np.asarray(world["boundary"]["min"]), np.asarray(world["boundary"]["max"])
-        ball = {"center": ((low + high) / 2).tolist(), "radius": float(np.linalg.norm(high - low) / 2)}
-        data = {**world, "boundary": ball}
+def check_world_format(world: dict[str, Any]) -> None:
+    """Run the world format's checks on ``world`` (InfrastructureError if it fails: a bug here)."""
     try:
-        world_from_dict(data, source=str(world["name"]), check_points=arena == "ball")
+        world_from_dict(world, source=str(world["name"]))
     except WorldError as error:
         raise InfrastructureError(f"the imported world breaks the world format: {error} (a bug)") from None
 
