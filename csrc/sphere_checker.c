@@ -260,6 +260,82 @@ int sc_point_valid(sc_world *w, const double p[3])
     return 1;
 }
 
+/* ------------------------------------------------------------------ the fast decision
+ *
+ * Deciding a segment against an obstacle exactly (clear_of_point at both ends, clear_of_segment)
+ * costs a division and three square roots.  Most pairs are far from the boundary case: the segment
+ * passes well clear of the grown ball, or well inside it.  decide() first computes the squared
+ * distance from the centre to the segment without a division or a root, D2 = |r - lambda d|^2
+ * (r = c - p, d = q - p, lambda = clamp((r . d) * (1 / |d|^2), 0, 1)), and answers from it when
+ * D2 lies outside the band ((g - sigma)^2, (g + sigma)^2); inside the band (and for d = 0, NaN or
+ * infinities, where every comparison is false) it runs the exact tests.  The answer is always the
+ * exact tests' answer:
+ *
+ * Let S = |p|_1 + |c|_1 + |d| + g: every coordinate of p, q, c, r and of every intermediate is at
+ * most S in size; u = 2^-53.  Each quantity is a short chain of correctly rounded operations on such
+ * numbers, so each distance the exact tests compute differs from the true distance D between the
+ * segment [p, q] and c (real arithmetic on the given doubles) by less than 40 u S, and D2 differs
+ * from D^2 by less than 64 u S^2 = 2^-47 S^2 (the computed lambda may miss the true minimiser by a
+ * few u |r| / |d|, which moves the point by a few u |r| along the segment: inside that bound).
+ * sigma = margin + 2^-18 S, so gap = 3 sigma^2 / 4 >= 0.75 * 2^-36 S^2, over 1500 times 2^-47 S^2:
+ *   D2 > (g + sigma)^2  ==>  D^2 > (g + sigma)^2 - 2^-47 S^2 > (g + sigma/2)^2 (the difference of the
+ *        squares is g sigma + gap)  ==>  every exact distance > g + sigma/2 - 40 u S > g: both
+ *        endpoints (on the segment) and the segment are clear;
+ *   D2 < (g - sigma)^2, used only when g > sigma  ==>  D^2 < (g - sigma/2)^2 (the difference is
+ *        g sigma - gap > sigma^2 / 4)  ==>  the exact segment distance < g - sigma/2 + 40 u S < g: the
+ *        segment test fails, blocked.
+ * tests/test_compiled_checker.py puts segments at, just inside and just beyond the band's edges
+ * and at the exact boundary, against the closed form in spherebench.geometry. */
+
+/* 2^-18: sigma's share of the magnitudes (see above) */
+#define BAND_SCALE 3.814697265625e-06
+
+/* The exact answer for obstacle c (grown radius g) and segment p -> p + d (q = p + d as given):
+ * 1 clear, 0 blocked. */
+static inline int decide_exact(const double *c, double g, const double p[3], const double q[3], const double d[3],
+                               double dd)
+{
+    return clear_of_point(c, g, p) && clear_of_point(c, g, q) && clear_of_segment(c, g, p, d, dd);
+}
+
+/* The band's edges for obstacle (c, g) seen from p with motions up to `reach` long */
+static inline void band(const sc_world *w, const double *c, double g, const double p[3], double reach, double *lo2,
+                        double *hi2)
+{
+    double size = fabs(p[0]) + fabs(p[1]) + fabs(p[2]) + fabs(c[0]) + fabs(c[1]) + fabs(c[2]) + reach + g;
+    double sigma = w->margin + BAND_SCALE * size;
+    *hi2 = (g + sigma) * (g + sigma);
+    *lo2 = g > sigma ? (g - sigma) * (g - sigma) : -1.0;
+}
+
+/* D2 for r = c - p and the motion d (dd = |d|^2, inv = 1 / dd) */
+static inline double fast_d2(const double r[3], const double d[3], double inv)
+{
+    double s = (r[0] * d[0] + r[1] * d[1]) + r[2] * d[2];
+    double lambda = s * inv;
+    lambda = lambda > 0.0 ? lambda : 0.0;
+    lambda = lambda < 1.0 ? lambda : 1.0;
+    double ex = r[0] - lambda * d[0], ey = r[1] - lambda * d[1], ez = r[2] - lambda * d[2];
+    return (ex * ex + ey * ey) + ez * ez;
+}
+
+/* how far p lies inside the wall: R - rim - |p - C| for the ball; negative outside */
+double sc_wall_clearance(const sc_world *w, const double p[3])
+{
+    double dx = p[0] - w->center[0], dy = p[1] - w->center[1], dz = p[2] - w->center[2];
+    return w->wall - sqrt((dx * dx + dy * dy) + dz * dz);
+}
+
+/* Every point within `reach` of p passes sc_inside_wall when this holds (p's clearance exceeds the
+ * reach by a slack far above the rounding of |q - C|, as for the band above): the region inside the
+ * wall is convex and sc_wall_clearance is the distance to its edge. */
+static inline int wall_clears(const sc_world *w, const double p[3], double reach)
+{
+    double size = fabs(p[0]) + fabs(p[1]) + fabs(p[2]) + fabs(w->center[0]) + fabs(w->center[1]) + fabs(w->center[2])
+                  + fabs(w->wall) + reach;
+    return sc_wall_clearance(w, p) > reach + w->margin + BAND_SCALE * size;
+}
+
 int sc_motion_valid(sc_world *w, const double p[3], const double q[3])
 {
     if (!sc_inside_wall(w, p) || !sc_inside_wall(w, q))
@@ -271,62 +347,113 @@ int sc_motion_valid(sc_world *w, const double p[3], const double q[3])
         d[axis] = q[axis] - p[axis];
     }
     double dd = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
+    double inv = 1.0 / dd, reach = sqrt(dd);
     const int32_t *list;
     int count = near_list(w, lo, hi, &list);
     for (int s = 0; s < count; s++) {
         int32_t k = list[s];
         const double *c = w->xyz + 3 * k;
         double g = w->grown[k];
-        if (!clear_of_point(c, g, p) || !clear_of_point(c, g, q) || !clear_of_segment(c, g, p, d, dd))
+        double r[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
+        double d2 = fast_d2(r, d, inv), lo2, hi2;
+        band(w, c, g, p, reach, &lo2, &hi2);
+        if (d2 > hi2)
+            continue;
+        if (d2 < lo2 || !decide_exact(c, g, p, q, d, dd))
             return 0;
     }
     return 1;
 }
 
+/* Targets are decided in chunks of this many: one broad-phase query per chunk, the per-target
+ * arrays on the stack. */
+#define CHUNK 32
+
 void sc_motions_from(sc_world *w, const double p[3], const double *targets, int n, unsigned char *out)
 {
     if (n <= 0)
         return;
-    if (!sc_point_valid(w, p)) {
+    /* p's own point rule: the wall here, the obstacles from the first chunk's candidates below (its box
+     * holds p, so they include every obstacle of p's own query) */
+    if (!sc_inside_wall(w, p)) {
         memset(out, 0, (size_t)n);
         return;
     }
-    double lo[3] = {p[0], p[1], p[2]}, hi[3] = {p[0], p[1], p[2]};
-    double reach2 = 0.0;
-    for (int i = 0; i < n; i++) {
-        const double *q = targets + 3 * i;
-        double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
-        double length2 = (dx * dx + dy * dy) + dz * dz;
-        if (length2 > reach2)
-            reach2 = length2;
-        for (int axis = 0; axis < 3; axis++) {
-            if (q[axis] < lo[axis]) lo[axis] = q[axis];
-            if (q[axis] > hi[axis]) hi[axis] = q[axis];
+    double dx[CHUNK], dy[CHUNK], dz[CHUNK], dd[CHUNK], inv[CHUNK];
+    for (int first = 0; first < n; first += CHUNK) {
+        int m = n - first < CHUNK ? n - first : CHUNK;
+        const double *chunk = targets + 3 * first;
+        unsigned char *ok = out + first;
+        double lo[3] = {p[0], p[1], p[2]}, hi[3] = {p[0], p[1], p[2]};
+        double reach2 = 0.0;
+        int finite = 1;  /* no NaN or infinite motion: the wall's shortcut needs a true reach */
+        for (int i = 0; i < m; i++) {
+            const double *q = chunk + 3 * i;
+            dx[i] = q[0] - p[0];
+            dy[i] = q[1] - p[1];
+            dz[i] = q[2] - p[2];
+            double length2 = (dx[i] * dx[i] + dy[i] * dy[i]) + dz[i] * dz[i];
+            dd[i] = length2;
+            inv[i] = 1.0 / length2;
+            finite &= length2 < INFINITY;
+            if (length2 > reach2)
+                reach2 = length2;
+            for (int axis = 0; axis < 3; axis++) {
+                if (q[axis] < lo[axis]) lo[axis] = q[axis];
+                if (q[axis] > hi[axis]) hi[axis] = q[axis];
+            }
         }
-    }
-    for (int i = 0; i < n; i++)
-        out[i] = (unsigned char)sc_inside_wall(w, targets + 3 * i);
-    const int32_t *list;
-    int count = near_list(w, lo, hi, &list);
-    double reach = sqrt(reach2);
-    for (int s = 0; s < count; s++) {
-        int32_t k = list[s];
-        const double *c = w->xyz + 3 * k;
-        double g = w->grown[k];
-        /* A sphere farther from p than g + the longest motion clears every motion and
-         * endpoint by a wide margin (1e-9 relative, far above rounding): skip it. */
-        double ex = c[0] - p[0], ey = c[1] - p[1], ez = c[2] - p[2];
-        double far = g + reach + w->margin;
-        if ((ex * ex + ey * ey) + ez * ez > far * far * (1.0 + 1e-9))
-            continue;
-        for (int i = 0; i < n; i++) {
-            if (!out[i])
+        double reach = sqrt(reach2);
+        if (finite && wall_clears(w, p, reach))
+            memset(ok, 1, (size_t)m);
+        else
+            for (int i = 0; i < m; i++)
+                ok[i] = (unsigned char)sc_inside_wall(w, chunk + 3 * i);
+        const int32_t *list;
+        int count = near_list(w, lo, hi, &list);
+        for (int s = 0; s < count; s++) {
+            int32_t k = list[s];
+            const double *c = w->xyz + 3 * k;
+            double g = w->grown[k];
+            double r[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
+            double rr = (r[0] * r[0] + r[1] * r[1]) + r[2] * r[2];
+            /* A sphere farther from p than g + the longest motion clears every motion and
+             * endpoint by a wide margin (1e-9 relative, far above rounding): skip it. */
+            double far = g + reach + w->margin;
+            if (rr > far * far * (1.0 + 1e-9))
                 continue;
-            const double *q = targets + 3 * i;
-            double d[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]};
-            double dd = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
-            if (!clear_of_point(c, g, q) || !clear_of_segment(c, g, p, d, dd))
-                out[i] = 0;
+            if (!(sqrt(rr) > g)) {  /* clear_of_point(c, g, p): p itself is invalid */
+                memset(out, 0, (size_t)n);
+                return;
+            }
+            double lo2, hi2;
+            band(w, c, g, p, reach, &lo2, &hi2);
+            /* the fast decision for every target of the chunk, in a loop the compiler can vectorise;
+             * the exact tests only for the targets whose D2 fell in the band */
+            unsigned char unsure[CHUNK];
+            int any = 0;
+            for (int i = 0; i < m; i++) {
+                double s_ = (r[0] * dx[i] + r[1] * dy[i]) + r[2] * dz[i];
+                double lambda = s_ * inv[i];
+                lambda = lambda > 0.0 ? lambda : 0.0;
+                lambda = lambda < 1.0 ? lambda : 1.0;
+                double ex = r[0] - lambda * dx[i], ey = r[1] - lambda * dy[i], ez = r[2] - lambda * dz[i];
+                double d2 = (ex * ex + ey * ey) + ez * ez;
+                int blocked = d2 < lo2, clear = d2 > hi2;
+                ok[i] = (unsigned char)(ok[i] & !blocked);
+                unsure[i] = (unsigned char)(!blocked & !clear);
+                any |= !blocked & !clear;
+            }
+            if (!any)
+                continue;
+            for (int i = 0; i < m; i++) {
+                if (!unsure[i] || !ok[i])
+                    continue;
+                const double *q = chunk + 3 * i;
+                double d[3] = {dx[i], dy[i], dz[i]};
+                if (!clear_of_point(c, g, q) || !clear_of_segment(c, g, p, d, dd[i]))
+                    ok[i] = 0;
+            }
         }
     }
 }

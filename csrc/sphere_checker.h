@@ -58,6 +58,10 @@ int sc_candidates(sc_world *w, const double lo[3], const double hi[3], int32_t *
 /* |p - C| <= R - rim: the boundary half of the point rule. */
 int sc_inside_wall(const sc_world *w, const double p[3]);
 
+/* how far p lies inside the wall (R - rim - |p - C| for a ball; for a box the least of
+   p - (min + rim) and (max - rim) - p over the axes); negative outside */
+double sc_wall_clearance(const sc_world *w, const double p[3]);
+
 /* The point rule. */
 int sc_point_valid(sc_world *w, const double p[3]);
 
