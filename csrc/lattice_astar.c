@@ -11,12 +11,24 @@
 #define BITS 21
 #define BIAS (1LL << (BITS - 1))
 #define MASK ((1LL << BITS) - 1)
+#if defined(__GNUC__) || defined(__clang__)
+#define ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define ALWAYS_INLINE inline
+#endif
+
 /* expansions between two looks at the clock (as in the reference) */
 #define CLOCK_EVERY 64
 
 static int DIR[26][3];
 static long long OFFSET[26];
 static int tables_ready = 0;
+/* For a node in slot `slot` of its block (see "nodes, in blocks"), neighbour n lies in slot
+ * NEAR_SLOT[slot][n] of the block whose offset from the node's own is NEAR_BLOCK[slot][n]
+ * (0..26: (bx + 1) * 9 + (by + 1) * 3 + (bz + 1), 13 the node's own block), so a search finds
+ * the 26 neighbours with at most 8 block lookups instead of 26 key splits and lookups. */
+static unsigned char NEAR_SLOT[64][26], NEAR_BLOCK[64][26];
+static long long BLOCK_OFFSET[27];
 
 static void make_tables(void)
 {
@@ -33,6 +45,23 @@ static void make_tables(void)
                 OFFSET[n] = (long long)dx * (1LL << (2 * BITS)) + (long long)dy * (1LL << BITS) + dz;
                 n++;
             }
+    for (int b = 0; b < 27; b++)
+        BLOCK_OFFSET[b] = (long long)(b / 9 - 1) * (1LL << (2 * BITS)) + (long long)(b / 3 % 3 - 1) * (1LL << BITS)
+                          + (b % 3 - 1);
+    for (int slot = 0; slot < 64; slot++) {
+        int local[3] = {slot >> 4, (slot >> 2) & 3, slot & 3};
+        for (int m = 0; m < 26; m++) {
+            int code = 0, near = 0;
+            for (int axis = 0; axis < 3; axis++) {
+                int v = local[axis] + DIR[m][axis];  /* -1 .. 4 */
+                int shift = v < 0 ? -1 : (v > 3 ? 1 : 0);
+                code = 3 * code + shift + 1;
+                near = 4 * near + (v - 4 * shift);
+            }
+            NEAR_SLOT[slot][m] = (unsigned char)near;
+            NEAR_BLOCK[slot][m] = (unsigned char)code;
+        }
+    }
     tables_ready = 1;
 }
 
@@ -361,6 +390,108 @@ static entry heap_pop(heap *q)
     return top;
 }
 
+/* ------------------------------------------------------------------ the A*'s open list
+ *
+ * lattice_search keeps one entry per open node: a node whose g improves has its entry's key
+ * lowered in place (its f falls, its h stays, its counter becomes the new push's), where a heap
+ * with lazy deletion (the specification's heapq) pushes a second entry and skips the first when it
+ * surfaces.  The order of the live entries is the same in both, and a lowered key always comes
+ * before the one it replaces (smaller f), so the nodes are expanded in the same order; only the
+ * stale pops are gone.  `at` maps a node id to its position (-1: not in the list).
+ */
+
+typedef struct {
+    entry *items;
+    size_t size, capacity;
+    int *at;
+    size_t ids;            /* node ids `at` covers */
+    la_memory *mem;
+} open_list;
+
+static void open_free(open_list *q)
+{
+    mem_free(q->mem, q->items, q->capacity * sizeof(entry));
+    mem_free(q->mem, q->at, q->ids * sizeof(int));
+    q->items = NULL;
+    q->at = NULL;
+    q->size = q->capacity = q->ids = 0;
+}
+
+static ALWAYS_INLINE void open_place(open_list *q, size_t i, entry e)
+{
+    q->items[i] = e;
+    q->at[ENTRY_ID(e)] = (int)i;
+}
+
+static ALWAYS_INLINE void open_up(open_list *q, size_t i, entry e)
+{
+    while (i > 0) {
+        size_t up = (i - 1) / 4;
+        if (!before(&e, &q->items[up]))
+            break;
+        open_place(q, i, q->items[up]);
+        i = up;
+    }
+    open_place(q, i, e);
+}
+
+/* e for its node: a new entry, or the node's entry with its key lowered; 0, or -1 (no memory) */
+static ALWAYS_INLINE int open_push(open_list *q, entry e)
+{
+    size_t id = (size_t)ENTRY_ID(e);
+    if (id >= q->ids) {
+        size_t ids = q->ids ? 2 * q->ids : 4096;
+        while (ids <= id)
+            ids *= 2;
+        int *at = (int *)mem_grow(q->mem, q->at, q->ids * sizeof(int), ids * sizeof(int));
+        if (!at)
+            return -1;
+        memset(at + q->ids, 0xff, (ids - q->ids) * sizeof(int));
+        q->at = at;
+        q->ids = ids;
+    }
+    int where = q->at[id];
+    if (where >= 0) {
+        open_up(q, (size_t)where, e);
+        return 0;
+    }
+    if (q->size == q->capacity) {
+        size_t capacity = q->capacity ? 2 * q->capacity : 1024;
+        entry *items = (entry *)mem_grow(q->mem, q->items, q->capacity * sizeof(entry), capacity * sizeof(entry));
+        if (!items)
+            return -1;
+        q->items = items;
+        q->capacity = capacity;
+    }
+    open_up(q, q->size++, e);
+    return 0;
+}
+
+static ALWAYS_INLINE entry open_pop(open_list *q)
+{
+    entry top = q->items[0];
+    q->at[ENTRY_ID(top)] = -1;
+    entry e = q->items[--q->size];
+    size_t n = q->size, i = 0;
+    if (!n)
+        return top;
+    for (;;) {
+        size_t first = 4 * i + 1;
+        if (first >= n)
+            break;
+        size_t best = first, end = first + 4 < n ? first + 4 : n;
+        for (size_t child = first + 1; child < end; child++)
+            if (before(&q->items[child], &q->items[best]))
+                best = child;
+        if (!before(&q->items[best], &e))
+            break;
+        open_place(q, i, q->items[best]);
+        i = best;
+    }
+    open_place(q, i, e);
+    return top;
+}
+
 /* ------------------------------------------------------------------ the search */
 
 typedef struct {
@@ -566,11 +697,6 @@ static int set_vertex(sc_world *w, const la_params *params, la_result *result, n
 static void attach_tail(sc_world *w, la_result *result, long long lattice);
 static double lattice_distance(const la_params *p, long long di, long long dj, long long dk);
 
-#if defined(__GNUC__) || defined(__clang__)
-#define ALWAYS_INLINE inline __attribute__((always_inline))
-#else
-#define ALWAYS_INLINE inline
-#endif
 
 /* The lattice search of both planners: the A* (any_angle 0) and Lazy Theta* (1) share the set-up, the
  * clock, the close list, the convergence phase and the successor scan; they differ in how a node gets
@@ -587,7 +713,7 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
     la_memory mem = memory_cap(params->memory_limit_bytes);
     search s = {w, params, result, &clock, &mem, NULL, 0, 0};
     node_table t;
-    heap open = {NULL, 0, 0, &mem};
+    open_list open = {NULL, 0, 0, NULL, 0, &mem};
     result->status = LA_NO_MEMORY;
     if (table_init(&t, &mem) < 0)
         goto done;
@@ -600,12 +726,13 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
     t.blocks[start_index].g[start_slot] = 0.0;
     int start = start_index * BLOCK_NODES + start_slot;
     long long counter = 0;
-    if (heap_push(&open, ENTRY(params->weight * params->h_start, params->h_start, counter, start)) < 0)
+    if (open_push(&open, ENTRY(params->weight * params->h_start, params->h_start, counter, start)) < 0)
         goto done;
 
     double targets[26 * 3];
     unsigned char valid[26];
     int fresh[26], fresh_block[26], fresh_slot[26];
+    int near[27];  /* the neighbouring blocks' indices, -1 absent, -2 not looked up yet */
     for (;;) {
         if (open.size == 0) {
             result->status = LA_INFEASIBLE;
@@ -613,7 +740,7 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
         }
         if ((clock.stopped || result->expanded % CLOCK_EVERY == 0) && clock_stop(&clock))
             break;
-        entry top = heap_pop(&open);
+        entry top = open_pop(&open);
         int top_id = ENTRY_ID(top);
         block *home = &t.blocks[NODE_BLOCK(top_id)];
         unsigned long long bit = 1ULL << NODE_SLOT(top_id);
@@ -651,17 +778,32 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
             index_of(key_of(&t, via), &vi, &vj, &vk);
         /* close-list check first: it is free, the geometric checks are not */
         int n_fresh = 0;
+        long long home_key = home->key;  /* block_add below may move the blocks */
+        const unsigned char *near_slot = NEAR_SLOT[NODE_SLOT(top_id)], *near_block = NEAR_BLOCK[NODE_SLOT(top_id)];
+        for (int b = 0; b < 27; b++)
+            near[b] = -2;
+        near[13] = NODE_BLOCK(top_id);
+        /* the nodes' coordinates along each axis, start + step * index as point_of computes them */
+        double along[3][3];
+        for (int a = 0; a < 3; a++) {
+            along[0][a] = params->start[0] + params->step * (double)(i + a - 1);
+            along[1][a] = params->start[1] + params->step * (double)(j + a - 1);
+            along[2][a] = params->start[2] + params->step * (double)(k + a - 1);
+        }
         for (int n = 0; n < 26; n++) {
-            long long block_key;
-            int slot;
-            split_key(key + OFFSET[n], &block_key, &slot);
-            int index = block_find(&t, block_key);
+            int code = near_block[n], slot = near_slot[n];
+            int index = near[code];
+            if (index == -2)
+                index = near[code] = block_find(&t, home_key + BLOCK_OFFSET[code]);
             if (index >= 0 && (t.blocks[index].closed >> slot) & 1ULL)
                 continue;
             fresh[n_fresh] = n;
-            fresh_block[n_fresh] = index;  /* -1: not created yet */
+            fresh_block[n_fresh] = code;
             fresh_slot[n_fresh] = slot;
-            point_of(params, i + DIR[n][0], j + DIR[n][1], k + DIR[n][2], targets + 3 * n_fresh);
+            double *q = targets + 3 * n_fresh;
+            q[0] = along[0][DIR[n][0] + 1];
+            q[1] = along[1][DIR[n][1] + 1];
+            q[2] = along[2][DIR[n][2] + 1];
             n_fresh++;
         }
         if (!n_fresh)
@@ -676,14 +818,12 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
             double g_next = any_angle ? g_via + lattice_distance(params, i + DIR[n][0] - vi, j + DIR[n][1] - vj,
                                                                  k + DIR[n][2] - vk)
                                       : g_via + params->edge_cost[n];
-            int index = fresh_block[f], slot = fresh_slot[f];
-            if (index < 0) {
-                long long block_key;
-                split_key(key + OFFSET[n], &block_key, &slot);
-                /* an earlier successor of this node may have created the block since */
-                if ((index = block_find(&t, block_key)) < 0 && (index = block_add(&t, block_key)) < 0)
+            int code = fresh_block[f], slot = fresh_slot[f];
+            int index = near[code];
+            if (index < 0) {  /* not created yet (an earlier successor may have created it since: near says) */
+                if ((index = block_add(&t, home_key + BLOCK_OFFSET[code])) < 0)
                     goto done;
-                fresh_block[f] = index;
+                near[code] = index;
             }
             block *b = &t.blocks[index];
             if (!(g_next < b->g[slot]))
@@ -694,7 +834,7 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
                 goto done;  /* 8.6e9 pushes: far beyond any search that fits in memory */
             result->generated++;
             double h = goal_distance(params, targets + 3 * f);
-            if (heap_push(&open, ENTRY(g_next + params->weight * h, h, counter, index * BLOCK_NODES + slot)) < 0)
+            if (open_push(&open, ENTRY(g_next + params->weight * h, h, counter, index * BLOCK_NODES + slot)) < 0)
                 goto done;
         }
     }
@@ -704,7 +844,7 @@ done:
     else if (result->status == LA_NO_MEMORY && mem.reached)
         result->status = LA_MEMORY_LIMIT;
     table_free(&t);
-    heap_free(&open);
+    open_free(&open);
     tail_free(&s);
     result->peak_bytes = (long long)mem.peak;
 }

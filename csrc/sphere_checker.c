@@ -319,6 +319,45 @@ static inline double fast_d2(const double r[3], const double d[3], double inv)
     return (ex * ex + ey * ey) + ez * ez;
 }
 
+/* d2[i] = fast_d2(r, (dx[i], dy[i], dz[i]), inv[i]) for i < m, the same operations two at a time
+ * where the compiler has vectors (the arrays are CHUNK long, so the pair past an odd m is there;
+ * its answer is not used) */
+#if defined(__GNUC__) || defined(__clang__)
+typedef double pair __attribute__((vector_size(16)));
+typedef long long pair_mask __attribute__((vector_size(16)));
+static inline pair pick(pair_mask take, pair yes, pair no)
+{
+    return (pair)((take & (pair_mask)yes) | (~take & (pair_mask)no));
+}
+static void fast_d2_many(const double r[3], const double *dx, const double *dy, const double *dz, const double *inv,
+                         int m, double *d2)
+{
+    const pair rx = {r[0], r[0]}, ry = {r[1], r[1]}, rz = {r[2], r[2]}, zero = {0.0, 0.0}, one = {1.0, 1.0};
+    for (int i = 0; i < m; i += 2) {
+        pair x, y, z, v;
+        memcpy(&x, dx + i, sizeof(x));
+        memcpy(&y, dy + i, sizeof(y));
+        memcpy(&z, dz + i, sizeof(z));
+        memcpy(&v, inv + i, sizeof(v));
+        pair lambda = ((rx * x + ry * y) + rz * z) * v;
+        lambda = pick(lambda > zero, lambda, zero);  /* as lambda > 0 ? lambda : 0 (NaN: 0) */
+        lambda = pick(lambda < one, lambda, one);
+        pair ex = rx - lambda * x, ey = ry - lambda * y, ez = rz - lambda * z;
+        pair out = (ex * ex + ey * ey) + ez * ez;
+        memcpy(d2 + i, &out, sizeof(out));
+    }
+}
+#else
+static void fast_d2_many(const double r[3], const double *dx, const double *dy, const double *dz, const double *inv,
+                         int m, double *d2)
+{
+    for (int i = 0; i < m; i++) {
+        double d[3] = {dx[i], dy[i], dz[i]};
+        d2[i] = fast_d2(r, d, inv[i]);
+    }
+}
+#endif
+
 /* how far p lies inside the wall: R - rim - |p - C| for the ball; negative outside */
 double sc_wall_clearance(const sc_world *w, const double p[3])
 {
@@ -403,6 +442,9 @@ void sc_motions_from(sc_world *w, const double p[3], const double *targets, int 
                 if (q[axis] > hi[axis]) hi[axis] = q[axis];
             }
         }
+        if (m % 2) {  /* the pair past an odd m: initialised, unused */
+            dx[m] = dy[m] = dz[m] = inv[m] = 0.0;
+        }
         double reach = sqrt(reach2);
         if (finite && wall_clears(w, p, reach))
             memset(ok, 1, (size_t)m);
@@ -430,16 +472,12 @@ void sc_motions_from(sc_world *w, const double p[3], const double *targets, int 
             band(w, c, g, p, reach, &lo2, &hi2);
             /* the fast decision for every target of the chunk, in a loop the compiler can vectorise;
              * the exact tests only for the targets whose D2 fell in the band */
+            double d2[CHUNK];
+            fast_d2_many(r, dx, dy, dz, inv, m, d2);
             unsigned char unsure[CHUNK];
             int any = 0;
             for (int i = 0; i < m; i++) {
-                double s_ = (r[0] * dx[i] + r[1] * dy[i]) + r[2] * dz[i];
-                double lambda = s_ * inv[i];
-                lambda = lambda > 0.0 ? lambda : 0.0;
-                lambda = lambda < 1.0 ? lambda : 1.0;
-                double ex = r[0] - lambda * dx[i], ey = r[1] - lambda * dy[i], ez = r[2] - lambda * dz[i];
-                double d2 = (ex * ex + ey * ey) + ez * ez;
-                int blocked = d2 < lo2, clear = d2 > hi2;
+                int blocked = d2[i] < lo2, clear = d2[i] > hi2;
                 ok[i] = (unsigned char)(ok[i] & !blocked);
                 unsure[i] = (unsigned char)(!blocked & !clear);
                 any |= !blocked & !clear;
