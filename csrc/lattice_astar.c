@@ -808,7 +808,18 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
         }
         if (!n_fresh)
             continue;
-        sc_motions_from(w, point, targets, n_fresh, valid);
+        /* every target lies in the box of the along values, and no motion is longer (each of its
+         * components is one of along - point's, and rounding is monotone) than the one made of the
+         * longest component on each axis */
+        double box_lo[3], box_hi[3], reach2 = 0.0;
+        for (int axis = 0; axis < 3; axis++) {
+            box_lo[axis] = along[axis][0] < point[axis] ? along[axis][0] : point[axis];
+            box_hi[axis] = along[axis][2] > point[axis] ? along[axis][2] : point[axis];
+            double below = point[axis] - along[axis][0], above = along[axis][2] - point[axis];
+            double longest = below > above ? below : above;
+            reach2 += longest * longest;  /* ((0 + x^2) + y^2) + z^2: the association of the checker's sums */
+        }
+        sc_motions_within(w, point, targets, n_fresh, box_lo, box_hi, reach2, valid);
         result->point_checks += n_fresh;
         result->motion_checks += n_fresh;
         for (int f = 0; f < n_fresh; f++) {

@@ -404,94 +404,102 @@ int sc_motion_valid(sc_world *w, const double p[3], const double q[3])
     return 1;
 }
 
-/* Targets are decided in chunks of this many: one broad-phase query per chunk, the per-target
- * arrays on the stack. */
-#define CHUNK 32
+#define CHUNK SC_CHUNK
 
-void sc_motions_from(sc_world *w, const double p[3], const double *targets, int n, unsigned char *out)
+void sc_motions_within(sc_world *w, const double p[3], const double *targets, int n, const double lo[3],
+                       const double hi[3], double reach2, unsigned char *out)
 {
     if (n <= 0)
         return;
-    /* p's own point rule: the wall here, the obstacles from the first chunk's candidates below (its box
-     * holds p, so they include every obstacle of p's own query) */
+    /* p's own point rule: the wall here, the obstacles from the candidates below (the box holds p, so
+     * they include every obstacle of p's own query) */
     if (!sc_inside_wall(w, p)) {
         memset(out, 0, (size_t)n);
         return;
     }
-    double dx[CHUNK], dy[CHUNK], dz[CHUNK], dd[CHUNK], inv[CHUNK];
-    for (int first = 0; first < n; first += CHUNK) {
-        int m = n - first < CHUNK ? n - first : CHUNK;
+    double dx[CHUNK], dy[CHUNK], dz[CHUNK], dd[CHUNK], inv[CHUNK], d2[CHUNK];
+    int m = n;
+    /* a NaN or infinite reach (or target, below) takes the exact wall rule */
+    double reach = sqrt(reach2);
+    uint32_t ok = 0;  /* bit i: motion i passes so far */
+    if (reach < INFINITY && wall_clears(w, p, reach))
+        ok = m == 32 ? 0xffffffffu : (1u << m) - 1u;
+    else
+        for (int i = 0; i < m; i++)
+            ok |= (uint32_t)sc_inside_wall(w, targets + 3 * i) << i;
+    int prepared = 0;  /* the motions' arrays are filled at the first obstacle that needs them */
+    const int32_t *list;
+    int count = near_list(w, lo, hi, &list);
+    for (int s = 0; s < count && ok; s++) {
+        int32_t k = list[s];
+        const double *c = w->xyz + 3 * k;
+        double g = w->grown[k];
+        double r[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
+        double rr = (r[0] * r[0] + r[1] * r[1]) + r[2] * r[2];
+        /* A sphere farther from p than g + the longest motion clears every motion and
+         * endpoint by a wide margin (1e-9 relative, far above rounding): skip it. */
+        double far = g + reach + w->margin;
+        if (rr > far * far * (1.0 + 1e-9))
+            continue;
+        if (!(sqrt(rr) > g)) {  /* clear_of_point(c, g, p): p itself is invalid */
+            memset(out, 0, (size_t)n);
+            return;
+        }
+        if (!prepared) {
+            for (int i = 0; i < m; i++) {
+                const double *q = targets + 3 * i;
+                dx[i] = q[0] - p[0];
+                dy[i] = q[1] - p[1];
+                dz[i] = q[2] - p[2];
+                dd[i] = (dx[i] * dx[i] + dy[i] * dy[i]) + dz[i] * dz[i];
+                inv[i] = 1.0 / dd[i];
+            }
+            if (m % 2)  /* the pair past an odd m: initialised, unused */
+                dx[m] = dy[m] = dz[m] = inv[m] = 0.0;
+            prepared = 1;
+        }
+        double lo2, hi2;
+        band(w, c, g, p, reach, &lo2, &hi2);
+        /* the fast decision for every motion; the exact tests only for those whose D2 fell in the band */
+        fast_d2_many(r, dx, dy, dz, inv, m, d2);
+        uint32_t blocked = 0, unsure = 0;
+        for (int i = 0; i < m; i++) {
+            blocked |= (uint32_t)(d2[i] < lo2) << i;
+            unsure |= (uint32_t)!(d2[i] > hi2) << i;
+        }
+        ok &= ~blocked;
+        unsure &= ok;
+        while (unsure) {
+            int i = __builtin_ctz(unsure);
+            unsure &= unsure - 1;
+            const double *q = targets + 3 * i;
+            double d[3] = {dx[i], dy[i], dz[i]};
+            if (!clear_of_point(c, g, q) || !clear_of_segment(c, g, p, d, dd[i]))
+                ok &= ~(1u << i);
+        }
+    }
+    for (int i = 0; i < m; i++)
+        out[i] = (unsigned char)((ok >> i) & 1u);
+}
+
+void sc_motions_from(sc_world *w, const double p[3], const double *targets, int n, unsigned char *out)
+{
+    for (int first = 0; first < n; first += SC_CHUNK) {
+        int m = n - first < SC_CHUNK ? n - first : SC_CHUNK;
         const double *chunk = targets + 3 * first;
-        unsigned char *ok = out + first;
         double lo[3] = {p[0], p[1], p[2]}, hi[3] = {p[0], p[1], p[2]};
         double reach2 = 0.0;
-        int finite = 1;  /* no NaN or infinite motion: the wall's shortcut needs a true reach */
         for (int i = 0; i < m; i++) {
             const double *q = chunk + 3 * i;
-            dx[i] = q[0] - p[0];
-            dy[i] = q[1] - p[1];
-            dz[i] = q[2] - p[2];
-            double length2 = (dx[i] * dx[i] + dy[i] * dy[i]) + dz[i] * dz[i];
-            dd[i] = length2;
-            inv[i] = 1.0 / length2;
-            finite &= length2 < INFINITY;
-            if (length2 > reach2)
-                reach2 = length2;
+            double dx = q[0] - p[0], dy = q[1] - p[1], dz = q[2] - p[2];
+            double length2 = (dx * dx + dy * dy) + dz * dz;
+            if (!(length2 <= reach2))  /* NaN too: it reaches sc_motions_within as the reach */
+                reach2 = reach2 != reach2 ? reach2 : length2;
             for (int axis = 0; axis < 3; axis++) {
                 if (q[axis] < lo[axis]) lo[axis] = q[axis];
                 if (q[axis] > hi[axis]) hi[axis] = q[axis];
             }
         }
-        if (m % 2) {  /* the pair past an odd m: initialised, unused */
-            dx[m] = dy[m] = dz[m] = inv[m] = 0.0;
-        }
-        double reach = sqrt(reach2);
-        if (finite && wall_clears(w, p, reach))
-            memset(ok, 1, (size_t)m);
-        else
-            for (int i = 0; i < m; i++)
-                ok[i] = (unsigned char)sc_inside_wall(w, chunk + 3 * i);
-        const int32_t *list;
-        int count = near_list(w, lo, hi, &list);
-        for (int s = 0; s < count; s++) {
-            int32_t k = list[s];
-            const double *c = w->xyz + 3 * k;
-            double g = w->grown[k];
-            double r[3] = {c[0] - p[0], c[1] - p[1], c[2] - p[2]};
-            double rr = (r[0] * r[0] + r[1] * r[1]) + r[2] * r[2];
-            /* A sphere farther from p than g + the longest motion clears every motion and
-             * endpoint by a wide margin (1e-9 relative, far above rounding): skip it. */
-            double far = g + reach + w->margin;
-            if (rr > far * far * (1.0 + 1e-9))
-                continue;
-            if (!(sqrt(rr) > g)) {  /* clear_of_point(c, g, p): p itself is invalid */
-                memset(out, 0, (size_t)n);
-                return;
-            }
-            double lo2, hi2;
-            band(w, c, g, p, reach, &lo2, &hi2);
-            /* the fast decision for every target of the chunk, in a loop the compiler can vectorise;
-             * the exact tests only for the targets whose D2 fell in the band */
-            double d2[CHUNK];
-            fast_d2_many(r, dx, dy, dz, inv, m, d2);
-            unsigned char unsure[CHUNK];
-            int any = 0;
-            for (int i = 0; i < m; i++) {
-                int blocked = d2[i] < lo2, clear = d2[i] > hi2;
-                ok[i] = (unsigned char)(ok[i] & !blocked);
-                unsure[i] = (unsigned char)(!blocked & !clear);
-                any |= !blocked & !clear;
-            }
-            if (!any)
-                continue;
-            for (int i = 0; i < m; i++) {
-                if (!unsure[i] || !ok[i])
-                    continue;
-                const double *q = chunk + 3 * i;
-                double d[3] = {dx[i], dy[i], dz[i]};
-                if (!clear_of_point(c, g, q) || !clear_of_segment(c, g, p, d, dd[i]))
-                    ok[i] = 0;
-            }
-        }
+        sc_motions_within(w, p, chunk, m, lo, hi, reach2, out + first);
     }
 }

@@ -68,8 +68,15 @@ int sc_point_valid(sc_world *w, const double p[3]);
 /* The motion rule (both endpoints and the exact segment). */
 int sc_motion_valid(sc_world *w, const double p[3], const double q[3]);
 
-/* out[i] = motion rule for p -> targets[i] (targets: n*3), one broad-phase query for all. */
+/* out[i] = motion rule for p -> targets[i] (targets: n*3), one broad-phase query per SC_CHUNK targets. */
 void sc_motions_from(sc_world *w, const double p[3], const double *targets, int n, unsigned char *out);
+
+/* sc_motions_from for at most SC_CHUNK targets whose box [lo, hi] (holding p and every target) and
+ * an upper bound reach2 on every |target - p|^2 as computed in doubles, (dx*dx + dy*dy) + dz*dz,
+ * the caller knows (a lattice search knows them from the lattice): the same answers. */
+#define SC_CHUNK 32
+void sc_motions_within(sc_world *w, const double p[3], const double *targets, int n, const double lo[3],
+                       const double hi[3], double reach2, unsigned char *out);
 
 #ifdef __cplusplus
 }
