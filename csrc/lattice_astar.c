@@ -29,6 +29,8 @@ static int tables_ready = 0;
  * the 26 neighbours with at most 8 block lookups instead of 26 key splits and lookups. */
 static unsigned char NEAR_SLOT[64][26], NEAR_BLOCK[64][26];
 static long long BLOCK_OFFSET[27];
+/* the distinct NEAR_BLOCK codes of a slot (1, 2, 4 or 8 of them) */
+static unsigned char NEAR_CODES[64][8], NEAR_CODE_COUNT[64];
 
 static void make_tables(void)
 {
@@ -60,6 +62,11 @@ static void make_tables(void)
             }
             NEAR_SLOT[slot][m] = (unsigned char)near;
             NEAR_BLOCK[slot][m] = (unsigned char)code;
+            int seen = 0;
+            for (int c = 0; c < NEAR_CODE_COUNT[slot]; c++)
+                seen |= NEAR_CODES[slot][c] == code;
+            if (!seen)
+                NEAR_CODES[slot][NEAR_CODE_COUNT[slot]++] = (unsigned char)code;
         }
     }
     tables_ready = 1;
@@ -732,7 +739,7 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
     double targets[26 * 3];
     unsigned char valid[26];
     int fresh[26], fresh_block[26], fresh_slot[26];
-    int near[27];  /* the neighbouring blocks' indices, -1 absent, -2 not looked up yet */
+    int near[27];  /* the neighbouring blocks' indices, -1 absent */
     for (;;) {
         if (open.size == 0) {
             result->status = LA_INFEASIBLE;
@@ -780,9 +787,14 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
         int n_fresh = 0;
         long long home_key = home->key;  /* block_add below may move the blocks */
         const unsigned char *near_slot = NEAR_SLOT[NODE_SLOT(top_id)], *near_block = NEAR_BLOCK[NODE_SLOT(top_id)];
-        for (int b = 0; b < 27; b++)
-            near[b] = -2;
-        near[13] = NODE_BLOCK(top_id);
+        /* the blocks the neighbours lie in, looked up once each, and their close lists */
+        unsigned long long closed_of[27];
+        for (int c = 0; c < NEAR_CODE_COUNT[NODE_SLOT(top_id)]; c++) {
+            int code = NEAR_CODES[NODE_SLOT(top_id)][c];
+            int index = code == 13 ? NODE_BLOCK(top_id) : block_find(&t, home_key + BLOCK_OFFSET[code]);
+            near[code] = index;
+            closed_of[code] = index >= 0 ? t.blocks[index].closed : 0;
+        }
         /* the nodes' coordinates along each axis, start + step * index as point_of computes them */
         double along[3][3];
         for (int a = 0; a < 3; a++) {
@@ -792,10 +804,7 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
         }
         for (int n = 0; n < 26; n++) {
             int code = near_block[n], slot = near_slot[n];
-            int index = near[code];
-            if (index == -2)
-                index = near[code] = block_find(&t, home_key + BLOCK_OFFSET[code]);
-            if (index >= 0 && (t.blocks[index].closed >> slot) & 1ULL)
+            if ((closed_of[code] >> slot) & 1ULL)
                 continue;
             fresh[n_fresh] = n;
             fresh_block[n_fresh] = code;
