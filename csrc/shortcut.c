@@ -104,6 +104,7 @@ typedef struct {
     long long motions;
     unsigned char *visible;  /* pull's answers */
     long long visible_capacity;
+    int32_t *near;           /* most_blocking's candidates: room for every obstacle */
     core_clock *clock;       /* looked at before every vertex and every PULL_CHUNK motions */
 } shortcut;
 
@@ -130,26 +131,19 @@ static int pull(shortcut *s, const points *in, int window, points *out)
     while (here < last) {
         long long end = window < 0 || here + window > last ? last : here + window;
         long long count = end - here;
-        if (count > s->visible_capacity) {
-            unsigned char *visible = (unsigned char *)realloc(s->visible, (size_t)count);
-            if (!visible)
-                return -1;
-            s->visible = visible;
-            s->visible_capacity = count;
-        }
-        for (long long from = 0; from < count; from += PULL_CHUNK) {
-            if (clock_stop(s->clock))
-                return STOPPED;
-            long long chunk = count - from < PULL_CHUNK ? count - from : PULL_CHUNK;
-            sc_motions_from(s->w, ROW(in, here), ROW(in, here + 1 + from), (int)chunk, s->visible + from);
-        }
-        s->motions += count;
+        /* The farthest vertex in sight, asked from the far end back: the first that passes is the
+         * answer (the batched query the specification makes gives the same), and all `count`
+         * motions are counted as the specification asks them. */
         long long reached = 0;  /* the next vertex is always in sight */
-        for (long long k = count - 1; k >= 0; k--)
-            if (s->visible[k]) {
+        for (long long k = count - 1; k > 0; k--) {
+            if ((count - 1 - k) % PULL_CHUNK == 0 && clock_stop(s->clock))
+                return STOPPED;
+            if (sc_motion_valid(s->w, ROW(in, here), ROW(in, here + 1 + k))) {
                 reached = k;
                 break;
             }
+        }
+        s->motions += count;
         here += 1 + reached;
         if (points_push(out, ROW(in, here)) < 0)
             return -1;
@@ -160,14 +154,25 @@ static int pull(shortcut *s, const points *in, int window, points *out)
 /* the obstacle whose grown ball segment ab goes deepest into (the first of equals), or -1 */
 static int most_blocking(const shortcut *s, const double a[3], const double b[3])
 {
-    const sc_world *w = s->w;
+    sc_world *w = s->w;
     if (w->n <= 0)
         return -1;
     double d[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
     double dd = (d[0] * d[0] + d[1] * d[1]) + d[2] * d[2];
-    int best = 0;
+    /* Only a ball that meets the segment has a gap <= 0, and every such ball is among the checker's
+     * candidates for the segment's box (a superset; the rest clear it by the grid's margin, far above
+     * rounding, so their computed gaps are > 0): the least gap is found among them, ties to the
+     * lowest index as in the specification's scan of every obstacle. */
+    double lo[3], hi[3];
+    for (int m = 0; m < 3; m++) {
+        lo[m] = a[m] < b[m] ? a[m] : b[m];
+        hi[m] = a[m] < b[m] ? b[m] : a[m];
+    }
+    int count = sc_candidates(w, lo, hi, s->near);
+    int best = -1;
     double best_gap = INFINITY;
-    for (int k = 0; k < w->n; k++) {
+    for (int item = 0; item < count; item++) {
+        int k = s->near[item];
         const double *c = w->xyz + 3 * k;
         double distance;
         if (dd == 0.0) {
@@ -178,7 +183,7 @@ static int most_blocking(const shortcut *s, const double a[3], const double b[3]
             distance = norm(c[0] - (a[0] + t * d[0]), c[1] - (a[1] + t * d[1]), c[2] - (a[2] + t * d[2]));
         }
         double gap = distance - w->grown[k];
-        if (k == 0 || gap < best_gap) {
+        if (gap < best_gap || (gap == best_gap && k < best)) {
             best = k;
             best_gap = gap;
         }
@@ -472,12 +477,13 @@ const char *sp_params_error(const sp_params *p)
 int sp_shortcut(sc_world *w, const sp_params *params, const double *path, long long n, core_clock *clock,
                 double **out, long long *out_n, long long *motions)
 {
-    shortcut s = {w, params, 0, NULL, 0, clock};
+    shortcut s = {w, params, 0, NULL, 0, NULL, clock};
     points current = {NULL, 0, 0}, other = {NULL, 0, 0}, refined = {NULL, 0, 0};
     int status = -1, step;
     *out = NULL;
     *out_n = 0;
-    if (points_reserve(&current, n > 0 ? n : 1) < 0)
+    s.near = (int32_t *)malloc((size_t)(w->n > 0 ? w->n : 1) * sizeof(int32_t));
+    if (!s.near || points_reserve(&current, n > 0 ? n : 1) < 0)
         goto done;
     memcpy(current.xyz, path, (size_t)n * 3 * sizeof(double));
     current.n = n;
@@ -519,5 +525,6 @@ done:
     free(other.xyz);
     free(refined.xyz);
     free(s.visible);
+    free(s.near);
     return status;
 }
