@@ -102,8 +102,6 @@ typedef struct {
     sc_world *w;
     const sp_params *p;
     long long motions;
-    unsigned char *visible;  /* pull's answers */
-    long long visible_capacity;
     int32_t *near;           /* most_blocking's candidates: room for every obstacle */
     core_clock *clock;       /* looked at before every vertex and every PULL_CHUNK motions */
 } shortcut;
@@ -477,7 +475,7 @@ const char *sp_params_error(const sp_params *p)
 int sp_shortcut(sc_world *w, const sp_params *params, const double *path, long long n, core_clock *clock,
                 double **out, long long *out_n, long long *motions)
 {
-    shortcut s = {w, params, 0, NULL, 0, NULL, clock};
+    shortcut s = {w, params, 0, NULL, clock};
     points current = {NULL, 0, 0}, other = {NULL, 0, 0}, refined = {NULL, 0, 0};
     int status = -1, step;
     *out = NULL;
@@ -524,7 +522,6 @@ done:
     free(current.xyz);
     free(other.xyz);
     free(refined.xyz);
-    free(s.visible);
     free(s.near);
     return status;
 }

@@ -38,7 +38,7 @@ from pathlib import Path
 from spherebench.benchmarks.perf.arenas import PAPER_WORLDS, paper_sized, write_world
 from spherebench.benchmarks.perf.options import Settings, add_arguments, say
 from spherebench.benchmarks.perf.sections import alternatives, ompl_suite
-from spherebench.benchmarks.perf.sections.astar_suite import end_to_end, scale, throughput
+from spherebench.benchmarks.perf.sections.astar_suite import end_to_end, paper_searches, scale, throughput
 from spherebench.benchmarks.perf.verdicts import report, targets
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -98,6 +98,7 @@ def run(settings: Settings) -> dict:
     if "throughput" in settings.sections:
         say("2. throughput")
         results["throughput"] = throughput(settings)
+        results["paper_searches"] = paper_searches(settings)
     if "scale" in settings.sections:
         say("3. scale")
         results["scale"] = scale(settings)

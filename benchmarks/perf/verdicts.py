@@ -154,6 +154,11 @@ def report(results: dict) -> str:
             f"expansions (goal >= {TARGET_EXPANSIONS_PER_S:,}): {'met' if g['met'] else 'NOT met'}"
         )
         lines.append("")
+    if results.get("paper_searches"):
+        from spherebench.benchmarks.perf.sections.astar_suite import paper_search_lines
+
+        lines.extend(paper_search_lines(results["paper_searches"]))
+        lines.append("")
     section = results.get("scale")
     if section:
         lines.append("3. Scale (each point a fresh process; memory = peak added by the plan / whole process)")

@@ -6,6 +6,10 @@
 2. ``throughput``: expansions per second of ``astar-w1`` on worlds that need
    tens to hundreds of thousands of expansions, against a plain heapq loop
    with numpy checks and against the plain-Python reference search;
+   ``paper_searches`` (run with it): expansions per second of ``astar`` and ``astar-w1`` on each
+   of the six bundled worlds (expansions / ``solve_time_s``, the median over repeats) against
+   the 3 million target on cup, pocket and wall, and the shortcut step's time over the search's
+   (``astar-sc``, ``thetastar-sc``) against the 20% target;
 3. ``scale``: ``astar`` on a radius-100 arena with 2000 spheres at step 1
    (time and memory, each point in a fresh process: ``probe``), then sweeps
    of arena radius / step from 20 to 400 and of obstacle count from 10 to
@@ -132,6 +136,97 @@ def throughput(settings: Settings) -> list[dict]:
         row["speedup_vs_heapq"] = row["expansions_per_s"] / row["heapq_expansions_per_s"]
         rows.append(row)
     return rows
+
+
+# ------------------------------------------------------------------ 2b. the paper worlds' searches
+
+BUNDLED_WORLDS = ("single", "multi", "crowded", "cup", "pocket", "wall")
+TARGET_PAPER_EXPANSIONS_PER_S = 3_000_000
+TARGET_PAPER_WORLDS = ("cup", "pocket", "wall")
+TARGET_SHORTCUT_SHARE = 0.20
+
+
+def paper_searches(settings: Settings) -> dict:
+    """Per bundled world: ``astar`` / ``astar-w1`` expansions per second (expansions over the median
+    ``solve_time_s``), and the shortcut step's median time over the median search time of the planner
+    it follows (``astar`` for ``astar-sc``, ``thetastar`` for ``thetastar-sc``), the step timed alone
+    on the search's path with a fresh checker, as the planner runs it."""
+    from spherebench.planners.lattice.shortcut import shortcut_path
+
+    repeats = settings.repeats
+    rows = []
+    for name in BUNDLED_WORLDS:
+        world = paper_world(name)
+        say(f"  paper searches: {name}")
+        row: dict = {"world": name, "obstacles": len(world.obstacles)}
+        for planner in ("astar", "astar-w1", "thetastar"):
+            made = make_planner(planner)
+            made.plan(Problem(world), Budget(60.0))  # untimed: first-call costs
+            results = [made.plan(Problem(world), Budget(60.0)) for _ in range(repeats)]
+            solve_s = statistics.median(r.solve_time_s for r in results)
+            row[planner] = {
+                "expansions": results[0].expanded,
+                "solve_time_s": solve_s,
+                "time_s": statistics.median(r.time_s for r in results),
+                "expansions_per_s": results[0].expanded / solve_s,
+            }
+            if planner in ("astar", "thetastar") and results[0].path is not None:
+                path = results[0].path
+                shortcut_path(world, ValidityChecker(world), path)  # untimed
+                times = []
+                for _ in range(repeats):
+                    checker = ValidityChecker(world)
+                    t0 = time.perf_counter()
+                    shortcut_path(world, checker, path)
+                    times.append(time.perf_counter() - t0)
+                shortcut_s = statistics.median(times)
+                row[planner + "-sc"] = {"shortcut_s": shortcut_s, "share_of_search": shortcut_s / solve_s}
+        rows.append(row)
+    return {"worlds": rows, **paper_search_verdict(rows)}
+
+
+def paper_search_verdict(rows: list[dict]) -> dict:
+    """The two targets of the paper worlds' searches: >= 3M expansions/s for astar and astar-w1 on cup,
+    pocket and wall; the shortcut step <= 20% of the search on every world."""
+    rates = [r[p]["expansions_per_s"] for r in rows if r["world"] in TARGET_PAPER_WORLDS for p in ("astar", "astar-w1")]
+    shares = [r[p]["share_of_search"] for r in rows for p in ("astar-sc", "thetastar-sc") if p in r]
+    return {
+        "slowest_expansions_per_s": min(rates) if rates else None,
+        "expansions_met": bool(rates) and min(rates) >= TARGET_PAPER_EXPANSIONS_PER_S,
+        "largest_shortcut_share": max(shares) if shares else None,
+        "shortcut_met": bool(shares) and max(shares) <= TARGET_SHORTCUT_SHARE,
+    }
+
+
+def paper_search_lines(section: dict) -> list[str]:
+    """The report's lines for ``paper_searches``."""
+    lines = [
+        "2b. The bundled worlds' searches (median over repeats; expansions / solve_time_s; shortcut step "
+        "alone / the search it follows)",
+        "| world | spheres | astar expansions | astar exp/s | astar-w1 expansions | astar-w1 exp/s "
+        "| thetastar exp/s | astar-sc: shortcut / search | thetastar-sc: shortcut / search |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in section["worlds"]:
+
+        def share(planner: str, r: dict = r) -> str:
+            if planner not in r:
+                return "-"
+            return f"{r[planner]['shortcut_s'] * 1e6:.0f} us ({r[planner]['share_of_search']:.2f})"
+
+        lines.append(
+            f"| {r['world']} | {r['obstacles']} | {r['astar']['expansions']} | {r['astar']['expansions_per_s']:,.0f} "
+            f"| {r['astar-w1']['expansions']} | {r['astar-w1']['expansions_per_s']:,.0f} "
+            f"| {r['thetastar']['expansions_per_s']:,.0f} | {share('astar-sc')} | {share('thetastar-sc')} |"
+        )
+    lines.append(
+        f"Target 2b: slowest {section['slowest_expansions_per_s']:,.0f} expansions/s for astar and astar-w1 on "
+        f"{', '.join(TARGET_PAPER_WORLDS)} (goal >= {TARGET_PAPER_EXPANSIONS_PER_S:,}): "
+        f"{'met' if section['expansions_met'] else 'NOT met'}; largest shortcut share of its search "
+        f"{section['largest_shortcut_share']:.2f} (goal <= {TARGET_SHORTCUT_SHARE:.2f}): "
+        f"{'met' if section['shortcut_met'] else 'NOT met'}"
+    )
+    return lines
 
 
 # ------------------------------------------------------------------ 3. scale
