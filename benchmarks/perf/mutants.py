@@ -54,6 +54,7 @@ ASTAR_TESTS = ("tests/test_astar_core.py", "tests/test_astar.py", "tests/test_pr
 THETA_TESTS = ("tests/test_thetastar.py",)
 SHORTCUT_TESTS = ("tests/test_shortcut.py",)
 DSTAR_TESTS = ("tests/test_dstarlite.py",)
+FAST_TESTS = ("tests/test_core_fast_paths.py", "tests/test_compiled_checker.py")
 
 MUTANTS: tuple[Mutant, ...] = (
     # ------------------------------------------------------------------ the closed form (Python)
@@ -225,7 +226,42 @@ MUTANTS: tuple[Mutant, ...] = (
         "return sqrt((dx * dx + dy * dy) + dz * dz) < w->wall;",
         CHECKER_TESTS,
     ),
+    Mutant(
+        "C checker: the fast decision's band of width 0",
+        "csrc/sphere_checker.c",
+        "double sigma = w->margin + BAND_SCALE * size;",
+        "double sigma = 0.0 * size;",
+        FAST_TESTS,
+    ),
+    Mutant(
+        "C checker: the wall's shortcut without slack",
+        "csrc/sphere_checker.c",
+        "return sc_wall_clearance(w, p) > reach + w->margin + BAND_SCALE * size;",
+        "return sc_wall_clearance(w, p) > reach + 0.0 * size;",
+        FAST_TESTS,
+    ),
+    Mutant(
+        "C checker: the fast decision measures the ray, not the segment",
+        "csrc/sphere_checker.c",
+        "        lambda = pick(lambda < one, lambda, one);\n",
+        "",
+        FAST_TESTS,
+    ),
     # ------------------------------------------------------------------ the compiled searches (C)
+    Mutant(
+        "C A*: a lowered key left in place in the open list",
+        "csrc/lattice_astar.c",
+        "        open_up(q, (size_t)where, e);",
+        "        open_place(q, (size_t)where, e);",
+        ASTAR_TESTS,
+    ),
+    Mutant(
+        "C A*: the wrong slot of the neighbouring block",
+        "csrc/lattice_astar.c",
+        "                near = 4 * near + (v - 4 * shift);",
+        "                near = 4 * near + (v - 4 * shift) % 3;",
+        ASTAR_TESTS,
+    ),
     Mutant(
         "C A*: the heuristic unweighted",
         "csrc/lattice_astar.c",
@@ -253,6 +289,20 @@ MUTANTS: tuple[Mutant, ...] = (
         "if (g < best_g) {  /* the first of equals: direction order */",
         "if (g <= best_g) {  /* the first of equals: direction order */",
         THETA_TESTS,
+    ),
+    Mutant(
+        "C shortcut: string pulling stops at the nearest vertex in sight",
+        "csrc/shortcut.c",
+        "                reached = k;\n                break;",
+        "                reached = k;",
+        SHORTCUT_TESTS,
+    ),
+    Mutant(
+        "C shortcut: the deepest ball's ties to the highest index",
+        "csrc/shortcut.c",
+        "(gap == best_gap && k < best)",
+        "(gap == best_gap && k > best)",
+        ("tests/test_core_fast_paths.py", *SHORTCUT_TESTS),
     ),
     Mutant(
         "C D* Lite: km left out of the key",
