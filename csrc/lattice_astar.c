@@ -447,7 +447,7 @@ static ALWAYS_INLINE int open_push(open_list *q, entry e)
 {
     size_t id = (size_t)ENTRY_ID(e);
     if (id >= q->ids) {
-        size_t ids = q->ids ? 2 * q->ids : 4096;
+        size_t ids = q->ids ? 2 * q->ids : 1024;
         while (ids <= id)
             ids *= 2;
         int *at = (int *)mem_grow(q->mem, q->at, q->ids * sizeof(int), ids * sizeof(int));

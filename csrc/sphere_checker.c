@@ -469,9 +469,9 @@ void sc_motions_within(sc_world *w, const double p[3], const double *targets, in
         }
         ok &= ~blocked;
         unsure &= ok;
-        while (unsure) {
-            int i = __builtin_ctz(unsure);
-            unsure &= unsure - 1;
+        for (int i = 0; unsure && i < m; i++) {
+            if (!((unsure >> i) & 1u))
+                continue;
             const double *q = targets + 3 * i;
             double d[3] = {dx[i], dy[i], dz[i]};
             if (!clear_of_point(c, g, q) || !clear_of_segment(c, g, p, d, dd[i]))
