@@ -548,6 +548,24 @@ static int tail_append(search *s, const double q[3])
     return 0;
 }
 
+/* The box [lo, hi] of a node's 26 neighbours and the node (`point`), from `along` (the neighbours'
+ * coordinates on each axis, start + step * (index - 1, index, index + 1) as point_of computes
+ * them), and a bound reach2 on every motion's squared length as sc_motions_within asks: each
+ * component of a motion is one of along - point's, and rounding is monotone, so none is longer
+ * than the one made of the longest component on each axis, summed ((0 + x^2) + y^2) + z^2 as the
+ * checker sums */
+static void along_box(const double along[3][3], const double point[3], double lo[3], double hi[3], double *reach2)
+{
+    *reach2 = 0.0;
+    for (int axis = 0; axis < 3; axis++) {
+        lo[axis] = along[axis][0] < point[axis] ? along[axis][0] : point[axis];
+        hi[axis] = along[axis][2] > point[axis] ? along[axis][2] : point[axis];
+        double below = point[axis] - along[axis][0], above = along[axis][2] - point[axis];
+        double longest = below > above ? below : above;
+        *reach2 += longest * longest;
+    }
+}
+
 /* Accurate convergence from `point` at goal distance `distance`: 1 done (tail
  * filled), 0 blocked (or stopped by the clock: s->clock says so), -1 no memory. */
 static int converge(search *s, const double point[3], double distance)
@@ -817,17 +835,8 @@ static ALWAYS_INLINE void lattice_search(sc_world *w, const la_params *params, l
         }
         if (!n_fresh)
             continue;
-        /* every target lies in the box of the along values, and no motion is longer (each of its
-         * components is one of along - point's, and rounding is monotone) than the one made of the
-         * longest component on each axis */
-        double box_lo[3], box_hi[3], reach2 = 0.0;
-        for (int axis = 0; axis < 3; axis++) {
-            box_lo[axis] = along[axis][0] < point[axis] ? along[axis][0] : point[axis];
-            box_hi[axis] = along[axis][2] > point[axis] ? along[axis][2] : point[axis];
-            double below = point[axis] - along[axis][0], above = along[axis][2] - point[axis];
-            double longest = below > above ? below : above;
-            reach2 += longest * longest;  /* ((0 + x^2) + y^2) + z^2: the association of the checker's sums */
-        }
+        double box_lo[3], box_hi[3], reach2;
+        along_box(along, point, box_lo, box_hi, &reach2);
         sc_motions_within(w, point, targets, n_fresh, box_lo, box_hi, reach2, valid);
         result->point_checks += n_fresh;
         result->motion_checks += n_fresh;

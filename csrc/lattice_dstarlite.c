@@ -345,7 +345,14 @@ static int edges(dl_search *s, long long key, unsigned int *out, int ids[26])
         double point[3];
         unsigned char valid[26];
         point_of(&s->lp, i, j, k, point);
-        sc_motions_from(s->world, point, targets, n_unknown, valid);
+        double along[3][3], lo[3], hi[3], reach2;
+        for (int a = 0; a < 3; a++) {
+            along[0][a] = s->lp.start[0] + s->lp.step * (double)(i + a - 1);
+            along[1][a] = s->lp.start[1] + s->lp.step * (double)(j + a - 1);
+            along[2][a] = s->lp.start[2] + s->lp.step * (double)(k + a - 1);
+        }
+        along_box(along, point, lo, hi, &reach2);
+        sc_motions_within(s->world, point, targets, n_unknown, lo, hi, reach2, valid);
         s->scratch.point_checks += n_unknown;
         s->scratch.motion_checks += n_unknown;
         for (int slot = 0; slot < n_unknown; slot++)
