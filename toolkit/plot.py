@@ -331,7 +331,8 @@ def draw_source_mesh(axes, triangles: np.ndarray, world: World, records, colors,
     axes.set_xlim(beside.get_xlim())
     axes.set_ylim(beside.get_ylim())
     axes.set_zlim(beside.get_zlim())
-    axes.set_box_aspect((1, 1, 1))
+    # the spheres' proportions (a box arena is no cube): equal scaling on both panels
+    axes.set_box_aspect(tuple(high - low for low, high in (beside.get_xlim(), beside.get_ylim(), beside.get_zlim())))
     for setter, getter in ((axes.set_xticks, beside.get_xticks), (axes.set_yticks, beside.get_yticks)):
         setter(getter())
     axes.set_zticks(beside.get_zticks())

@@ -110,7 +110,7 @@ def imported(scratch: Path) -> None:
 # docs/import.md's example after its first line (which makes torus.obj): import, run, export (without --out)
 IMPORT_EXAMPLE = (
     ["import", "torus.obj", "--out", "torus.json", "--start", "2,0,1.2", "--goal", "2,0,-1.2", "--resolution", "0.2",
-     "--safety-rim", "0.1", "--arena", "ball", "--margin", "1"],
+     "--safety-rim", "0.1", "--margin", "1"],
     ["run", "torus.json", "--planners", "astar,rrtconnect", "--param", "astar.step=0.1", "--runs", "1", "--json",
      "torus-results.json", "--quiet"],
     ["export", "torus.json", "--results", "torus-results.json", "--source-mesh", "torus.obj"],
