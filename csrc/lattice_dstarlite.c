@@ -285,94 +285,6 @@ static int compact(dl_search *s)
 
 /* ------------------------------------------------------------------ edges and rhs */
 
-/* the node ids of `key`'s 26 neighbours (-1 for a node whose block does not exist), looking up each of
- * the at most 8 blocks they lie in once */
-static void neighbour_ids(dl_search *s, long long key, int ids[26])
-{
-    long long f[3] = {(key >> (2 * BITS)) & MASK, (key >> BITS) & MASK, key & MASK};  /* biased, >= 0 */
-    /* per axis and step d in -1..1: the block offset (0..2 for -1..1) and the local coordinate */
-    int offset[3][3], local[3][3];
-    for (int axis = 0; axis < 3; axis++) {
-        int l = (int)(f[axis] & LOCAL_MASK);
-        for (int d = -1; d <= 1; d++) {
-            int m = l + d;
-            offset[axis][d + 1] = m < 0 ? 0 : m > LOCAL_MASK ? 2 : 1;
-            local[axis][d + 1] = m & LOCAL_MASK;
-        }
-    }
-    int blocks[27];
-    for (int c = 0; c < 27; c++)
-        blocks[c] = -2;  /* not looked up yet */
-    long long base[3] = {f[0] >> BLOCK_BITS, f[1] >> BLOCK_BITS, f[2] >> BLOCK_BITS};
-    for (int n = 0; n < 26; n++) {
-        int ox = offset[0][DIR[n][0] + 1], oy = offset[1][DIR[n][1] + 1], oz = offset[2][DIR[n][2] + 1];
-        int c = ox * 9 + oy * 3 + oz;
-        if (blocks[c] == -2)
-            blocks[c] = block_find(&s->table, ((base[0] + ox - 1) << (2 * BITS)) | ((base[1] + oy - 1) << BITS)
-                                                  | (base[2] + oz - 1));
-        ids[n] = blocks[c] < 0 ? -1
-                               : blocks[c] * BLOCK_NODES
-                                     + ((local[0][DIR[n][0] + 1] << (2 * BLOCK_BITS))
-                                        | (local[1][DIR[n][1] + 1] << BLOCK_BITS) | local[2][DIR[n][2] + 1]);
-    }
-}
-
-/* the valid edges of `key` as a bit mask, checked once, and its neighbours' ids (neighbour_ids);
- * 0, or -1 when out of memory */
-static int edges(dl_search *s, long long key, unsigned int *out, int ids[26])
-{
-    neighbour_ids(s, key, ids);
-    int id = find_node(s, key);
-    if (id >= 0 && (NODE(s, id)->flags & F_CHECKED)) {
-        *out = NODE(s, id)->mask;
-        return 0;
-    }
-    unsigned int bits = 0;
-    int unknown[26], n_unknown = 0;
-    double targets[26 * 3];
-    long long i, j, k;
-    index_of(key, &i, &j, &k);
-    for (int n = 0; n < 26; n++) {
-        int other = ids[n];
-        if (other < 0 || !(NODE(s, other)->flags & F_CHECKED)) {
-            point_of(&s->lp, i + DIR[n][0], j + DIR[n][1], k + DIR[n][2], targets + 3 * n_unknown);
-            unknown[n_unknown++] = n;
-        } else if ((NODE(s, other)->mask >> (25 - n)) & 1u) {
-            bits |= 1u << n;
-        }
-    }
-    if (n_unknown) {
-        double point[3];
-        unsigned char valid[26];
-        point_of(&s->lp, i, j, k, point);
-        double along[3][3], lo[3], hi[3], reach2;
-        for (int a = 0; a < 3; a++) {
-            along[0][a] = s->lp.start[0] + s->lp.step * (double)(i + a - 1);
-            along[1][a] = s->lp.start[1] + s->lp.step * (double)(j + a - 1);
-            along[2][a] = s->lp.start[2] + s->lp.step * (double)(k + a - 1);
-        }
-        along_box(along, point, lo, hi, &reach2);
-        sc_motions_within(s->world, point, targets, n_unknown, lo, hi, reach2, valid);
-        s->scratch.point_checks += n_unknown;
-        s->scratch.motion_checks += n_unknown;
-        for (int slot = 0; slot < n_unknown; slot++)
-            if (valid[slot])
-                bits |= 1u << unknown[slot];
-    }
-    if ((id = touch(s, key)) < 0)
-        return -1;
-    NODE(s, id)->mask = bits;
-    NODE(s, id)->flags |= F_CHECKED;
-    *out = bits;
-    return 0;
-}
-
-/* g of the neighbour with id `id` (-1: no node, +inf) */
-static double g_at(const dl_search *s, int id)
-{
-    return id < 0 ? INF_ : NODE(s, id)->g;
-}
-
 /* the specification's touch() of a neighbour whose id neighbour_ids found (or -1: create it) */
 static int touch_at(dl_search *s, int id, long long key)
 {
@@ -386,11 +298,90 @@ static int touch_at(dl_search *s, int id, long long key)
     return id;
 }
 
-static double goal_cost(dl_search *s, long long key)
+/* the node ids of `key`'s 26 neighbours (-1 for a node whose block does not exist) through the A*'s
+ * per-slot tables, each of the at most 8 blocks they lie in looked up once; the node's own id (-1:
+ * its block does not exist) is returned, its block being one of them */
+static int neighbour_ids(dl_search *s, long long key, int ids[26])
 {
-    int id = find_node(s, key);
-    if (id < 0)
-        return INF_;
+    long long block_key;
+    int slot;
+    split_key(key, &block_key, &slot);
+    int near[27];
+    for (int c = 0; c < NEAR_CODE_COUNT[slot]; c++) {
+        int code = NEAR_CODES[slot][c];
+        near[code] = block_find(&s->table, block_key + BLOCK_OFFSET[code]);
+    }
+    const unsigned char *near_slot = NEAR_SLOT[slot], *near_block = NEAR_BLOCK[slot];
+    for (int n = 0; n < 26; n++) {
+        int b = near[near_block[n]];
+        ids[n] = b < 0 ? -1 : b * BLOCK_NODES + near_slot[n];
+    }
+    return near[13] < 0 ? -1 : near[13] * BLOCK_NODES + slot;  /* 13: the own block, every slot has a neighbour in it */
+}
+
+/* the valid edges of `key` as a bit mask, checked once, and its neighbours' ids (neighbour_ids);
+ * the node's id (touched), or -1 when out of memory */
+static int edges(dl_search *s, long long key, unsigned int *out, int ids[26])
+{
+    int id = neighbour_ids(s, key, ids);
+    if (id >= 0 && (NODE(s, id)->flags & F_CHECKED)) {
+        *out = NODE(s, id)->mask;
+        return id;
+    }
+    unsigned int bits = 0;
+    int unknown[26], n_unknown = 0;
+    double targets[26 * 3];
+    long long i, j, k;
+    index_of(key, &i, &j, &k);
+    /* the neighbours' coordinates along each axis, start + step * index as point_of computes them */
+    double along[3][3];
+    for (int a = 0; a < 3; a++) {
+        along[0][a] = s->lp.start[0] + s->lp.step * (double)(i + a - 1);
+        along[1][a] = s->lp.start[1] + s->lp.step * (double)(j + a - 1);
+        along[2][a] = s->lp.start[2] + s->lp.step * (double)(k + a - 1);
+    }
+    for (int n = 0; n < 26; n++) {
+        int other = ids[n];
+        if (other < 0 || !(NODE(s, other)->flags & F_CHECKED)) {
+            double *q = targets + 3 * n_unknown;
+            q[0] = along[0][DIR[n][0] + 1];
+            q[1] = along[1][DIR[n][1] + 1];
+            q[2] = along[2][DIR[n][2] + 1];
+            unknown[n_unknown++] = n;
+        } else if ((NODE(s, other)->mask >> (25 - n)) & 1u) {
+            bits |= 1u << n;
+        }
+    }
+    if (n_unknown) {
+        double point[3] = {along[0][1], along[1][1], along[2][1]};
+        unsigned char valid[26];
+        double lo[3], hi[3], reach2;
+        along_box(along, point, lo, hi, &reach2);
+        sc_motions_within(s->world, point, targets, n_unknown, lo, hi, reach2, valid);
+        s->scratch.point_checks += n_unknown;
+        s->scratch.motion_checks += n_unknown;
+        for (int slot = 0; slot < n_unknown; slot++)
+            if (valid[slot])
+                bits |= 1u << unknown[slot];
+    }
+    if ((id = touch_at(s, id, key)) < 0)
+        return -1;
+    NODE(s, id)->mask = bits;
+    NODE(s, id)->flags |= F_CHECKED;
+    *out = bits;
+    return id;
+}
+
+/* g of the neighbour with id `id` (-1: no node, +inf) */
+static double g_at(const dl_search *s, int id)
+{
+    return id < 0 ? INF_ : NODE(s, id)->g;
+}
+
+/* the goal's cost at node `id` (its key `key`): its distance to the goal when it is a valid goal
+ * node whose tail has not failed, else +inf */
+static double goal_cost(dl_search *s, int id, long long key)
+{
     unsigned char flags = NODE(s, id)->flags;
     if (!(flags & F_REGION_VALID) || (flags & F_TAIL_FAILED))
         return INF_;
@@ -399,18 +390,18 @@ static double goal_cost(dl_search *s, long long key)
     return goal_distance(&s->lp, point);
 }
 
-/* the specification's recompute(): rhs = min(goal cost, min over valid edges of cost + g(neighbour)) and
- * the back pointer to where it came from; 0, or -1 when out of memory */
 /* min(goal cost, min over valid edges of cost + g(neighbour)) at `key` in *cost, and where it comes from
- * in *direction (-1: the goal, else the first direction of equals); 0, or -1 when out of memory */
+ * in *direction (-1: the goal, else the first direction of equals); the node's id (touched), or -1
+ * when out of memory.  edges() first: it touches the node, and changes none of the flags goal_cost reads */
 static int best_successor(dl_search *s, long long key, double *cost, int *direction)
 {
-    double best = goal_cost(s, key);
-    int where = -1;
     unsigned int bits;
     int ids[26];
-    if (edges(s, key, &bits, ids) < 0)
+    int id = edges(s, key, &bits, ids);
+    if (id < 0)
         return -1;
+    double best = goal_cost(s, id, key);
+    int where = -1;
     for (int n = 0; n < 26; n++)
         if ((bits >> n) & 1u) {
             double through = s->p.edge_cost[n] + g_at(s, ids[n]);
@@ -421,19 +412,22 @@ static int best_successor(dl_search *s, long long key, double *cost, int *direct
         }
     *cost = best;
     *direction = where;
-    return 0;
+    return id;
 }
 
+/* the specification's recompute(): rhs = min(goal cost, min over valid edges of cost + g(neighbour)) and
+ * the back pointer to where it came from; the node's id, or -1 when out of memory */
 static int recompute(dl_search *s, long long key)
 {
     double best;
     int where;
-    if (best_successor(s, key, &best, &where) < 0)
+    int id = best_successor(s, key, &best, &where);
+    if (id < 0)
         return -1;
-    dl_node *d = NODE(s, find_node(s, key));
+    dl_node *d = NODE(s, id);
     d->rhs = best;
     d->bp = (signed char)(best < INF_ ? (where < 0 ? BP_GOAL : where) : BP_NONE);
-    return 0;
+    return id;
 }
 
 /* ------------------------------------------------------------------ the search */
@@ -548,7 +542,7 @@ static int compute_shortest_path(dl_search *s)
                     return -1;
             }
         }
-        if (!lowered && update_vertex(s, find_node(s, key), key) < 0)
+        if (!lowered && update_vertex(s, u, key) < 0)
             return -1;
     }
 }
@@ -750,7 +744,7 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
             break;
         int id = find_node(s, end);
         NODE(s, id)->flags |= F_TAIL_FAILED;
-        if (recompute(s, end) < 0 || update_vertex(s, find_node(s, end), end) < 0)
+        if ((id = recompute(s, end)) < 0 || update_vertex(s, id, end) < 0)
             break;
     }
 done:

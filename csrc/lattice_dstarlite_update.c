@@ -351,9 +351,8 @@ static int obstacles_appeared(dl_search *s, sc_world *delta, const double *cente
             goto done;
         }
         long long key = changed.items[c].key;
-        if (recompute(s, key) < 0)
-            goto done;
-        if (update_vertex(s, find_node(s, key), key) < 0)
+        int id = recompute(s, key);
+        if (id < 0 || update_vertex(s, id, key) < 0)
             goto done;
     }
     status = 0;
