@@ -2,16 +2,16 @@
  *
  * The three lattice searches are one translation unit: this file includes
  * lattice_thetastar.c, which includes lattice_astar.c, so D* Lite uses the
- * A*'s node table (blocks behind a hash of block keys) to name its nodes, its
- * 4-ary heap (keys (k1, k2) in the entries' f and h, the push counter
- * deciding the rest), its convergence phase (converge) and its point and key
- * arithmetic, not copies.  What happens when obstacles become known is in
+ * A*'s node table (blocks behind a hash of block keys) and its per-slot
+ * neighbour tables to name its nodes, its 4-ary heap's entries and order (keys
+ * (k1, k2) in the entries' f and h, the push counter deciding the rest), its
+ * convergence phase (converge) and its point and key arithmetic, not copies.  What happens when obstacles become known is in
  * lattice_dstarlite_update.c, included below.  setup.py therefore compiles
  * this file, and none of the others on its own.
  *
  * The specification's dictionaries become a block of D* Lite data beside each
- * block of the node table (same index): g, rhs, the push counter of a node's
- * live queue entry (-1: not queued), its edge mask and flags.  A node is in
+ * block of the node table (same index): g, rhs, the position of a node's
+ * queue entry (-1: not queued), its edge mask and flags.  A node is in
  * the specification's rhs dictionary when F_TOUCHED is set, in its mask
  * dictionary when F_CHECKED is.  Every iteration over a dictionary in the
  * specification is over sorted packed keys here too.
@@ -33,8 +33,7 @@
 
 typedef struct {
     double g, rhs;
-    double k1, k2;      /* the key of the live queue entry */
-    long long open;     /* its push counter, -1 when not queued */
+    int at;             /* its queue entry's position in the heap, -1 when not queued */
     unsigned int mask;  /* valid edges, bit n for direction n (F_CHECKED: known) */
     unsigned char flags;
     signed char bp;     /* where rhs comes from: a direction, BP_GOAL or BP_NONE */
@@ -57,7 +56,6 @@ struct dl_search {
     dl_block *data;      /* data[b] belongs to table.blocks[b] */
     int data_capacity;
     heap open;
-    long long live;      /* nodes queued: the heap's entries that are not stale */
     long long counter;
     double km;
     long long s_start, s_last;  /* packed keys; s_start < 0 before the first call */
@@ -141,7 +139,7 @@ static int make_node(dl_search *s, long long key)
         }
         dl_block *d = &s->data[index];
         for (int n = 0; n < BLOCK_NODES; n++) {
-            d->node[n] = (dl_node){INF_, INF_, INF_, INF_, -1, 0u, 0u, BP_NONE};
+            d->node[n] = (dl_node){INF_, INF_, -1, 0u, 0u, BP_NONE};
         }
     }
     return index * BLOCK_NODES + slot;
@@ -212,33 +210,103 @@ static void calc_key(dl_search *s, int id, long long key, double *k1, double *k2
     *k2 = m;
 }
 
+/* The queue holds one entry per queued node, its position in the node's `at`: a node whose key
+ * changes has its entry replaced in place (the new key, the new push's counter) and moved up or
+ * down, and a node taken off the queue has its entry removed, where the specification's heapq
+ * pushes a second entry and drops the first as stale when it surfaces.  The queued entries and their
+ * keys are the same in both and their order is total (the push counter decides every tie), so the
+ * least one is the same: the same nodes come out in the same order, without the stale ones. */
+
+static ALWAYS_INLINE void queue_place(dl_search *s, size_t i, entry e)
+{
+    s->open.items[i] = e;
+    NODE(s, ENTRY_ID(e))->at = (int)i;
+}
+
+static void queue_up(dl_search *s, size_t i, entry e)
+{
+    entry *items = s->open.items;
+    while (i > 0) {
+        size_t up = (i - 1) / 4;
+        if (!before(&e, &items[up]))
+            break;
+        queue_place(s, i, items[up]);
+        i = up;
+    }
+    queue_place(s, i, e);
+}
+
+static void queue_down(dl_search *s, size_t i, entry e)
+{
+    entry *items = s->open.items;
+    size_t n = s->open.size;
+    for (;;) {
+        size_t first = 4 * i + 1;
+        if (first >= n)
+            break;
+        size_t best = first, end = first + 4 < n ? first + 4 : n;
+        for (size_t child = first + 1; child < end; child++)
+            if (before(&items[child], &items[best]))
+                best = child;
+        if (!before(&items[best], &e))
+            break;
+        queue_place(s, i, items[best]);
+        i = best;
+    }
+    queue_place(s, i, e);
+}
+
+/* entry e at position i, where an entry stood (or the last, new one): moved up or down to its place */
+static void queue_settle(dl_search *s, size_t i, entry e)
+{
+    if (i > 0 && before(&e, &s->open.items[(i - 1) / 4]))
+        queue_up(s, i, e);
+    else
+        queue_down(s, i, e);
+}
+
 static int push(dl_search *s, int id, double k1, double k2)
 {
     if (++s->counter > (long long)MAX_COUNTER)
         return -1;
     s->generated++;
+    entry e = ENTRY(k1, k2, s->counter, id);
     dl_node *d = NODE(s, id);
-    if (d->open < 0)
-        s->live++;  /* else its previous entry is stale now */
-    d->open = s->counter;
-    d->k1 = k1;
-    d->k2 = k2;
-    return heap_push(&s->open, ENTRY(k1, k2, s->counter, id));
+    if (d->at >= 0) {
+        queue_settle(s, (size_t)d->at, e);
+        return 0;
+    }
+    heap *q = &s->open;
+    if (q->size == q->capacity) {
+        size_t capacity = q->capacity ? 2 * q->capacity : 1024;
+        entry *items = (entry *)mem_grow(q->mem, q->items, q->capacity * sizeof(entry), capacity * sizeof(entry));
+        if (!items)
+            return -1;
+        q->items = items;
+        q->capacity = capacity;
+    }
+    queue_up(s, q->size++, e);
+    return 0;
 }
 
-/* the live entry with the least key, stale ones dropped on the way: 1 (in *top), or 0 when none */
+/* node `id`'s entry taken off the queue */
+static void dequeue(dl_search *s, int id)
+{
+    dl_node *d = NODE(s, id);
+    size_t i = (size_t)d->at;
+    d->at = -1;
+    entry last = s->open.items[--s->open.size];
+    if (i < s->open.size)
+        queue_settle(s, i, last);
+}
+
+/* the entry with the least key: 1 (in *top), or 0 when the queue is empty */
 static int top(dl_search *s, entry *out)
 {
-    while (s->open.size) {
-        entry e = s->open.items[0];
-        int id = ENTRY_ID(e);
-        if (NODE(s, id)->open == (long long)(e.order >> ID_BITS)) {
-            *out = e;
-            return 1;
-        }
-        heap_pop(&s->open);
-    }
-    return 0;
+    if (!s->open.size)
+        return 0;
+    *out = s->open.items[0];
+    return 1;
 }
 
 static int update_vertex(dl_search *s, int id, long long key)
@@ -247,39 +315,12 @@ static int update_vertex(dl_search *s, int id, long long key)
     if (d->g != d->rhs) {
         double k1, k2;
         calc_key(s, id, key, &k1, &k2);
-        if (d->open >= 0 && d->k1 == k1 && d->k2 == k2)
+        if (d->at >= 0 && s->open.items[d->at].f == k1 && s->open.items[d->at].h == k2)
             return 0;  /* queued with this very key already */
         return push(s, id, k1, k2);
     }
-    if (d->open >= 0) {
-        d->open = -1;
-        s->live--;
-    }
-    return 0;
-}
-
-/* Drop the stale entries once they outnumber the live ones: the live entries' keys are all different
- * (the push counter decides every tie), so the order they come out in is the same.  0, or 1 when the
- * clock stopped it half way (the heap is then out of order: the caller starts the search over). */
-static int compact(dl_search *s)
-{
-    heap *q = &s->open;
-    if (q->size <= 2 * (size_t)s->live + 1024)
-        return 0;
-    size_t kept = 0;
-    for (size_t i = 0; i < q->size; i++) {
-        if (clock_every(s->clock, &s->ticks, 65536))
-            return 1;
-        entry e = q->items[i];
-        if (NODE(s, ENTRY_ID(e))->open == (long long)(e.order >> ID_BITS))
-            q->items[kept++] = e;
-    }
-    q->size = kept;
-    for (size_t start = kept; start-- > 0;) {  /* heapify: sift every entry down, the last first */
-        if (clock_every(s->clock, &s->ticks, 65536))
-            return 1;
-        sift_down(q->items, kept, start, q->items[start]);
-    }
+    if (d->at >= 0)
+        dequeue(s, id);
     return 0;
 }
 
@@ -510,8 +551,7 @@ static int compute_shortest_path(dl_search *s)
         int lowered = g_u > rhs_u;
         if (lowered) {
             NODE(s, u)->g = rhs_u;
-            NODE(s, u)->open = -1;
-            s->live--;
+            dequeue(s, u);
         } else {
             NODE(s, u)->g = INF_;
         }
@@ -629,14 +669,14 @@ static void release(dl_search *s)
 }
 
 /* Back to the state of dl_new: the next call initialises again, on the world it is given.  Used
- * when a call stops where the kept search would not be consistent (initialisation, the new
- * obstacles' update or the queue's compaction cut short, or the memory cap reached). */
+ * when a call stops where the kept search would not be consistent (initialisation or the new
+ * obstacles' update cut short, or the memory cap reached). */
 static int start_over(dl_search *s)
 {
     release(s);
     s->s_start = s->s_last = -1;
     s->km = 0.0;
-    s->live = s->counter = s->touched = 0;
+    s->counter = s->touched = 0;
     s->mem.reached = 0;
     return table_init(&s->table, &s->mem);
 }
@@ -694,7 +734,7 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
         if (delta && obstacles_appeared(s, delta, centers, grown, n_new) != 0)
             goto done;
     }
-    if (touch(s, start) < 0 || compact(s) != 0)
+    if (touch(s, start) < 0)
         goto done;
     kept = 1;
     for (;;) {

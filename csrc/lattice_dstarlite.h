@@ -26,8 +26,8 @@ enum { DL_BROKEN = -3 };  /* no path could be followed from the robot's node (ne
 
 /* dl_replan's statuses are the lattice ones (LA_EXACT ... LA_MEMORY_LIMIT) and DL_BROKEN.  A call that
  * stops in its main loop (time, Ctrl-C) keeps the repaired search for the next call; one that stops
- * while initialising, updating for new obstacles or compacting its queue, or that reaches the memory
- * cap, releases it, and the next call starts over on the world it is given. */
+ * while initialising or updating for new obstacles, or that reaches the memory cap, releases it, and
+ * the next call starts over on the world it is given. */
 
 typedef struct {
     double anchor[3], goal[3];
