@@ -323,6 +323,20 @@ MUTANTS: tuple[Mutant, ...] = (
         "s->km += 0.0;",
         DSTAR_TESTS,
     ),
+    Mutant(
+        "C D* Lite: a queue entry replaced in place never moves up",
+        "csrc/lattice_dstarlite.c",
+        "if (i > 0 && before(&e, &s->open.items[(i - 1) / 4]))",
+        "if (0)",
+        DSTAR_TESTS,
+    ),
+    Mutant(
+        "C D* Lite: the node's own id never found among its neighbours' blocks",
+        "csrc/lattice_dstarlite.c",
+        "return near[13] < 0 ? -1 : near[13] * BLOCK_NODES + slot;",
+        "return -1;",
+        DSTAR_TESTS,
+    ),
     # ------------------------------------------------------------------ the metrics of a record
     Mutant(
         "metrics: length of all but the last segment",
