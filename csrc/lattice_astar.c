@@ -309,9 +309,10 @@ static int block_add(node_table *t, long long block_key)
 
 /* ------------------------------------------------------------------ the open list
  *
- * A 4-ary heap: half the depth of a binary one, and the four children of an
- * entry share one or two cache lines.  Any correct priority queue pops in the
- * same order here, because the order is total (the counter is unique).
+ * 4-ary heaps (the A*'s open list below, D* Lite's queue in lattice_dstarlite.c):
+ * half the depth of a binary one, and the four children of an entry share one or
+ * two cache lines.  Any correct priority queue pops in the same order here,
+ * because the order is total (the counter is unique).
  */
 
 /* 24 bytes: the push counter (unique, so it decides every remaining tie) in the high
@@ -345,56 +346,6 @@ static int before(const entry *a, const entry *b)
     if (a->h != b->h)
         return a->h < b->h;
     return a->order < b->order;
-}
-
-static int heap_push(heap *q, entry e)
-{
-    if (q->size == q->capacity) {
-        size_t capacity = q->capacity ? 2 * q->capacity : 1024;
-        entry *items = (entry *)mem_grow(q->mem, q->items, q->capacity * sizeof(entry), capacity * sizeof(entry));
-        if (!items)
-            return -1;
-        q->items = items;
-        q->capacity = capacity;
-    }
-    size_t i = q->size++;
-    while (i > 0) {
-        size_t up = (i - 1) / 4;
-        if (!before(&e, &q->items[up]))
-            break;
-        q->items[i] = q->items[up];
-        i = up;
-    }
-    q->items[i] = e;
-    return 0;
-}
-
-/* put e at position i of the first n items, moving it down past every child that comes before it */
-static void sift_down(entry *items, size_t n, size_t i, entry e)
-{
-    for (;;) {
-        size_t first = 4 * i + 1;
-        if (first >= n)
-            break;
-        size_t best = first, end = first + 4 < n ? first + 4 : n;
-        for (size_t child = first + 1; child < end; child++)
-            if (before(&items[child], &items[best]))
-                best = child;
-        if (!before(&items[best], &e))
-            break;
-        items[i] = items[best];
-        i = best;
-    }
-    items[i] = e;
-}
-
-static entry heap_pop(heap *q)
-{
-    entry top = q->items[0];
-    entry last = q->items[--q->size];
-    if (q->size)
-        sift_down(q->items, q->size, 0, last);
-    return top;
 }
 
 /* ------------------------------------------------------------------ the A*'s open list
