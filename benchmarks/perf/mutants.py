@@ -331,6 +331,13 @@ MUTANTS: tuple[Mutant, ...] = (
         DSTAR_TESTS,
     ),
     Mutant(
+        "C D* Lite: a queue entry replaced in place never moves down",
+        "csrc/lattice_dstarlite.c",
+        "    else\n        queue_down(s, i, e);",
+        "    else\n        queue_place(s, i, e);",
+        DSTAR_TESTS,
+    ),
+    Mutant(
         "C D* Lite: the node's own id never found among its neighbours' blocks",
         "csrc/lattice_dstarlite.c",
         "return near[13] < 0 ? -1 : near[13] * BLOCK_NODES + slot;",
