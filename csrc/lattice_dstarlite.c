@@ -2,16 +2,16 @@
  *
  * The three lattice searches are one translation unit: this file includes
  * lattice_thetastar.c, which includes lattice_astar.c, so D* Lite uses the
- * A*'s node table (blocks behind a hash of block keys) to name its nodes, its
- * 4-ary heap (keys (k1, k2) in the entries' f and h, the push counter
- * deciding the rest), its convergence phase (converge) and its point and key
- * arithmetic, not copies.  What happens when obstacles become known is in
+ * A*'s node table (blocks behind a hash of block keys) and its per-slot
+ * neighbour tables to name its nodes, its 4-ary heap's entries and order (keys
+ * (k1, k2) in the entries' f and h, the push counter deciding the rest), its
+ * convergence phase (converge) and its point and key arithmetic, not copies.  What happens when obstacles become known is in
  * lattice_dstarlite_update.c, included below.  setup.py therefore compiles
  * this file, and none of the others on its own.
  *
  * The specification's dictionaries become a block of D* Lite data beside each
- * block of the node table (same index): g, rhs, the push counter of a node's
- * live queue entry (-1: not queued), its edge mask and flags.  A node is in
+ * block of the node table (same index): g, rhs, the position of a node's
+ * queue entry (-1: not queued), its edge mask and flags.  A node is in
  * the specification's rhs dictionary when F_TOUCHED is set, in its mask
  * dictionary when F_CHECKED is.  Every iteration over a dictionary in the
  * specification is over sorted packed keys here too.
@@ -33,8 +33,7 @@
 
 typedef struct {
     double g, rhs;
-    double k1, k2;      /* the key of the live queue entry */
-    long long open;     /* its push counter, -1 when not queued */
+    int at;             /* its queue entry's position in the heap, -1 when not queued */
     unsigned int mask;  /* valid edges, bit n for direction n (F_CHECKED: known) */
     unsigned char flags;
     signed char bp;     /* where rhs comes from: a direction, BP_GOAL or BP_NONE */
@@ -57,7 +56,6 @@ struct dl_search {
     dl_block *data;      /* data[b] belongs to table.blocks[b] */
     int data_capacity;
     heap open;
-    long long live;      /* nodes queued: the heap's entries that are not stale */
     long long counter;
     double km;
     long long s_start, s_last;  /* packed keys; s_start < 0 before the first call */
@@ -141,7 +139,7 @@ static int make_node(dl_search *s, long long key)
         }
         dl_block *d = &s->data[index];
         for (int n = 0; n < BLOCK_NODES; n++) {
-            d->node[n] = (dl_node){INF_, INF_, INF_, INF_, -1, 0u, 0u, BP_NONE};
+            d->node[n] = (dl_node){INF_, INF_, -1, 0u, 0u, BP_NONE};
         }
     }
     return index * BLOCK_NODES + slot;
@@ -212,33 +210,103 @@ static void calc_key(dl_search *s, int id, long long key, double *k1, double *k2
     *k2 = m;
 }
 
+/* The queue holds one entry per queued node, its position in the node's `at`: a node whose key
+ * changes has its entry replaced in place (the new key, the new push's counter) and moved up or
+ * down, and a node taken off the queue has its entry removed, where the specification's heapq
+ * pushes a second entry and drops the first as stale when it surfaces.  The queued entries and their
+ * keys are the same in both and their order is total (the push counter decides every tie), so the
+ * least one is the same: the same nodes come out in the same order, without the stale ones. */
+
+static ALWAYS_INLINE void queue_place(dl_search *s, size_t i, entry e)
+{
+    s->open.items[i] = e;
+    NODE(s, ENTRY_ID(e))->at = (int)i;
+}
+
+static void queue_up(dl_search *s, size_t i, entry e)
+{
+    entry *items = s->open.items;
+    while (i > 0) {
+        size_t up = (i - 1) / 4;
+        if (!before(&e, &items[up]))
+            break;
+        queue_place(s, i, items[up]);
+        i = up;
+    }
+    queue_place(s, i, e);
+}
+
+static void queue_down(dl_search *s, size_t i, entry e)
+{
+    entry *items = s->open.items;
+    size_t n = s->open.size;
+    for (;;) {
+        size_t first = 4 * i + 1;
+        if (first >= n)
+            break;
+        size_t best = first, end = first + 4 < n ? first + 4 : n;
+        for (size_t child = first + 1; child < end; child++)
+            if (before(&items[child], &items[best]))
+                best = child;
+        if (!before(&items[best], &e))
+            break;
+        queue_place(s, i, items[best]);
+        i = best;
+    }
+    queue_place(s, i, e);
+}
+
+/* entry e at position i, where an entry stood (or the last, new one): moved up or down to its place */
+static void queue_settle(dl_search *s, size_t i, entry e)
+{
+    if (i > 0 && before(&e, &s->open.items[(i - 1) / 4]))
+        queue_up(s, i, e);
+    else
+        queue_down(s, i, e);
+}
+
 static int push(dl_search *s, int id, double k1, double k2)
 {
     if (++s->counter > (long long)MAX_COUNTER)
         return -1;
     s->generated++;
+    entry e = ENTRY(k1, k2, s->counter, id);
     dl_node *d = NODE(s, id);
-    if (d->open < 0)
-        s->live++;  /* else its previous entry is stale now */
-    d->open = s->counter;
-    d->k1 = k1;
-    d->k2 = k2;
-    return heap_push(&s->open, ENTRY(k1, k2, s->counter, id));
+    if (d->at >= 0) {
+        queue_settle(s, (size_t)d->at, e);
+        return 0;
+    }
+    heap *q = &s->open;
+    if (q->size == q->capacity) {
+        size_t capacity = q->capacity ? 2 * q->capacity : 1024;
+        entry *items = (entry *)mem_grow(q->mem, q->items, q->capacity * sizeof(entry), capacity * sizeof(entry));
+        if (!items)
+            return -1;
+        q->items = items;
+        q->capacity = capacity;
+    }
+    queue_up(s, q->size++, e);
+    return 0;
 }
 
-/* the live entry with the least key, stale ones dropped on the way: 1 (in *top), or 0 when none */
+/* node `id`'s entry taken off the queue */
+static void dequeue(dl_search *s, int id)
+{
+    dl_node *d = NODE(s, id);
+    size_t i = (size_t)d->at;
+    d->at = -1;
+    entry last = s->open.items[--s->open.size];
+    if (i < s->open.size)
+        queue_settle(s, i, last);
+}
+
+/* the entry with the least key: 1 (in *top), or 0 when the queue is empty */
 static int top(dl_search *s, entry *out)
 {
-    while (s->open.size) {
-        entry e = s->open.items[0];
-        int id = ENTRY_ID(e);
-        if (NODE(s, id)->open == (long long)(e.order >> ID_BITS)) {
-            *out = e;
-            return 1;
-        }
-        heap_pop(&s->open);
-    }
-    return 0;
+    if (!s->open.size)
+        return 0;
+    *out = s->open.items[0];
+    return 1;
 }
 
 static int update_vertex(dl_search *s, int id, long long key)
@@ -247,131 +315,16 @@ static int update_vertex(dl_search *s, int id, long long key)
     if (d->g != d->rhs) {
         double k1, k2;
         calc_key(s, id, key, &k1, &k2);
-        if (d->open >= 0 && d->k1 == k1 && d->k2 == k2)
+        if (d->at >= 0 && s->open.items[d->at].f == k1 && s->open.items[d->at].h == k2)
             return 0;  /* queued with this very key already */
         return push(s, id, k1, k2);
     }
-    if (d->open >= 0) {
-        d->open = -1;
-        s->live--;
-    }
-    return 0;
-}
-
-/* Drop the stale entries once they outnumber the live ones: the live entries' keys are all different
- * (the push counter decides every tie), so the order they come out in is the same.  0, or 1 when the
- * clock stopped it half way (the heap is then out of order: the caller starts the search over). */
-static int compact(dl_search *s)
-{
-    heap *q = &s->open;
-    if (q->size <= 2 * (size_t)s->live + 1024)
-        return 0;
-    size_t kept = 0;
-    for (size_t i = 0; i < q->size; i++) {
-        if (clock_every(s->clock, &s->ticks, 65536))
-            return 1;
-        entry e = q->items[i];
-        if (NODE(s, ENTRY_ID(e))->open == (long long)(e.order >> ID_BITS))
-            q->items[kept++] = e;
-    }
-    q->size = kept;
-    for (size_t start = kept; start-- > 0;) {  /* heapify: sift every entry down, the last first */
-        if (clock_every(s->clock, &s->ticks, 65536))
-            return 1;
-        sift_down(q->items, kept, start, q->items[start]);
-    }
+    if (d->at >= 0)
+        dequeue(s, id);
     return 0;
 }
 
 /* ------------------------------------------------------------------ edges and rhs */
-
-/* the node ids of `key`'s 26 neighbours (-1 for a node whose block does not exist), looking up each of
- * the at most 8 blocks they lie in once */
-static void neighbour_ids(dl_search *s, long long key, int ids[26])
-{
-    long long f[3] = {(key >> (2 * BITS)) & MASK, (key >> BITS) & MASK, key & MASK};  /* biased, >= 0 */
-    /* per axis and step d in -1..1: the block offset (0..2 for -1..1) and the local coordinate */
-    int offset[3][3], local[3][3];
-    for (int axis = 0; axis < 3; axis++) {
-        int l = (int)(f[axis] & LOCAL_MASK);
-        for (int d = -1; d <= 1; d++) {
-            int m = l + d;
-            offset[axis][d + 1] = m < 0 ? 0 : m > LOCAL_MASK ? 2 : 1;
-            local[axis][d + 1] = m & LOCAL_MASK;
-        }
-    }
-    int blocks[27];
-    for (int c = 0; c < 27; c++)
-        blocks[c] = -2;  /* not looked up yet */
-    long long base[3] = {f[0] >> BLOCK_BITS, f[1] >> BLOCK_BITS, f[2] >> BLOCK_BITS};
-    for (int n = 0; n < 26; n++) {
-        int ox = offset[0][DIR[n][0] + 1], oy = offset[1][DIR[n][1] + 1], oz = offset[2][DIR[n][2] + 1];
-        int c = ox * 9 + oy * 3 + oz;
-        if (blocks[c] == -2)
-            blocks[c] = block_find(&s->table, ((base[0] + ox - 1) << (2 * BITS)) | ((base[1] + oy - 1) << BITS)
-                                                  | (base[2] + oz - 1));
-        ids[n] = blocks[c] < 0 ? -1
-                               : blocks[c] * BLOCK_NODES
-                                     + ((local[0][DIR[n][0] + 1] << (2 * BLOCK_BITS))
-                                        | (local[1][DIR[n][1] + 1] << BLOCK_BITS) | local[2][DIR[n][2] + 1]);
-    }
-}
-
-/* the valid edges of `key` as a bit mask, checked once, and its neighbours' ids (neighbour_ids);
- * 0, or -1 when out of memory */
-static int edges(dl_search *s, long long key, unsigned int *out, int ids[26])
-{
-    neighbour_ids(s, key, ids);
-    int id = find_node(s, key);
-    if (id >= 0 && (NODE(s, id)->flags & F_CHECKED)) {
-        *out = NODE(s, id)->mask;
-        return 0;
-    }
-    unsigned int bits = 0;
-    int unknown[26], n_unknown = 0;
-    double targets[26 * 3];
-    long long i, j, k;
-    index_of(key, &i, &j, &k);
-    for (int n = 0; n < 26; n++) {
-        int other = ids[n];
-        if (other < 0 || !(NODE(s, other)->flags & F_CHECKED)) {
-            point_of(&s->lp, i + DIR[n][0], j + DIR[n][1], k + DIR[n][2], targets + 3 * n_unknown);
-            unknown[n_unknown++] = n;
-        } else if ((NODE(s, other)->mask >> (25 - n)) & 1u) {
-            bits |= 1u << n;
-        }
-    }
-    if (n_unknown) {
-        double point[3];
-        unsigned char valid[26];
-        point_of(&s->lp, i, j, k, point);
-        double along[3][3], lo[3], hi[3], reach2;
-        for (int a = 0; a < 3; a++) {
-            along[0][a] = s->lp.start[0] + s->lp.step * (double)(i + a - 1);
-            along[1][a] = s->lp.start[1] + s->lp.step * (double)(j + a - 1);
-            along[2][a] = s->lp.start[2] + s->lp.step * (double)(k + a - 1);
-        }
-        along_box(along, point, lo, hi, &reach2);
-        sc_motions_within(s->world, point, targets, n_unknown, lo, hi, reach2, valid);
-        s->scratch.point_checks += n_unknown;
-        s->scratch.motion_checks += n_unknown;
-        for (int slot = 0; slot < n_unknown; slot++)
-            if (valid[slot])
-                bits |= 1u << unknown[slot];
-    }
-    if ((id = touch(s, key)) < 0)
-        return -1;
-    NODE(s, id)->mask = bits;
-    NODE(s, id)->flags |= F_CHECKED;
-    *out = bits;
-    return 0;
-}
-
-/* g of the neighbour with id `id` (-1: no node, +inf) */
-static double g_at(const dl_search *s, int id)
-{
-    return id < 0 ? INF_ : NODE(s, id)->g;
-}
 
 /* the specification's touch() of a neighbour whose id neighbour_ids found (or -1: create it) */
 static int touch_at(dl_search *s, int id, long long key)
@@ -386,11 +339,90 @@ static int touch_at(dl_search *s, int id, long long key)
     return id;
 }
 
-static double goal_cost(dl_search *s, long long key)
+/* the node ids of `key`'s 26 neighbours (-1 for a node whose block does not exist) through the A*'s
+ * per-slot tables, each of the at most 8 blocks they lie in looked up once; the node's own id (-1:
+ * its block does not exist) is returned, its block being one of them */
+static int neighbour_ids(dl_search *s, long long key, int ids[26])
 {
-    int id = find_node(s, key);
-    if (id < 0)
-        return INF_;
+    long long block_key;
+    int slot;
+    split_key(key, &block_key, &slot);
+    int near[27];
+    for (int c = 0; c < NEAR_CODE_COUNT[slot]; c++) {
+        int code = NEAR_CODES[slot][c];
+        near[code] = block_find(&s->table, block_key + BLOCK_OFFSET[code]);
+    }
+    const unsigned char *near_slot = NEAR_SLOT[slot], *near_block = NEAR_BLOCK[slot];
+    for (int n = 0; n < 26; n++) {
+        int b = near[near_block[n]];
+        ids[n] = b < 0 ? -1 : b * BLOCK_NODES + near_slot[n];
+    }
+    return near[13] < 0 ? -1 : near[13] * BLOCK_NODES + slot;  /* 13: the own block, every slot has a neighbour in it */
+}
+
+/* the valid edges of `key` as a bit mask, checked once, and its neighbours' ids (neighbour_ids);
+ * the node's id (touched), or -1 when out of memory */
+static int edges(dl_search *s, long long key, unsigned int *out, int ids[26])
+{
+    int id = neighbour_ids(s, key, ids);
+    if (id >= 0 && (NODE(s, id)->flags & F_CHECKED)) {
+        *out = NODE(s, id)->mask;
+        return id;
+    }
+    unsigned int bits = 0;
+    int unknown[26], n_unknown = 0;
+    double targets[26 * 3];
+    long long i, j, k;
+    index_of(key, &i, &j, &k);
+    /* the neighbours' coordinates along each axis, start + step * index as point_of computes them */
+    double along[3][3];
+    for (int a = 0; a < 3; a++) {
+        along[0][a] = s->lp.start[0] + s->lp.step * (double)(i + a - 1);
+        along[1][a] = s->lp.start[1] + s->lp.step * (double)(j + a - 1);
+        along[2][a] = s->lp.start[2] + s->lp.step * (double)(k + a - 1);
+    }
+    for (int n = 0; n < 26; n++) {
+        int other = ids[n];
+        if (other < 0 || !(NODE(s, other)->flags & F_CHECKED)) {
+            double *q = targets + 3 * n_unknown;
+            q[0] = along[0][DIR[n][0] + 1];
+            q[1] = along[1][DIR[n][1] + 1];
+            q[2] = along[2][DIR[n][2] + 1];
+            unknown[n_unknown++] = n;
+        } else if ((NODE(s, other)->mask >> (25 - n)) & 1u) {
+            bits |= 1u << n;
+        }
+    }
+    if (n_unknown) {
+        double point[3] = {along[0][1], along[1][1], along[2][1]};
+        unsigned char valid[26];
+        double lo[3], hi[3], reach2;
+        along_box(along, point, lo, hi, &reach2);
+        sc_motions_within(s->world, point, targets, n_unknown, lo, hi, reach2, valid);
+        s->scratch.point_checks += n_unknown;
+        s->scratch.motion_checks += n_unknown;
+        for (int slot = 0; slot < n_unknown; slot++)
+            if (valid[slot])
+                bits |= 1u << unknown[slot];
+    }
+    if ((id = touch_at(s, id, key)) < 0)
+        return -1;
+    NODE(s, id)->mask = bits;
+    NODE(s, id)->flags |= F_CHECKED;
+    *out = bits;
+    return id;
+}
+
+/* g of the neighbour with id `id` (-1: no node, +inf) */
+static double g_at(const dl_search *s, int id)
+{
+    return id < 0 ? INF_ : NODE(s, id)->g;
+}
+
+/* the goal's cost at node `id` (its key `key`): its distance to the goal when it is a valid goal
+ * node whose tail has not failed, else +inf */
+static double goal_cost(dl_search *s, int id, long long key)
+{
     unsigned char flags = NODE(s, id)->flags;
     if (!(flags & F_REGION_VALID) || (flags & F_TAIL_FAILED))
         return INF_;
@@ -399,18 +431,18 @@ static double goal_cost(dl_search *s, long long key)
     return goal_distance(&s->lp, point);
 }
 
-/* the specification's recompute(): rhs = min(goal cost, min over valid edges of cost + g(neighbour)) and
- * the back pointer to where it came from; 0, or -1 when out of memory */
 /* min(goal cost, min over valid edges of cost + g(neighbour)) at `key` in *cost, and where it comes from
- * in *direction (-1: the goal, else the first direction of equals); 0, or -1 when out of memory */
+ * in *direction (-1: the goal, else the first direction of equals); the node's id (touched), or -1
+ * when out of memory.  edges() first: it touches the node, and changes none of the flags goal_cost reads */
 static int best_successor(dl_search *s, long long key, double *cost, int *direction)
 {
-    double best = goal_cost(s, key);
-    int where = -1;
     unsigned int bits;
     int ids[26];
-    if (edges(s, key, &bits, ids) < 0)
+    int id = edges(s, key, &bits, ids);
+    if (id < 0)
         return -1;
+    double best = goal_cost(s, id, key);
+    int where = -1;
     for (int n = 0; n < 26; n++)
         if ((bits >> n) & 1u) {
             double through = s->p.edge_cost[n] + g_at(s, ids[n]);
@@ -421,19 +453,22 @@ static int best_successor(dl_search *s, long long key, double *cost, int *direct
         }
     *cost = best;
     *direction = where;
-    return 0;
+    return id;
 }
 
+/* the specification's recompute(): rhs = min(goal cost, min over valid edges of cost + g(neighbour)) and
+ * the back pointer to where it came from; the node's id, or -1 when out of memory */
 static int recompute(dl_search *s, long long key)
 {
     double best;
     int where;
-    if (best_successor(s, key, &best, &where) < 0)
+    int id = best_successor(s, key, &best, &where);
+    if (id < 0)
         return -1;
-    dl_node *d = NODE(s, find_node(s, key));
+    dl_node *d = NODE(s, id);
     d->rhs = best;
     d->bp = (signed char)(best < INF_ ? (where < 0 ? BP_GOAL : where) : BP_NONE);
-    return 0;
+    return id;
 }
 
 /* ------------------------------------------------------------------ the search */
@@ -516,8 +551,7 @@ static int compute_shortest_path(dl_search *s)
         int lowered = g_u > rhs_u;
         if (lowered) {
             NODE(s, u)->g = rhs_u;
-            NODE(s, u)->open = -1;
-            s->live--;
+            dequeue(s, u);
         } else {
             NODE(s, u)->g = INF_;
         }
@@ -548,7 +582,7 @@ static int compute_shortest_path(dl_search *s)
                     return -1;
             }
         }
-        if (!lowered && update_vertex(s, find_node(s, key), key) < 0)
+        if (!lowered && update_vertex(s, u, key) < 0)
             return -1;
     }
 }
@@ -635,14 +669,14 @@ static void release(dl_search *s)
 }
 
 /* Back to the state of dl_new: the next call initialises again, on the world it is given.  Used
- * when a call stops where the kept search would not be consistent (initialisation, the new
- * obstacles' update or the queue's compaction cut short, or the memory cap reached). */
+ * when a call stops where the kept search would not be consistent (initialisation or the new
+ * obstacles' update cut short, or the memory cap reached). */
 static int start_over(dl_search *s)
 {
     release(s);
     s->s_start = s->s_last = -1;
     s->km = 0.0;
-    s->live = s->counter = s->touched = 0;
+    s->counter = s->touched = 0;
     s->mem.reached = 0;
     return table_init(&s->table, &s->mem);
 }
@@ -700,7 +734,7 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
         if (delta && obstacles_appeared(s, delta, centers, grown, n_new) != 0)
             goto done;
     }
-    if (touch(s, start) < 0 || compact(s) != 0)
+    if (touch(s, start) < 0)
         goto done;
     kept = 1;
     for (;;) {
@@ -750,7 +784,7 @@ void dl_replan(dl_search *s, sc_world *world, sc_world *delta, const double *cen
             break;
         int id = find_node(s, end);
         NODE(s, id)->flags |= F_TAIL_FAILED;
-        if (recompute(s, end) < 0 || update_vertex(s, find_node(s, end), end) < 0)
+        if ((id = recompute(s, end)) < 0 || update_vertex(s, id, end) < 0)
             break;
     }
 done:
