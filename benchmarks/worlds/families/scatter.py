@@ -126,21 +126,7 @@ def draw_random(rng: np.random.Generator, p: dict[str, Any]) -> Draw:
     """``spheres`` spheres, centres uniform in the arena ball, radii uniform in the range; they may overlap."""
     arena, rim = p["arena"], p["rim"]
     start, goal = endpoints(rng, arena, rim)
-    centers: list[np.ndarray] = []
-    radii: list[float] = []
-    seen: set[tuple] = set()
-    for _ in range(p["spheres"]):
-        for _ in range(PLACEMENT_TRIES):
-            radius = _radius(rng, p["radius_min"], p["radius_max"])
-            center = rounded(arena * in_unit_ball(rng))
-            key = (*center.tolist(), radius)
-            if key not in seen and _clear_of(start, center, radius, rim) and _clear_of(goal, center, radius, rim):
-                break
-        else:
-            raise DrawFailed(f"no room for sphere {len(radii)} clear of the start and goal")
-        seen.add(key)
-        centers.append(center)
-        radii.append(radius)
+    centers, radii = _scatter(rng, p, start, goal, rim, lambda: rounded(arena * in_unit_ball(rng)))
     description = (
         f"random: {p['spheres']} spheres of radius {p['radius_min']:g} to {p['radius_max']:g}, "
         f"placed uniformly in an arena of radius {arena:g}"
@@ -157,21 +143,7 @@ def draw_random_box(rng: np.random.Generator, p: dict[str, Any]) -> Draw:
     sides, rim = _sides(p), p["rim"]
     start, goal = box_endpoints(rng, sides, rim)
     half = [side / 2 for side in sides]
-    centers: list[np.ndarray] = []
-    radii: list[float] = []
-    seen: set[tuple] = set()
-    for _ in range(p["spheres"]):
-        for _ in range(PLACEMENT_TRIES):
-            radius = _radius(rng, p["radius_min"], p["radius_max"])
-            center = rounded(in_box(rng, half))
-            key = (*center.tolist(), radius)
-            if key not in seen and _clear_of(start, center, radius, rim) and _clear_of(goal, center, radius, rim):
-                break
-        else:
-            raise DrawFailed(f"no room for sphere {len(radii)} clear of the start and goal")
-        seen.add(key)
-        centers.append(center)
-        radii.append(radius)
+    centers, radii = _scatter(rng, p, start, goal, rim, lambda: rounded(in_box(rng, half)))
     description = (
         f"random-box: {p['spheres']} spheres of radius {p['radius_min']:g} to {p['radius_max']:g}, "
         f"placed uniformly in a box arena of {sides[0]:g} x {sides[1]:g} x {sides[2]:g}"
@@ -417,3 +389,23 @@ CLUTTER_BOX = Family(
     check=check_clutter_box,
     draw=draw_clutter_box,
 )
+
+
+def _scatter(rng, p, start, goal, rim, draw_center) -> tuple[list[np.ndarray], list[float]]:
+    """``p["spheres"]`` distinct spheres clear of the start and the goal: a radius, then a centre, per try."""
+    centers: list[np.ndarray] = []
+    radii: list[float] = []
+    seen: set[tuple] = set()
+    for _ in range(p["spheres"]):
+        for _ in range(PLACEMENT_TRIES):
+            radius = _radius(rng, p["radius_min"], p["radius_max"])
+            center = draw_center()
+            key = (*center.tolist(), radius)
+            if key not in seen and _clear_of(start, center, radius, rim) and _clear_of(goal, center, radius, rim):
+                break
+        else:
+            raise DrawFailed(f"no room for sphere {len(radii)} clear of the start and goal")
+        seen.add(key)
+        centers.append(center)
+        radii.append(radius)
+    return centers, radii
