@@ -29,16 +29,6 @@ def point(text: str) -> list[float]:
     return values
 
 
-def non_negative_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (value >= 0 and math.isfinite(value)):
-        raise argparse.ArgumentTypeError(f"must be a finite number >= 0, got {text!r}")
-    return value
-
-
 def add_parser(subparsers) -> None:
     parser = subparsers.add_parser(
         "import",
@@ -60,7 +50,11 @@ def add_parser(subparsers) -> None:
         help="no point of a sphere is farther than E from the geometry (default: 2%% of its largest side)",
     )
     parser.add_argument(
-        "--safety-rim", type=non_negative_float, default=0.0, metavar="R", help="the world's safety rim (default 0)"
+        "--safety-rim",
+        type=options.non_negative_float,
+        default=0.0,
+        metavar="R",
+        help="the world's safety rim (default 0)",
     )
     parser.add_argument(
         "--arena",
@@ -70,14 +64,14 @@ def add_parser(subparsers) -> None:
     )
     parser.add_argument(
         "--margin",
-        type=non_negative_float,
+        type=options.non_negative_float,
         default=None,
         metavar="M",
         help="room around the geometry in the arena (default: 10%% of its largest side)",
     )
     parser.add_argument(
         "--noise",
-        type=non_negative_float,
+        type=options.non_negative_float,
         default=0.0,
         metavar="S",
         help="point clouds: each point stands for a ball of radius S (the sensor's noise; default 0)",
